@@ -1,0 +1,74 @@
+cmake_minimum_required(VERSION 3.16)
+project(agri_fly LANGUAGES CXX C)
+
+# One catkin package. The ROS-free core (src/<module>) can also be built on its own with
+# -DAGRI_FLY_CORE_ONLY=ON, which needs neither catkin nor a ROS install.
+option(AGRI_FLY_CORE_ONLY "Build only the ROS-free core libraries and their gtests" OFF)
+set(AGRI_FLY_ALL_MODULES common dynamics sensors control estimation planning plants scene render mission)
+set(AGRI_FLY_MODULES "${AGRI_FLY_ALL_MODULES}" CACHE STRING
+    "Core modules to build (a subset speeds up work on one module; nodes needing a missing module are skipped)")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+
+set(AGRI_FLY_MESSAGE_DEPS std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs)
+set(AGRI_FLY_ROS_COMPONENTS roscpp rosbag tf2 tf2_ros tf2_eigen cv_bridge image_transport
+    message_generation message_runtime ${AGRI_FLY_MESSAGE_DEPS})
+
+if(NOT AGRI_FLY_CORE_ONLY)
+  find_package(catkin REQUIRED COMPONENTS ${AGRI_FLY_ROS_COMPONENTS})
+  file(GLOB AGRI_FLY_MSG_FILES RELATIVE ${PROJECT_SOURCE_DIR}/msg ${PROJECT_SOURCE_DIR}/msg/*.msg)
+  file(GLOB AGRI_FLY_SRV_FILES RELATIVE ${PROJECT_SOURCE_DIR}/srv ${PROJECT_SOURCE_DIR}/srv/*.srv)
+  add_message_files(FILES ${AGRI_FLY_MSG_FILES})
+  if(AGRI_FLY_SRV_FILES)
+    add_service_files(FILES ${AGRI_FLY_SRV_FILES})
+  endif()
+  generate_messages(DEPENDENCIES ${AGRI_FLY_MESSAGE_DEPS})
+  set(AGRI_FLY_EXPORTED_LIBRARIES)
+  foreach(module ${AGRI_FLY_MODULES})
+    list(APPEND AGRI_FLY_EXPORTED_LIBRARIES agri_fly_${module})
+  endforeach()
+  catkin_package(
+    INCLUDE_DIRS include
+    LIBRARIES ${AGRI_FLY_EXPORTED_LIBRARIES}
+    CATKIN_DEPENDS roscpp message_runtime ${AGRI_FLY_MESSAGE_DEPS}
+    DEPENDS EIGEN3)
+  set(AGRI_FLY_TESTING ${CATKIN_ENABLE_TESTING})
+else()
+  enable_testing()
+  find_package(GTest REQUIRED)
+  set(AGRI_FLY_TESTING ON)
+endif()
+
+include(cmake/agri_fly.cmake)
+
+foreach(module ${AGRI_FLY_MODULES})
+  if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
+    add_subdirectory(src/${module})
+  endif()
+endforeach()
+
+if(NOT AGRI_FLY_CORE_ONLY)
+  add_subdirectory(src/nodes)
+  if(AGRI_FLY_TESTING)
+    add_subdirectory(test)
+  endif()
+  install(DIRECTORY launch config scenes models rviz scripts
+          DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION} USE_SOURCE_PERMISSIONS)
+  install(DIRECTORY include/agri_fly/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+endif()
