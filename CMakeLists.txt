@@ -4,7 +4,7 @@ project(agri_fly LANGUAGES CXX C)
 # One catkin package. The ROS-free core (src/<module>) can also be built on its own with
 # -DAGRI_FLY_CORE_ONLY=ON, which needs neither catkin nor a ROS install.
 option(AGRI_FLY_CORE_ONLY "Build only the ROS-free core libraries and their gtests" OFF)
-set(AGRI_FLY_ALL_MODULES common dynamics sensors control estimation planning plants scene render mission)
+set(AGRI_FLY_ALL_MODULES common dynamics sensors simulation control estimation planning plants scene render mission)
 set(AGRI_FLY_MODULES "${AGRI_FLY_ALL_MODULES}" CACHE STRING
     "Core modules to build (a subset speeds up work on one module; nodes needing a missing module are skipped)")
 
@@ -28,7 +28,7 @@ find_package(Threads REQUIRED)
 
 set(AGRI_FLY_MESSAGE_DEPS std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs)
 set(AGRI_FLY_ROS_COMPONENTS roscpp rosbag tf2 tf2_ros tf2_eigen cv_bridge image_transport
-    message_generation message_runtime ${AGRI_FLY_MESSAGE_DEPS})
+    message_generation ${AGRI_FLY_MESSAGE_DEPS})
 
 if(NOT AGRI_FLY_CORE_ONLY)
   find_package(catkin REQUIRED COMPONENTS ${AGRI_FLY_ROS_COMPONENTS})

@@ -91,3 +91,18 @@ PolynomialTrajectory fromTrajectoryMsg(const agri_fly::Trajectory& msg) {
 
 }  // namespace ros_conversions
 }  // namespace agri_fly
+
+#include "agri_fly/common/config_error.h"
+
+namespace agri_fly {
+namespace ros_conversions {
+
+std::string requiredParam(const ros::NodeHandle& private_nh, const std::string& name) {
+  std::string value;
+  if (!private_nh.getParam(name, value) || value.empty())
+    throw ConfigError("ROS parameter server", private_nh.resolveName(name), "missing (a string is required)");
+  return value;
+}
+
+}  // namespace ros_conversions
+}  // namespace agri_fly

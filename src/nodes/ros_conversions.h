@@ -38,3 +38,23 @@ PolynomialTrajectory fromTrajectoryMsg(const agri_fly::Trajectory& msg);
 
 }  // namespace ros_conversions
 }  // namespace agri_fly
+
+namespace agri_fly {
+namespace ros_conversions {
+
+/// Simulated time is an integer number of base ticks; stamps are built from integer nanoseconds
+/// so that a stamp converts back to exactly the tick it came from.
+inline ros::Time tickToStamp(std::int64_t tick, std::int64_t tick_ns) {
+  ros::Time t;
+  t.fromNSec(static_cast<std::uint64_t>(tick * tick_ns));
+  return t;
+}
+inline std::int64_t stampToTick(const ros::Time& stamp, std::int64_t tick_ns) {
+  return static_cast<std::int64_t>((stamp.toNSec() + static_cast<std::uint64_t>(tick_ns / 2)) / tick_ns);
+}
+
+/// Reads a required private string parameter or throws ConfigError naming it.
+std::string requiredParam(const ros::NodeHandle& private_nh, const std::string& name);
+
+}  // namespace ros_conversions
+}  // namespace agri_fly

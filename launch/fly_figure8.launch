@@ -1,0 +1,33 @@
+<!-- The figure-8 demo: take off, fly a figure-8 at 2 m/s peak speed at 2 m altitude, land; the
+     launch ends by itself when figure8_mission has written its report.
+       roslaunch agri_fly fly_figure8.launch [rviz:=true] [seed:=N] [run_dir:=DIR] [estimator:=false] -->
+<launch>
+  <arg name="rviz" default="false"/>
+  <arg name="seed" default="1"/>
+  <arg name="airframe" default="large_quad"/>
+  <arg name="estimator" default="false" doc="fly on the estimate instead of ground truth"/>
+  <arg name="lockstep" default="true"/>
+  <arg name="real_time_factor" default="1.0" doc="free-run only"/>
+  <arg name="record" default="false" doc="record a rosbag into run_dir"/>
+  <arg name="run_dir" default="$(env HOME)/.ros/agri_fly/runs/figure8"/>
+  <arg name="figure8_config" default="$(find agri_fly)/config/figure8.yaml"/>
+
+  <include file="$(find agri_fly)/launch/vehicle.launch">
+    <arg name="airframe" value="$(arg airframe)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="estimator" value="$(arg estimator)"/>
+    <arg name="lockstep" value="$(arg lockstep)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+  </include>
+
+  <node pkg="agri_fly" type="figure8_mission" name="figure8_mission" output="screen" required="true">
+    <param name="config" value="$(arg figure8_config)"/>
+    <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
+    <param name="run_dir" value="$(arg run_dir)"/>
+  </node>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="record" output="log"
+        args="-O $(arg run_dir)/figure8.bag ground_truth/odometry odometry imu gps/fix command/rotor_speeds trajectory collisions tf tf_static"/>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find agri_fly)/rviz/figure8.rviz"/>
+</launch>

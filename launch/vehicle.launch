@@ -1,0 +1,45 @@
+<!-- The simulated vehicle and its flight stack below the planner: quadcopter_sim (owns /clock),
+     controller, optional state_estimator, and robot_state_publisher for rviz. Included by every
+     demo and mission launch; not meant to be launched alone. -->
+<launch>
+  <arg name="airframe" default="large_quad" doc="the URDF in models/ (without .urdf)"/>
+  <arg name="seed" default="1" doc="seed of every noise source"/>
+  <arg name="lockstep" default="true" doc="false: free-run paced to real_time_factor"/>
+  <arg name="real_time_factor" default="1.0" doc="free-run pacing; 0 = as fast as possible"/>
+  <arg name="sim_config" default="$(find agri_fly)/config/sim.yaml"/>
+  <arg name="sensors_config" default="$(find agri_fly)/config/sensors.yaml"/>
+  <arg name="controller_config" default="$(find agri_fly)/config/controller.yaml"/>
+  <arg name="estimator_config" default="$(find agri_fly)/config/estimator.yaml"/>
+  <arg name="estimator" default="true" doc="fly on the state estimate; false: on ground truth"/>
+  <arg name="initial_position" default="[0.0, 0.0, 0.0]"/>
+  <arg name="initial_yaw" default="0.0"/>
+  <arg name="sim_required" default="false" doc="end the launch when the simulator exits"/>
+  <arg name="lockstep_requirements" default="[]" doc="YAML list of periodic acknowledgements the simulator waits for"/>
+
+  <param name="use_sim_time" value="true"/>
+  <param name="robot_description" textfile="$(find agri_fly)/models/$(arg airframe).urdf"/>
+
+  <node pkg="agri_fly" type="quadcopter_sim" name="quadcopter_sim" output="screen" required="$(arg sim_required)">
+    <param name="config" value="$(arg sim_config)"/>
+    <param name="sensors_config" value="$(arg sensors_config)"/>
+    <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
+    <param name="seed" value="$(arg seed)"/>
+    <rosparam param="initial_position_m" subst_value="true">$(arg initial_position)</rosparam>
+    <param name="initial_yaw_rad" value="$(arg initial_yaw)"/>
+    <rosparam param="lockstep_enabled" subst_value="true">$(arg lockstep)</rosparam>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <rosparam param="lockstep_requirements" subst_value="true">$(arg lockstep_requirements)</rosparam>
+  </node>
+
+  <node pkg="agri_fly" type="controller" name="controller" output="screen">
+    <param name="config" value="$(arg controller_config)"/>
+    <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
+    <remap from="odometry" to="ground_truth/odometry" unless="$(arg estimator)"/>
+  </node>
+
+  <node if="$(arg estimator)" pkg="agri_fly" type="state_estimator" name="state_estimator" output="screen">
+    <param name="config" value="$(arg estimator_config)"/>
+  </node>
+
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+</launch>

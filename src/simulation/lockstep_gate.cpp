@@ -1,0 +1,56 @@
+#include "agri_fly/simulation/lockstep_gate.h"
+
+#include <cmath>
+
+namespace agri_fly {
+
+LockstepGate::LockstepGate(const TickClock& clock, std::vector<LockstepRequirement> requirements,
+                           std::vector<std::string> start_sources)
+    : clock_(clock), start_sources_(std::move(start_sources)) {
+  for (auto& r : requirements) {
+    Tracker t;
+    t.latency_ticks = clock_.toTick(r.latency_s);
+    t.next_frame = 0;
+    while (clock_.eventTick(r.rate_hz, t.next_frame) < clock_.toTick(r.first_frame_s)) ++t.next_frame;
+    t.requirement = std::move(r);
+    trackers_.push_back(std::move(t));
+  }
+}
+
+std::string LockstepGate::validate(const TickClock& clock, const std::vector<LockstepRequirement>& requirements) {
+  for (const auto& r : requirements) {
+    if (r.source.empty()) return "every lockstep requirement needs a source";
+    if (!(r.rate_hz > 0.0) || r.rate_hz * clock.tickSeconds() > 1.0) return r.source + ": rate_hz must be in (0, 1/tick]";
+    if (clock.toTick(r.latency_s) < 1) return r.source + ": latency_s must be at least one tick";
+    if (!(r.first_frame_s >= 0.0)) return r.source + ": first_frame_s must be >= 0";
+  }
+  return "";
+}
+
+void LockstepGate::acknowledge(const std::string& source, std::int64_t frame_tick) {
+  acks_[source].insert(frame_tick);
+  started_.insert(source);
+}
+
+std::optional<MissingAck> LockstepGate::missingBefore(std::int64_t tick) {
+  for (auto& t : trackers_) {
+    auto& acked = acks_[t.requirement.source];
+    while (true) {
+      const std::int64_t frame = clock_.eventTick(t.requirement.rate_hz, t.next_frame);
+      if (frame + t.latency_ticks > tick) break;
+      if (!acked.count(frame)) return MissingAck{t.requirement.source, frame};
+      // Acks are retired once used; older ones can no longer matter.
+      acked.erase(acked.begin(), acked.upper_bound(frame));
+      ++t.next_frame;
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<std::string> LockstepGate::missingForStart() const {
+  for (const auto& s : start_sources_)
+    if (!started_.count(s)) return s;
+  return std::nullopt;
+}
+
+}  // namespace agri_fly

@@ -1,0 +1,41 @@
+#include <gtest/gtest.h>
+
+#include "agri_fly/simulation/lockstep_gate.h"
+
+using namespace agri_fly;
+
+TEST(LockstepGate, WaitsForEachFrameBeforeItsDeadline) {
+  const TickClock clock(0.001);
+  // A 30 Hz planner whose answer must be in 20 ms after its frame.
+  LockstepGate gate(clock, {{"controller", 30.0, 0.02, 0.0}}, {});
+  for (std::int64_t k = 0; k < 20; ++k) EXPECT_FALSE(gate.missingBefore(k)) << k;
+  auto missing = gate.missingBefore(20);
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->source, "controller");
+  EXPECT_EQ(missing->frame_tick, 0);
+  gate.acknowledge("controller", 0);
+  EXPECT_FALSE(gate.missingBefore(20));
+  // Frame 1 is at tick 33 (round(1000/30)); due at 53.
+  EXPECT_FALSE(gate.missingBefore(52));
+  missing = gate.missingBefore(53);
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->frame_tick, 33);
+  // An ack for the wrong frame does not count.
+  gate.acknowledge("controller", 34);
+  EXPECT_TRUE(gate.missingBefore(53));
+  gate.acknowledge("controller", 33);
+  EXPECT_FALSE(gate.missingBefore(53));
+}
+
+TEST(LockstepGate, StartSourcesAndFirstFrame) {
+  const TickClock clock(0.001);
+  LockstepGate gate(clock, {{"renderer", 10.0, 0.002, 1.0}}, {"controller", "renderer"});
+  EXPECT_EQ(gate.missingForStart().value(), "controller");
+  gate.acknowledge("controller", 0);
+  EXPECT_EQ(gate.missingForStart().value(), "renderer");
+  // Frames before first_frame_s are not waited for.
+  EXPECT_FALSE(gate.missingBefore(1001));
+  EXPECT_EQ(gate.missingBefore(1002)->frame_tick, 1000);
+  EXPECT_NE(LockstepGate::validate(clock, {{"x", 30.0, 0.0, 0.0}}), "");
+  EXPECT_EQ(LockstepGate::validate(clock, {{"x", 30.0, 0.002, 0.0}}), "");
+}
