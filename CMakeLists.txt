@@ -27,7 +27,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
 set(AGRI_FLY_MESSAGE_DEPS std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs)
-set(AGRI_FLY_ROS_COMPONENTS roscpp rosbag tf2 tf2_ros tf2_eigen cv_bridge image_transport
+set(AGRI_FLY_ROS_COMPONENTS roscpp rosbag tf2 tf2_ros tf2_eigen cv_bridge image_transport nodelet pluginlib
     message_generation ${AGRI_FLY_MESSAGE_DEPS})
 
 if(NOT AGRI_FLY_CORE_ONLY)
@@ -46,7 +46,7 @@ if(NOT AGRI_FLY_CORE_ONLY)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES ${AGRI_FLY_EXPORTED_LIBRARIES}
-    CATKIN_DEPENDS roscpp message_runtime ${AGRI_FLY_MESSAGE_DEPS}
+    CATKIN_DEPENDS roscpp nodelet message_runtime ${AGRI_FLY_MESSAGE_DEPS}
     DEPENDS EIGEN3)
   set(AGRI_FLY_TESTING ${CATKIN_ENABLE_TESTING})
 else()
@@ -68,6 +68,7 @@ if(NOT AGRI_FLY_CORE_ONLY)
   if(AGRI_FLY_TESTING)
     add_subdirectory(test)
   endif()
+  install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
   install(DIRECTORY launch config scenes models rviz scripts
           DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION} USE_SOURCE_PERMISSIONS)
   install(DIRECTORY include/agri_fly/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})

@@ -26,6 +26,8 @@
   <depend>tf2</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_eigen</depend>
+  <depend>nodelet</depend>
+  <depend>pluginlib</depend>
   <depend>cv_bridge</depend>
   <depend>image_transport</depend>
   <depend>eigen</depend>
@@ -40,4 +42,8 @@
   <exec_depend>rviz</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
+
+  <export>
+    <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+  </export>
 </package>

@@ -15,6 +15,7 @@
   <arg name="initial_yaw" default="0.0"/>
   <arg name="sim_required" default="false" doc="end the launch when the simulator exits"/>
   <arg name="lockstep_requirements" default="[]" doc="YAML list of periodic acknowledgements the simulator waits for"/>
+  <arg name="start_gate" default="[controller]" doc="sources that must acknowledge something before the first step"/>
 
   <param name="use_sim_time" value="true"/>
   <param name="robot_description" textfile="$(find agri_fly)/models/$(arg airframe).urdf"/>
@@ -29,6 +30,7 @@
     <rosparam param="lockstep_enabled" subst_value="true">$(arg lockstep)</rosparam>
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <rosparam param="lockstep_requirements" subst_value="true">$(arg lockstep_requirements)</rosparam>
+    <rosparam param="start_gate" subst_value="true">$(arg start_gate)</rosparam>
   </node>
 
   <node pkg="agri_fly" type="controller" name="controller" output="screen">

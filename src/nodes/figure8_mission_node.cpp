@@ -62,6 +62,7 @@ class Figure8Mission {
  private:
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
     if (done_) return;
+    if (samples_.empty()) first_wall_ = ros::WallTime::now();
     FlightSample s;
     s.stamp_s = msg->header.stamp.toSec();
     s.state = ros_conversions::fromOdometry(*msg);
@@ -87,6 +88,9 @@ class Figure8Mission {
         {"flight_rmse_m", whole.rmse_m},
         {"samples", samples_.size()},
         {"peak_speed_mps", params_.peak_speed_mps},
+        // Simulated over wall time between the first and the last sample this node received.
+        {"real_time_factor", (samples_.back().stamp_s - samples_.front().stamp_s) /
+                                 std::max(1e-9, (ros::WallTime::now() - first_wall_).toSec())},
     };
     writeFlightCsv(run_dir_ + "/ground_truth.csv", samples_);
     writeFileAtomically(run_dir_ + "/report.json", report.dump(2) + "\n");
@@ -102,6 +106,7 @@ class Figure8Mission {
   ros::Publisher trajectory_pub_;
   ros::Subscriber odom_sub_;
   std::vector<FlightSample> samples_;
+  ros::WallTime first_wall_;
   bool done_ = false;
   int exit_code_ = 0;
 };

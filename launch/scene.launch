@@ -1,0 +1,22 @@
+<!-- A scene and its ground truth: roslaunch agri_fly scene.launch scene:=almond_orchard [rviz:=true]
+     scene_manager publishes latched scene/plants and scene/markers, scene/parts (one message per
+     plant, re-sent to every new subscriber) and the services scene/get_parts and scene/export. -->
+<launch>
+  <arg name="scene" default="almond_orchard" doc="a name in scenes/ (without .yaml) or a path to a scene file"/>
+  <arg name="seed" default="-1" doc=">= 0 overrides the scene file's seed"/>
+  <arg name="rviz" default="false"/>
+  <arg name="config" default="$(find agri_fly)/config/scene_manager.yaml"/>
+  <arg name="models_dir" default="$(find agri_fly)/models"/>
+  <arg name="scenes_dir" default="$(find agri_fly)/scenes"/>
+  <arg name="use_sim_time" default="false" doc="true when a simulator owns /clock (the scene is static either way)"/>
+
+  <param name="use_sim_time" value="$(arg use_sim_time)"/>
+  <node pkg="agri_fly" type="scene_manager" name="scene_manager" output="screen" required="true">
+    <param name="scene" value="$(arg scene)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="config" value="$(arg config)"/>
+    <param name="models_dir" value="$(arg models_dir)"/>
+    <param name="scenes_dir" value="$(arg scenes_dir)"/>
+  </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="scene_rviz" args="-d $(find agri_fly)/rviz/scene.rviz"/>
+</launch>

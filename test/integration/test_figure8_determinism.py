@@ -1,0 +1,21 @@
+"""Two lockstep figure-8 flights with one seed are identical bit for bit; another seed differs."""
+import json
+
+from conftest import roslaunch
+
+
+def fly(env, run_dir, seed):
+    result = roslaunch(env, "fly_figure8.launch", f"run_dir:={run_dir}", f"seed:={seed}")
+    report = json.loads((run_dir / "report.json").read_text())
+    assert report["success"], result.stdout[-3000:]
+    return (run_dir / "ground_truth.csv").read_bytes(), report
+
+
+def test_same_seed_same_flight(ros_env, tmp_path):
+    first, report = fly(ros_env, tmp_path / "a", 7)
+    second, _ = fly(ros_env, tmp_path / "b", 7)
+    other, _ = fly(ros_env, tmp_path / "c", 8)
+    assert len(first.splitlines()) > 10000
+    assert first == second
+    assert first != other  # the seed reaches the sensor noise the controller sees
+    assert report["figure8_rmse_m"] < 0.05

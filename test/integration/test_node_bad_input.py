@@ -1,0 +1,52 @@
+"""Nodes given bad configuration exit non-zero with an error naming the file and the key."""
+import pathlib
+import subprocess
+
+from conftest import REPO
+
+
+def run_node(env, node, params, timeout=30):
+    args = ["rosrun", "agri_fly", node] + [f"_{k}:={v}" for k, v in params.items()]
+    return subprocess.run(args, env=env, capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL)
+
+
+def sim_params(**overrides):
+    params = {"config": REPO / "config/sim.yaml", "sensors_config": REPO / "config/sensors.yaml",
+              "airframe_urdf": REPO / "models/large_quad.urdf"}
+    params.update(overrides)
+    return params
+
+
+def test_sim_rejects_non_numeric_value(roscore, tmp_path):
+    bad = tmp_path / "sim.yaml"
+    bad.write_text((REPO / "config/sim.yaml").read_text().replace("physics_step_s: 0.001", "physics_step_s: fast"))
+    result = run_node(roscore, "quadcopter_sim", sim_params(config=bad))
+    assert result.returncode != 0
+    assert f"{bad}: physics_step_s: expected a number" in result.stdout + result.stderr
+
+
+def test_sim_rejects_zero_mass_urdf(roscore, tmp_path):
+    bad = tmp_path / "zero_mass.urdf"
+    bad.write_text((REPO / "models/large_quad.urdf").read_text().replace('mass value="0.76"', 'mass value="0"'))
+    result = run_node(roscore, "quadcopter_sim", sim_params(airframe_urdf=bad))
+    assert result.returncode != 0
+    assert f"{bad}: link[base_link]/inertial/mass: must be positive" in result.stdout + result.stderr
+
+
+def test_sim_rejects_missing_file(roscore, tmp_path):
+    missing = tmp_path / "nope.yaml"
+    result = run_node(roscore, "quadcopter_sim", sim_params(sensors_config=missing))
+    assert result.returncode != 0
+    assert f"{missing}: cannot open file" in result.stdout + result.stderr
+
+
+def test_controller_rejects_missing_gain(roscore, tmp_path):
+    text = (REPO / "config/controller.yaml").read_text()
+    lines = [l for l in text.splitlines() if not l.strip().startswith("natural_frequency_radps")]
+    assert len(lines) < len(text.splitlines()), "test expects a natural_frequency_radps key"
+    bad = tmp_path / "controller.yaml"
+    bad.write_text("\n".join(lines) + "\n")
+    result = run_node(roscore, "controller", {"config": bad, "airframe_urdf": REPO / "models/large_quad.urdf"})
+    assert result.returncode != 0
+    assert str(bad) in result.stdout + result.stderr
+    assert "natural_frequency_radps: missing" in result.stdout + result.stderr
