@@ -2,4 +2,7 @@
   <class name="agri_fly/QuadcopterSim" type="agri_fly::QuadcopterSimNodelet" base_class_type="nodelet::Nodelet">
     <description>quadcopter_sim as a nodelet (same topics and parameters)</description>
   </class>
+  <class name="agri_fly/Controller" type="agri_fly::ControllerNodelet" base_class_type="nodelet::Nodelet">
+    <description>controller as a nodelet (same topics and parameters)</description>
+  </class>
 </library>

@@ -9,6 +9,7 @@
   <arg name="lockstep" default="true"/>
   <arg name="real_time_factor" default="1.0" doc="free-run only"/>
   <arg name="record" default="false" doc="record a rosbag into run_dir"/>
+  <arg name="nodelets" default="false" doc="sim and controller as nodelets in one process"/>
   <arg name="run_dir" default="$(env HOME)/.ros/agri_fly/runs/figure8"/>
   <arg name="figure8_config" default="$(find agri_fly)/config/figure8.yaml"/>
 
@@ -18,6 +19,7 @@
     <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="nodelets" value="$(arg nodelets)"/>
   </include>
 
   <node pkg="agri_fly" type="figure8_mission" name="figure8_mission" output="screen" required="true">

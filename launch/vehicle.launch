@@ -17,10 +17,18 @@
   <arg name="lockstep_requirements" default="[]" doc="YAML list of periodic acknowledgements the simulator waits for"/>
   <arg name="start_gate" default="[controller]" doc="sources that must acknowledge something before the first step"/>
 
+  <arg name="nodelets" default="false" doc="load sim and controller as nodelets into one manager (faster lockstep)"/>
+  <arg name="manager" default="vehicle_manager"/>
+
   <param name="use_sim_time" value="true"/>
+  <node if="$(arg nodelets)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
   <param name="robot_description" textfile="$(find agri_fly)/models/$(arg airframe).urdf"/>
 
-  <node pkg="agri_fly" type="quadcopter_sim" name="quadcopter_sim" output="screen" required="$(arg sim_required)">
+  <!-- The same node as a process or as a nodelet: only pkg/type/args differ. -->
+  <node pkg="$(eval 'nodelet' if arg('nodelets') else 'agri_fly')"
+        type="$(eval 'nodelet' if arg('nodelets') else 'quadcopter_sim')"
+        args="$(eval 'load agri_fly/QuadcopterSim ' + arg('manager') if arg('nodelets') else '')"
+        name="quadcopter_sim" output="screen" required="$(arg sim_required)">
     <param name="config" value="$(arg sim_config)"/>
     <param name="sensors_config" value="$(arg sensors_config)"/>
     <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
@@ -31,9 +39,13 @@
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <rosparam param="lockstep_requirements" subst_value="true">$(arg lockstep_requirements)</rosparam>
     <rosparam param="start_gate" subst_value="true">$(arg start_gate)</rosparam>
+    <param unless="$(arg estimator)" name="ground_truth_as_frame" value="base_link"/>
   </node>
 
-  <node pkg="agri_fly" type="controller" name="controller" output="screen">
+  <node pkg="$(eval 'nodelet' if arg('nodelets') else 'agri_fly')"
+        type="$(eval 'nodelet' if arg('nodelets') else 'controller')"
+        args="$(eval 'load agri_fly/Controller ' + arg('manager') if arg('nodelets') else '')"
+        name="controller" output="screen">
     <param name="config" value="$(arg controller_config)"/>
     <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
     <remap from="odometry" to="ground_truth/odometry" unless="$(arg estimator)"/>

@@ -3,6 +3,7 @@
 // exits (a required node, so the launch ends with it).
 #include <agri_fly/Trajectory.h>
 #include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
@@ -49,6 +50,19 @@ class Figure8Mission {
     trajectory_ = makeFigure8Trajectory(params_);
     trajectory_pub_ = nh.advertise<agri_fly::Trajectory>("trajectory", 1, /*latch=*/true);
     trajectory_pub_.publish(ros_conversions::toTrajectoryMsg(trajectory_, ros::Time(0), "world", "figure8"));
+    // The reference as a path for rviz.
+    path_pub_ = nh.advertise<nav_msgs::Path>("trajectory/path", 1, /*latch=*/true);
+    nav_msgs::Path path;
+    path.header.frame_id = "world";
+    for (double t = trajectory_.startTime(); t <= trajectory_.endTime(); t += 0.05) {
+      geometry_msgs::PoseStamped pose;
+      pose.header.frame_id = "world";
+      pose.header.stamp = ros::Time(t);
+      pose.pose.position = ros_conversions::toPoint(trajectory_.evaluate(t).position_m);
+      pose.pose.orientation.w = 1.0;
+      path.poses.push_back(pose);
+    }
+    path_pub_.publish(path);
     odom_sub_ = nh.subscribe("ground_truth/odometry", 0,  // unbounded: a lagging recorder must not drop samples
                              &Figure8Mission::onOdometry, this,
                              ros::TransportHints().tcpNoDelay());
@@ -103,7 +117,7 @@ class Figure8Mission {
   double time_limit_s_ = 60.0;
   std::string run_dir_;
   PolynomialTrajectory trajectory_;
-  ros::Publisher trajectory_pub_;
+  ros::Publisher trajectory_pub_, path_pub_;
   ros::Subscriber odom_sub_;
   std::vector<FlightSample> samples_;
   ros::WallTime first_wall_;

@@ -7,6 +7,7 @@
 #include <memory>
 #include <thread>
 
+#include "controller_node.h"
 #include "quadcopter_sim.h"
 
 namespace agri_fly {
@@ -38,6 +39,22 @@ class QuadcopterSimNodelet : public nodelet::Nodelet {
   std::thread thread_;
 };
 
+class ControllerNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    try {
+      // getNodeHandle() callbacks of one nodelet never run concurrently, as in the process.
+      node_ = std::make_unique<controller_node::ControllerNode>(getNodeHandle(), getPrivateNodeHandle(),
+                                                                controller_node::loadConfig(getPrivateNodeHandle()));
+    } catch (const std::exception& e) {
+      NODELET_FATAL("controller: %s", e.what());
+      ros::shutdown();
+    }
+  }
+  std::unique_ptr<controller_node::ControllerNode> node_;
+};
+
 }  // namespace agri_fly
 
 PLUGINLIB_EXPORT_CLASS(agri_fly::QuadcopterSimNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(agri_fly::ControllerNodelet, nodelet::Nodelet)

@@ -137,6 +137,8 @@ class QuadcopterSimNode {
     pnh.param<std::string>("world_frame", world_frame_, "world");
     pnh.param<std::string>("body_frame", body_frame_, "base_link_gt");
     pnh.param<std::string>("imu_frame", imu_frame_, "base_link");
+    // Flying on ground truth (no estimator), the truth is also the vehicle's own frame for rviz.
+    pnh.param<std::string>("ground_truth_as_frame", ground_truth_as_frame_, "");
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("ground_truth/odometry", 100);
     imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu", 100);
@@ -328,6 +330,10 @@ class QuadcopterSimNode {
       t.transform.translation = ros_conversions::toVector3(s.position_m);
       t.transform.rotation = ros_conversions::toQuaternion(s.attitude);
       tf_.sendTransform(t);
+      if (!ground_truth_as_frame_.empty()) {
+        t.child_frame_id = ground_truth_as_frame_;
+        tf_.sendTransform(t);
+      }
     }
     if (out.control_tick && sim_.clock().fires(config_.joint_state_rate_hz, out.tick)) {
       sensor_msgs::JointState js;
@@ -382,7 +388,7 @@ class QuadcopterSimNode {
   std::int64_t tick_ns_;
   VehicleSimulator sim_;
   LockstepGate gate_;
-  std::string world_frame_, body_frame_, imu_frame_;
+  std::string world_frame_, body_frame_, imu_frame_, ground_truth_as_frame_;
   ros::CallbackQueue inputs_;
   ros::Publisher clock_pub_, odom_pub_, imu_pub_, gps_pub_, gps_velocity_pub_, collision_pub_, joint_pub_;
   ros::Subscriber command_sub_, ack_sub_;
