@@ -7,3 +7,12 @@ file(GLOB AGRI_FLY_PLANTS_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/uni
 if(AGRI_FLY_PLANTS_TESTS)
   agri_fly_add_gtest(test_plants SOURCES ${AGRI_FLY_PLANTS_TESTS} DEPS agri_fly_plants)
 endif()
+
+# Benchmarks: trees per species (scripts/bench_weber_penn), structural plants (scripts/bench_structural).
+foreach(bench weber_penn structural)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_${bench}.cpp)
+    add_executable(bench_${bench} ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_${bench}.cpp)
+    target_link_libraries(bench_${bench} agri_fly_plants)
+    target_compile_definitions(bench_${bench} PRIVATE AGRI_FLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  endif()
+endforeach()

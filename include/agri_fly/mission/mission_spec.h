@@ -1,0 +1,42 @@
+#pragma once
+// Mission files: waypoints in the world frame and the rules of the flight. JSON
+// (config/missions/*.json) or the original Agri-fly CSV of "x,y,z" lines.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace agri_fly {
+
+struct MissionWaypoint {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< world (ENU)
+  std::optional<double> yaw_rad;  ///< none: face the direction of travel
+  double speed_mps = 0.0;         ///< 0: the mission's max_speed_mps
+  double hold_s = 0.0;            ///< hover this long once reached
+  bool capture = false;           ///< the data cameras record while flying to and holding here
+};
+
+struct MissionSpec {
+  std::string name;
+  std::string scene;                   ///< the scene it was made for ("" = any)
+  double takeoff_altitude_m = 2.0;     ///< above the start position
+  double acceptance_radius_m = 1.0;    ///< a waypoint is reached within this distance
+  double max_speed_mps = 2.0;
+  double time_limit_s = 300.0;         ///< simulated seconds from start to landed
+  double landing_speed_mps = 0.5;
+  std::vector<std::string> record_cameras;  ///< data cameras that save frames ("left", "right")
+  std::vector<MissionWaypoint> waypoints;
+
+  /// "" if usable, else the reason naming the field (e.g. "waypoints[2].position_m: below the ground").
+  std::string validate() const;
+};
+
+/// Loads a mission from .json or .csv (by extension). Throws ConfigError naming the file and the
+/// key (JSON path or CSV line) for missing, malformed or impossible values.
+MissionSpec loadMissionFile(const std::string& path);
+/// Parses JSON text; `origin` names it in errors.
+MissionSpec parseMissionJson(const std::string& text, const std::string& origin);
+/// Parses the original Agri-fly CSV: one "x,y,z" waypoint per line (blank lines and # comments skipped).
+MissionSpec parseMissionCsv(const std::string& text, const std::string& origin);
+
+}  // namespace agri_fly
