@@ -1,12 +1,22 @@
 """Nodes given bad configuration exit non-zero with an error naming the file and the key."""
+import os
 import pathlib
 import subprocess
 
 from conftest import REPO
 
 
+def node_binary(node):
+    """The node's executable in the catkin devel space on CMAKE_PREFIX_PATH."""
+    for prefix in os.environ.get("CMAKE_PREFIX_PATH", "").split(":"):
+        candidate = pathlib.Path(prefix) / "lib" / "agri_fly" / node
+        if candidate.exists():
+            return str(candidate)
+    raise FileNotFoundError(f"{node}: not built (is the workspace's setup.bash sourced?)")
+
+
 def run_node(env, node, params, timeout=30):
-    args = ["rosrun", "agri_fly", node] + [f"_{k}:={v}" for k, v in params.items()]
+    args = [node_binary(node)] + [f"_{k}:={v}" for k, v in params.items()]
     return subprocess.run(args, env=env, capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL)
 
 

@@ -1,0 +1,92 @@
+#pragma once
+// The mission state machine: wait for the estimator -> take off -> fly the waypoints (as goals for
+// the planner) -> land, aborting on collision, timeout, estimator divergence or planner failure.
+// It runs on a fixed tick schedule and decides only from stamped inputs, so a mission replays
+// identically; the node publishes what each tick returns.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "agri_fly/common/polynomial_trajectory.h"
+#include "agri_fly/common/rigid_body_state.h"
+#include "agri_fly/mission/mission_spec.h"
+
+namespace agri_fly {
+
+enum class MissionPhase { kWaitingForEstimator, kTakingOff, kFlying, kLanding, kLanded, kAborted };
+const char* missionPhaseName(MissionPhase phase);
+
+enum class EstimatorHealth { kInitialising, kOk, kDegraded, kDiverged };
+
+struct MissionManagerParams {
+  double tick_rate_hz = 10.0;          ///< decisions per second (on TickClock's schedule)
+  double estimator_settle_s = 1.0;     ///< the estimator must be ok this long before take-off
+  double spool_up_s = 0.5;             ///< REFERENCE.md: spool-up 0.5 s
+  double takeoff_speed_mps = 1.0;      ///< peak climb speed of the take-off quintic
+  double hover_s = 3.0;                ///< REFERENCE.md: hover 3 s after take-off
+  double plan_latency_s = 0.02;        ///< trajectories start this long after the tick that made them
+  double ground_height_m = 0.0;
+  double landing_gear_height_m = 0.0;  ///< base_link height above the ground at rest
+  double landed_speed_mps = 0.15;      ///< slower than this near the ground after the landing = landed
+  int max_consecutive_fallbacks = 60;  ///< planner frames in a row without a plan before aborting (2 s at 30 Hz)
+
+  std::string validate() const;
+};
+
+/// What the mission sees at one of its ticks.
+struct MissionInputs {
+  double stamp_s = 0.0;
+  RigidBodyState estimate;
+  EstimatorHealth health = EstimatorHealth::kInitialising;
+  int collisions = 0;                 ///< total collisions reported so far
+  std::string last_collision;         ///< what was hit, for the abort reason
+  int consecutive_planner_fallbacks = 0;
+};
+
+/// What the mission does at one tick.
+struct MissionCommand {
+  MissionPhase phase = MissionPhase::kWaitingForEstimator;
+  std::optional<Eigen::Vector3d> goal_m;        ///< the planner's goal (none: the planner idles)
+  std::optional<double> goal_yaw_rad;
+  std::optional<PolynomialTrajectory> trajectory;  ///< take-off or landing, published directly
+  bool capture = false;                          ///< data cameras record now
+  int waypoint_index = -1;                       ///< the waypoint being flown to (-1: none)
+  std::string status;                            ///< one line for mission/status
+};
+
+class MissionManager {
+ public:
+  MissionManager(const MissionSpec& spec, const MissionManagerParams& params);
+
+  /// Advances the state machine; call once per mission tick in time order.
+  MissionCommand tick(const MissionInputs& in);
+
+  MissionPhase phase() const { return phase_; }
+  bool finished() const { return phase_ == MissionPhase::kLanded || phase_ == MissionPhase::kAborted; }
+  bool succeeded() const { return phase_ == MissionPhase::kLanded && abort_reason_.empty(); }
+  int waypointsReached() const { return waypoints_reached_; }
+  const std::string& abortReason() const { return abort_reason_; }
+  double startTime() const { return start_s_; }
+  const MissionSpec& spec() const { return spec_; }
+
+ private:
+  MissionCommand landFrom(const MissionInputs& in, const std::string& why);
+  PolynomialTrajectory landingTrajectory(const RigidBodyState& from, double start_s) const;
+
+  MissionSpec spec_;
+  MissionManagerParams params_;
+  MissionPhase phase_ = MissionPhase::kWaitingForEstimator;
+  double ok_since_s_ = -1.0;
+  double start_s_ = -1.0;
+  double takeoff_done_s_ = 0.0;
+  double landing_end_s_ = 0.0;
+  double hold_until_s_ = -1.0;
+  int current_ = 0;
+  int waypoints_reached_ = 0;
+  Eigen::Vector3d start_position_m_ = Eigen::Vector3d::Zero();
+  std::string abort_reason_;
+  bool landing_after_abort_ = false;
+};
+
+}  // namespace agri_fly

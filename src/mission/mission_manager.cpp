@@ -1,0 +1,187 @@
+#include "agri_fly/mission/mission_manager.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace agri_fly {
+
+const char* missionPhaseName(MissionPhase phase) {
+  switch (phase) {
+    case MissionPhase::kWaitingForEstimator: return "waiting_for_estimator";
+    case MissionPhase::kTakingOff: return "taking_off";
+    case MissionPhase::kFlying: return "flying";
+    case MissionPhase::kLanding: return "landing";
+    case MissionPhase::kLanded: return "landed";
+    case MissionPhase::kAborted: return "aborted";
+  }
+  return "unknown";
+}
+
+std::string MissionManagerParams::validate() const {
+  if (!(tick_rate_hz > 0.0)) return "tick_rate_hz: must be positive";
+  if (!(estimator_settle_s >= 0.0) || !(spool_up_s >= 0.0) || !(hover_s >= 0.0)) return "durations must be >= 0";
+  if (!(takeoff_speed_mps > 0.0)) return "takeoff_speed_mps: must be positive";
+  if (!(plan_latency_s >= 0.0)) return "plan_latency_s: must be >= 0";
+  if (!(landed_speed_mps > 0.0)) return "landed_speed_mps: must be positive";
+  if (max_consecutive_fallbacks < 1) return "max_consecutive_fallbacks: must be >= 1";
+  return "";
+}
+
+MissionManager::MissionManager(const MissionSpec& spec, const MissionManagerParams& params)
+    : spec_(spec), params_(params) {
+  const std::string a = spec_.validate(), b = params_.validate();
+  if (!a.empty()) throw std::invalid_argument("mission: " + a);
+  if (!b.empty()) throw std::invalid_argument("mission manager: " + b);
+}
+
+namespace {
+double yawOf(const Eigen::Quaterniond& q) {
+  const Eigen::Vector3d forward = q * Eigen::Vector3d::UnitX();
+  return std::atan2(forward.y(), forward.x());
+}
+}  // namespace
+
+PolynomialTrajectory MissionManager::landingTrajectory(const RigidBodyState& from, double start_s) const {
+  // Come to rest above where we are (Hermite from the current state), then descend at the
+  // landing speed to slightly below the resting height so the vehicle settles on its gear.
+  TrajectoryPoint a;
+  a.position_m = from.position_m;
+  a.velocity_mps = from.velocity_mps;
+  a.yaw_rad = yawOf(from.attitude);
+  const double speed = from.velocity_mps.norm();
+  const double stop_s = std::max(1.0, 2.0 * speed);  // ~1 m/s^2 average deceleration
+  TrajectoryPoint b;
+  b.position_m = from.position_m + from.velocity_mps * (stop_s / 2.0);
+  b.yaw_rad = a.yaw_rad;
+  const Eigen::Vector3d bottom(b.position_m.x(), b.position_m.y(),
+                               params_.ground_height_m + params_.landing_gear_height_m - 0.15);
+  const double descent = std::max(0.0, b.position_m.z() - bottom.z());
+  std::vector<PolynomialSegment> segments{PolynomialTrajectory::quinticHermite(a, b, stop_s)};
+  segments.push_back(PolynomialTrajectory::quinticRestToRest(b.position_m, bottom, b.yaw_rad, b.yaw_rad,
+                                                             std::max(1.0, 1.875 * descent / spec_.landing_speed_mps)));
+  return PolynomialTrajectory(start_s, std::move(segments));
+}
+
+MissionCommand MissionManager::landFrom(const MissionInputs& in, const std::string& why) {
+  MissionCommand c;
+  const double start = in.stamp_s + params_.plan_latency_s;
+  PolynomialTrajectory land = landingTrajectory(in.estimate, start);
+  landing_end_s_ = land.endTime();
+  c.trajectory = std::move(land);
+  phase_ = MissionPhase::kLanding;
+  c.status = why;
+  return c;
+}
+
+MissionCommand MissionManager::tick(const MissionInputs& in) {
+  MissionCommand c;
+  if (finished()) {
+    c.phase = phase_;
+    c.status = succeeded() ? "landed" : "aborted: " + abort_reason_;
+    return c;
+  }
+  const bool airborne = phase_ == MissionPhase::kTakingOff || phase_ == MissionPhase::kFlying;
+  // Abort rules, in order of severity.
+  std::string abort;
+  if (in.collisions > 0 && phase_ != MissionPhase::kWaitingForEstimator)
+    abort = "collision" + (in.last_collision.empty() ? std::string() : " with " + in.last_collision);
+  else if (in.health == EstimatorHealth::kDiverged && phase_ != MissionPhase::kWaitingForEstimator)
+    abort = "estimator diverged";
+  else if (start_s_ >= 0.0 && in.stamp_s - start_s_ > spec_.time_limit_s)
+    abort = "time limit of " + std::to_string(static_cast<int>(spec_.time_limit_s)) + " s reached";
+  else if (phase_ == MissionPhase::kFlying && in.consecutive_planner_fallbacks >= params_.max_consecutive_fallbacks)
+    abort = "planner failure: no collision-free plan for " + std::to_string(in.consecutive_planner_fallbacks) +
+            " frames";
+  if (!abort.empty() && abort_reason_.empty()) {
+    abort_reason_ = abort;
+    if (airborne && in.collisions == 0) {
+      // A safe abort: stop and land where we are.
+      landing_after_abort_ = true;
+      MissionCommand land = landFrom(in, "aborting (" + abort + "): landing");
+      land.phase = phase_;
+      return land;
+    }
+    phase_ = MissionPhase::kAborted;
+    c.phase = phase_;
+    c.status = "aborted: " + abort;
+    return c;
+  }
+
+  switch (phase_) {
+    case MissionPhase::kWaitingForEstimator: {
+      if (in.health != EstimatorHealth::kOk) {
+        ok_since_s_ = -1.0;
+        c.status = "waiting for the estimator";
+        break;
+      }
+      if (ok_since_s_ < 0.0) ok_since_s_ = in.stamp_s;
+      if (in.stamp_s - ok_since_s_ < params_.estimator_settle_s) {
+        c.status = "estimator ok, settling";
+        break;
+      }
+      start_s_ = in.stamp_s;
+      start_position_m_ = in.estimate.position_m;
+      const double yaw = yawOf(in.estimate.attitude);
+      const Eigen::Vector3d top = start_position_m_ + Eigen::Vector3d(0, 0, spec_.takeoff_altitude_m);
+      const double t0 = in.stamp_s + params_.plan_latency_s + params_.spool_up_s;
+      const double climb = std::max(1.0, 1.875 * spec_.takeoff_altitude_m / params_.takeoff_speed_mps);
+      std::vector<PolynomialSegment> segments{
+          PolynomialTrajectory::quinticRestToRest(start_position_m_, top, yaw, yaw, climb)};
+      if (params_.hover_s > 0.0)
+        segments.push_back(PolynomialTrajectory::quinticRestToRest(top, top, yaw, yaw, params_.hover_s));
+      PolynomialTrajectory takeoff(t0, std::move(segments));
+      takeoff_done_s_ = takeoff.endTime();
+      c.trajectory = std::move(takeoff);
+      phase_ = MissionPhase::kTakingOff;
+      c.status = "taking off";
+      break;
+    }
+    case MissionPhase::kTakingOff:
+      if (in.stamp_s < takeoff_done_s_) {
+        c.status = "taking off";
+        break;
+      }
+      phase_ = MissionPhase::kFlying;
+      [[fallthrough]];
+    case MissionPhase::kFlying: {
+      const MissionWaypoint& w = spec_.waypoints[current_];
+      const bool reached = (in.estimate.position_m - w.position_m).norm() < spec_.acceptance_radius_m;
+      if (reached && hold_until_s_ < 0.0) hold_until_s_ = in.stamp_s + w.hold_s;
+      if (reached && in.stamp_s >= hold_until_s_) {
+        ++waypoints_reached_;
+        ++current_;
+        hold_until_s_ = -1.0;
+        if (current_ == static_cast<int>(spec_.waypoints.size())) {
+          MissionCommand land = landFrom(in, "all waypoints reached: landing");
+          land.phase = phase_;
+          return land;
+        }
+      }
+      const MissionWaypoint& next = spec_.waypoints[current_];
+      c.goal_m = next.position_m;
+      c.goal_yaw_rad = next.yaw_rad;
+      c.capture = next.capture;
+      c.waypoint_index = current_;
+      c.status = "flying to waypoint " + std::to_string(current_ + 1) + " of " +
+                 std::to_string(spec_.waypoints.size());
+      break;
+    }
+    case MissionPhase::kLanding: {
+      const bool low = in.estimate.position_m.z() < params_.ground_height_m + params_.landing_gear_height_m + 0.1;
+      if (in.stamp_s > landing_end_s_ - 0.5 && low && in.estimate.velocity_mps.norm() < params_.landed_speed_mps) {
+        phase_ = landing_after_abort_ ? MissionPhase::kAborted : MissionPhase::kLanded;
+        c.status = landing_after_abort_ ? "aborted: " + abort_reason_ + " (landed safely)" : "landed";
+      } else {
+        c.status = landing_after_abort_ ? "aborting: landing" : "landing";
+      }
+      break;
+    }
+    case MissionPhase::kLanded:
+    case MissionPhase::kAborted:
+      break;
+  }
+  c.phase = phase_;
+  return c;
+}
+
+}  // namespace agri_fly

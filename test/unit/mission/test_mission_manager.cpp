@@ -1,0 +1,136 @@
+#include <gtest/gtest.h>
+
+#include "agri_fly/mission/mission_manager.h"
+
+using namespace agri_fly;
+
+namespace {
+// A stand-in for planner + controller + vehicle: follows the mission's own trajectories exactly
+// and flies straight to the planner goal at a fixed speed.
+struct KinematicFlight {
+  RigidBodyState state;
+  std::optional<PolynomialTrajectory> trajectory;
+  std::optional<Eigen::Vector3d> goal;
+  std::vector<MissionPhase> phases;
+
+  void apply(const MissionCommand& c) {
+    if (c.trajectory) {
+      trajectory = c.trajectory;
+      goal.reset();
+    } else if (c.goal_m) {
+      goal = c.goal_m;
+      trajectory.reset();
+    }
+    if (phases.empty() || phases.back() != c.phase) phases.push_back(c.phase);
+  }
+  void advance(double t, double dt) {
+    if (trajectory) {
+      const TrajectoryPoint p = trajectory->evaluate(t);
+      state.position_m = p.position_m;
+      state.velocity_mps = p.velocity_mps;
+    } else if (goal) {
+      const Eigen::Vector3d d = *goal - state.position_m;
+      const double step = std::min(d.norm(), 1.5 * dt);
+      state.velocity_mps = d.norm() > 1e-9 ? Eigen::Vector3d(d.normalized() * 1.5) : Eigen::Vector3d::Zero();
+      state.position_m += d.norm() > 1e-9 ? Eigen::Vector3d(d.normalized() * step) : Eigen::Vector3d::Zero();
+    }
+  }
+};
+
+MissionSpec rowMission() {
+  MissionSpec m;
+  m.waypoints = {{Eigen::Vector3d(5, 0, 2), {}, 0, 0, false}, {Eigen::Vector3d(5, 6, 2), {}, 0, 1.0, true}};
+  m.time_limit_s = 120;
+  return m;
+}
+
+MissionManagerParams params() {
+  MissionManagerParams p;
+  p.landing_gear_height_m = 0.06;
+  return p;
+}
+
+// Runs the mission at its 10 Hz tick; `modify` may alter the inputs of each tick.
+template <typename Modify>
+KinematicFlight fly(MissionManager& mission, Modify modify, double until_s = 200.0) {
+  KinematicFlight flight;
+  flight.state.position_m = Eigen::Vector3d(0, 0, 0.06);
+  for (int k = 0; k * 0.1 < until_s && !mission.finished(); ++k) {
+    MissionInputs in;
+    in.stamp_s = k * 0.1;
+    in.estimate = flight.state;
+    in.health = in.stamp_s > 2.0 ? EstimatorHealth::kOk : EstimatorHealth::kInitialising;
+    modify(in);
+    flight.apply(mission.tick(in));
+    for (int i = 0; i < 10; ++i) flight.advance(in.stamp_s + 0.01 * (i + 1), 0.01);
+  }
+  return flight;
+}
+}  // namespace
+
+TEST(MissionManager, FliesAllWaypointsAndLands) {
+  MissionManager mission(rowMission(), params());
+  const KinematicFlight flight = fly(mission, [](MissionInputs&) {});
+  EXPECT_TRUE(mission.succeeded()) << mission.abortReason();
+  EXPECT_EQ(mission.waypointsReached(), 2);
+  const std::vector<MissionPhase> expected{MissionPhase::kWaitingForEstimator, MissionPhase::kTakingOff,
+                                           MissionPhase::kFlying, MissionPhase::kLanding, MissionPhase::kLanded};
+  EXPECT_EQ(flight.phases, expected);
+  // Landed near the last waypoint's ground projection.
+  EXPECT_LT((flight.state.position_m.head<2>() - Eigen::Vector2d(5, 6)).norm(), 1.5);
+  EXPECT_LT(flight.state.position_m.z(), 0.1);
+  EXPECT_GT(mission.startTime(), 3.0);  // waited for the estimator to settle
+}
+
+TEST(MissionManager, TakeoffFollowsTheReferenceTiming) {
+  MissionManager mission(rowMission(), params());
+  MissionInputs in;
+  in.health = EstimatorHealth::kOk;
+  in.estimate.position_m = Eigen::Vector3d(1, 2, 0.06);
+  mission.tick(in);  // starts settling
+  in.stamp_s = 1.0;
+  const MissionCommand c = mission.tick(in);
+  ASSERT_TRUE(c.trajectory);
+  // Spool-up 0.5 s after the plan latency, then climb to the take-off altitude and hover 3 s.
+  EXPECT_NEAR(c.trajectory->startTime(), 1.0 + 0.02 + 0.5, 1e-12);
+  const TrajectoryPoint top = c.trajectory->evaluate(c.trajectory->endTime());
+  EXPECT_NEAR((top.position_m - Eigen::Vector3d(1, 2, 2.06)).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(c.trajectory->segments().back().duration_s, 3.0, 1e-12);
+}
+
+TEST(MissionManager, CollisionAborts) {
+  MissionManager mission(rowMission(), params());
+  fly(mission, [](MissionInputs& in) {
+    if (in.stamp_s > 12.0) {
+      in.collisions = 1;
+      in.last_collision = "trunk (part 17)";
+    }
+  });
+  EXPECT_EQ(mission.phase(), MissionPhase::kAborted);
+  EXPECT_EQ(mission.abortReason(), "collision with trunk (part 17)");
+}
+
+TEST(MissionManager, PlannerFailureLandsSafelyAndReportsWhy) {
+  MissionManager mission(rowMission(), params());
+  const KinematicFlight flight = fly(mission, [](MissionInputs& in) {
+    if (in.stamp_s > 9.0) in.consecutive_planner_fallbacks = 100;
+  });
+  EXPECT_EQ(mission.phase(), MissionPhase::kAborted);
+  EXPECT_NE(mission.abortReason().find("planner failure"), std::string::npos);
+  EXPECT_LT(flight.state.position_m.z(), 0.1);  // it landed rather than fell
+  EXPECT_EQ(flight.phases.back(), MissionPhase::kAborted);
+}
+
+TEST(MissionManager, TimeoutAndDivergence) {
+  MissionSpec slow = rowMission();
+  slow.time_limit_s = 5.0;
+  MissionManager timeout(slow, params());
+  fly(timeout, [](MissionInputs&) {});
+  EXPECT_NE(timeout.abortReason().find("time limit"), std::string::npos);
+
+  MissionManager diverged(rowMission(), params());
+  fly(diverged, [](MissionInputs& in) {
+    if (in.stamp_s > 10.0) in.health = EstimatorHealth::kDiverged;
+  });
+  EXPECT_EQ(diverged.abortReason(), "estimator diverged");
+}
