@@ -5,4 +5,7 @@
   <class name="agri_fly/Controller" type="agri_fly::ControllerNodelet" base_class_type="nodelet::Nodelet">
     <description>controller as a nodelet (same topics and parameters)</description>
   </class>
+  <class name="agri_fly/StateEstimator" type="agri_fly::StateEstimatorNodelet" base_class_type="nodelet::Nodelet">
+    <description>state_estimator as a nodelet (same topics and parameters)</description>
+  </class>
 </library>

@@ -1,11 +1,11 @@
 <!-- The figure-8 demo: take off, fly a figure-8 at 2 m/s peak speed at 2 m altitude, land; the
      launch ends by itself when figure8_mission has written its report.
-       roslaunch agri_fly fly_figure8.launch [rviz:=true] [seed:=N] [run_dir:=DIR] [estimator:=false] -->
+       roslaunch agri_fly fly_figure8.launch [rviz:=true] [seed:=N] [run_dir:=DIR] [estimator:=false] [nodelets:=true] -->
 <launch>
   <arg name="rviz" default="false"/>
   <arg name="seed" default="1"/>
   <arg name="airframe" default="large_quad"/>
-  <arg name="estimator" default="false" doc="fly on the estimate instead of ground truth"/>
+  <arg name="estimator" default="true" doc="fly on the state estimate; false: on ground truth"/>
   <arg name="lockstep" default="true"/>
   <arg name="real_time_factor" default="1.0" doc="free-run only"/>
   <arg name="record" default="false" doc="record a rosbag into run_dir"/>

@@ -51,7 +51,10 @@
     <remap from="odometry" to="ground_truth/odometry" unless="$(arg estimator)"/>
   </node>
 
-  <node if="$(arg estimator)" pkg="agri_fly" type="state_estimator" name="state_estimator" output="screen">
+  <node if="$(arg estimator)" pkg="$(eval 'nodelet' if arg('nodelets') else 'agri_fly')"
+        type="$(eval 'nodelet' if arg('nodelets') else 'state_estimator')"
+        args="$(eval 'load agri_fly/StateEstimator ' + arg('manager') if arg('nodelets') else '')"
+        name="state_estimator" output="screen">
     <param name="config" value="$(arg estimator_config)"/>
   </node>
 

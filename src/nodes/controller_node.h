@@ -63,8 +63,11 @@ class ControllerNode {
  private:
   void onTrajectory(const agri_fly::Trajectory::ConstPtr& msg) {
     const PolynomialTrajectory trajectory = ros_conversions::fromTrajectoryMsg(*msg);
-    const std::string reason = controller_.setTrajectory(trajectory);
-    if (!reason.empty()) {
+    // An empty trajectory is a lockstep answer that changes nothing (e.g. a planner without a goal).
+    const std::string reason = msg->segments.empty() ? "" : controller_.setTrajectory(trajectory);
+    if (msg->segments.empty()) {
+      ROS_DEBUG("controller: empty trajectory from '%s': keeping the current one", msg->source.c_str());
+    } else if (!reason.empty()) {
       ROS_ERROR("controller: ignoring trajectory from '%s' stamped %.3f s: %s (keeping the previous one)",
                 msg->source.c_str(), msg->header.stamp.toSec(), reason.c_str());
     } else {
@@ -75,7 +78,8 @@ class ControllerNode {
     auto ack = boost::make_shared<agri_fly::LockstepAck>();
     ack->header.stamp = msg->header.stamp;
     ack->header.frame_id = msg->header.frame_id;
-    ack->source = "controller";
+    // Named per producer, so the simulator can wait for each producer's answers separately.
+    ack->source = "controller/" + (msg->source.empty() ? std::string("unnamed") : msg->source);
     ack_pub_.publish(ack);
   }
 

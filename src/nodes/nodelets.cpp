@@ -9,6 +9,7 @@
 
 #include "controller_node.h"
 #include "quadcopter_sim.h"
+#include "state_estimator_node.h"
 
 namespace agri_fly {
 
@@ -54,7 +55,21 @@ class ControllerNodelet : public nodelet::Nodelet {
   std::unique_ptr<controller_node::ControllerNode> node_;
 };
 
+class StateEstimatorNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    try {
+      node_ = std::make_unique<estimator_node::StateEstimatorRos>(getNodeHandle(), getPrivateNodeHandle());
+    } catch (const std::exception& e) {
+      NODELET_FATAL("state_estimator: %s", e.what());
+      ros::shutdown();
+    }
+  }
+  std::unique_ptr<estimator_node::StateEstimatorRos> node_;
+};
+
 }  // namespace agri_fly
 
 PLUGINLIB_EXPORT_CLASS(agri_fly::QuadcopterSimNodelet, nodelet::Nodelet)
 PLUGINLIB_EXPORT_CLASS(agri_fly::ControllerNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(agri_fly::StateEstimatorNodelet, nodelet::Nodelet)

@@ -48,8 +48,13 @@ std::optional<MissingAck> LockstepGate::missingBefore(std::int64_t tick) {
 }
 
 std::optional<std::string> LockstepGate::missingForStart() const {
-  for (const auto& s : start_sources_)
-    if (!started_.count(s)) return s;
+  for (const auto& s : start_sources_) {
+    // "controller" is satisfied by "controller" and by "controller/<producer>".
+    const auto it = started_.lower_bound(s);
+    const bool seen = it != started_.end() && it->compare(0, s.size(), s) == 0 &&
+                      (it->size() == s.size() || (*it)[s.size()] == '/');
+    if (!seen) return s;
+  }
   return std::nullopt;
 }
 

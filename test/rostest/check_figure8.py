@@ -34,6 +34,7 @@ class Figure8Tracking(unittest.TestCase):
     def test_tracks_and_lands(self):
         rospy.init_node("check_figure8")
         max_rmse = rospy.get_param("~max_rmse_m")
+        landing_tolerance = rospy.get_param("~landing_tolerance_m", 0.1)
         report_path = rospy.get_param("~report")
         if os.path.exists(report_path):  # a previous run's; figure8_mission writes only when it lands
             os.remove(report_path)
@@ -68,7 +69,7 @@ class Figure8Tracking(unittest.TestCase):
         self.assertLess(rmse, max_rmse)
         # Landed where it took off.
         last = samples[-1][1]
-        self.assertLess(math.hypot(last.x, last.y), 0.1)
+        self.assertLess(math.hypot(last.x, last.y), landing_tolerance)
         self.assertLess(last.z, 0.1)
 
 

@@ -39,7 +39,8 @@ class LockstepGate {
   /// The first acknowledgement still missing before the outputs of `tick` may be published.
   /// Satisfied requirements are retired, so call with non-decreasing ticks.
   std::optional<MissingAck> missingBefore(std::int64_t tick);
-  /// The first start source that has not acknowledged anything yet.
+  /// The first start source that has not acknowledged anything yet; a start source "x" is
+  /// satisfied by an acknowledgement from "x" or from "x/<anything>".
   std::optional<std::string> missingForStart() const;
 
   /// "" if usable, else the reason.

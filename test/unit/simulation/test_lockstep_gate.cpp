@@ -31,7 +31,9 @@ TEST(LockstepGate, StartSourcesAndFirstFrame) {
   const TickClock clock(0.001);
   LockstepGate gate(clock, {{"renderer", 10.0, 0.002, 1.0}}, {"controller", "renderer"});
   EXPECT_EQ(gate.missingForStart().value(), "controller");
-  gate.acknowledge("controller", 0);
+  gate.acknowledge("controllers", 0);  // a different source, not a producer of "controller"
+  EXPECT_EQ(gate.missingForStart().value(), "controller");
+  gate.acknowledge("controller/figure8", 0);
   EXPECT_EQ(gate.missingForStart().value(), "renderer");
   // Frames before first_frame_s are not waited for.
   EXPECT_FALSE(gate.missingBefore(1001));

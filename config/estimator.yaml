@@ -1,0 +1,64 @@
+# IMU/GPS error-state Kalman filter (node `state_estimator`, core agri_fly::ImuGpsEstimatorParams;
+# docs/estimator.md). Only `origin` is required; every other key falls back to the value shown.
+# Noise figures default to the simulator's sensors (config/sensors.yaml), so the filter is matched
+# to the simulated IMU and GPS; change both together.
+
+origin:                       # world (0,0,0): MUST equal the simulator's gps.origin
+  latitude_deg: 37.7596
+  longitude_deg: -121.9477
+  altitude_m: 100.0
+
+imu:
+  rate_hz: 500.0                          # the rate the per-sample noise figures refer to
+  accel_noise_stddev_mps2: 0.2            # white noise per sample
+  gyro_noise_stddev_radps: 0.1            # white noise per sample
+  accel_bias_random_walk_mps2_sqrts: 0.002
+  gyro_bias_random_walk_radps_sqrts: 0.0002
+  accel_bias_initial_stddev_mps2: 0.05    # prior on the turn-on bias
+  gyro_bias_initial_stddev_radps: 0.005
+
+initialisation:
+  # Align from a still IMU window (roll/pitch from gravity, gyro bias from the mean rate) and the
+  # fixes inside it (mean position); yaw comes from here because it is unobservable at rest.
+  static_duration_s: 0.8                  # the demos take off at 1 s
+  fix_count: 5
+  static_accel_rms_mps2: 0.5              # "still": accel RMS deviation over the window below this
+  static_gyro_rms_radps: 0.3              # ... and gyro RMS deviation below this
+  static_speed_mps: 0.8                   # ... and the fixes' fitted speed below this (a cruising
+                                          # multirotor's accelerometer reads as if at rest)
+  static_timeout_s: 5.0                   # no still window by then: align from the latest fix anyway
+  initial_position_m: [0.0, 0.0, 0.0]     # reported before the first fix
+  initial_yaw_deg: 0.0
+  initial_yaw_stddev_deg: 10.0
+  initial_position_stddev_m: 3.0          # REFERENCE: initial std 3 m, 3 m/s, 10 deg
+  initial_velocity_stddev_mps: 3.0
+  initial_attitude_stddev_deg: 10.0
+  static_velocity_stddev_mps: 0.02        # zero-velocity pseudo-measurement at alignment
+
+gps:
+  horizontal_stddev_m: 0.25               # used when a fix carries no covariance
+  vertical_stddev_m: 0.25
+  use_fix_stddev: true                    # trust NavSatFix position_covariance when it is known
+  use_velocity: true                      # apply gps/velocity (TwistWithCovarianceStamped, ENU): halves
+                                          # the position error (docs/estimator.md); the paper used position only
+  velocity_stddev_mps: 0.1
+  gate_sigma: 6.0                         # Mahalanobis gate (REFERENCE: 6-sigma)
+  max_consecutive_rejections: 10          # then reset the position to the fix
+  timeout_s: 0.5                          # no accepted fix for this long: degraded, coasting on the IMU
+  late_tolerance_s: 0.1                   # fixes later than this behind the filter are dropped
+
+health:
+  diverged_position_stddev_m: 10.0        # position 1-sigma above this: diverged
+  recovery_fix_count: 10                  # accepted fixes after a reset before ok again
+  nan_degraded_s: 0.5                     # degraded for this long after a non-finite IMU sample
+
+node:
+  world_frame: world
+  body_frame: base_link
+  publish_tf: true
+  status_rate_hz: 10.0                    # estimator/status (also published on every health change)
+  # quadcopter_sim publishes gps/fix (NO_FIX in outages) on every GPS tick: hold each IMU message
+  # until the fix of the GPS tick before it is in, so arrival order across topics cannot matter.
+  gps_every_tick: true
+  gps_rate_hz: 10.0                       # GPS ticks at multiples of 1 / rate (sensors.yaml gps.rate_hz)
+  hold_timeout_wall_s: 0.25               # wall-clock cap on that hold (a GPS that went silent)

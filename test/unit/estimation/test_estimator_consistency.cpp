@@ -1,0 +1,197 @@
+// Monte-Carlo consistency of the IMU/GPS estimator on a figure-8: 50 seeded runs with the default
+// IMU and GPS noise. A consistent filter's errors are distributed as its covariance says, so the
+// NEES averaged over N runs satisfies N * NEES_avg ~ chi2(N * dim): that is the independent truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "agri_fly/estimation/imu_gps_estimator.h"
+#include "figure8_truth.h"
+
+namespace agri_fly {
+namespace {
+
+using test::SimulationSetup;
+using test::TickView;
+
+double nees(const Eigen::Vector3d& error, const Eigen::Matrix3d& covariance) {
+  return error.dot(covariance.ldlt().solve(error));
+}
+
+TEST(ChiSquare, QuantileMatchesTables) {
+  // Table values (Abramowitz & Stegun 26.8 / NIST): chi2(150) 2.5 % and 97.5 % points.
+  EXPECT_NEAR(test::chiSquareQuantile(0.025, 150), 117.985, 0.2);
+  EXPECT_NEAR(test::chiSquareQuantile(0.975, 150), 185.800, 0.2);
+  EXPECT_NEAR(test::chiSquareQuantile(0.975, 30), 46.979, 0.1);
+}
+
+struct MonteCarloResult {
+  std::vector<double> sample_times_s;
+  std::vector<double> nees_pos, nees_vel, nees_att;  ///< averaged over runs, per sample time
+  double position_rmse_m = 0.0;
+  Eigen::Vector3d accel_bias_rms_error = Eigen::Vector3d::Zero(), gyro_bias_rms_error = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_bias_rms_true = Eigen::Vector3d::Zero(), gyro_bias_rms_true = Eigen::Vector3d::Zero();
+  double bias_nees_avg = 0.0;  ///< 6-dof NEES of (b_a, b_g) at the end, averaged over runs
+  int runs = 0;
+  int initialised_runs = 0;
+};
+
+MonteCarloResult runMonteCarlo(int runs, double duration_s, double first_sample_s, double sample_every_s,
+                                const ImuGpsEstimatorParams& params = ImuGpsEstimatorParams()) {
+  MonteCarloResult r;
+  r.runs = runs;
+  for (double t = first_sample_s; t <= duration_s + 1e-9; t += sample_every_s) r.sample_times_s.push_back(t);
+  const std::size_t samples = r.sample_times_s.size();
+  r.nees_pos.assign(samples, 0.0);
+  r.nees_vel.assign(samples, 0.0);
+  r.nees_att.assign(samples, 0.0);
+  double squared_position_error = 0.0;
+  long error_count = 0;
+  for (int run = 0; run < runs; ++run) {
+    SimulationSetup setup;
+    setup.seed = 1000 + run;
+    setup.duration_s = duration_s;
+    // The truth's heading is drawn from the filter's yaw prior, so the initial error is what the
+    // filter claims it is (yaw cannot be measured at rest).
+    Random yaw_rng(Random::deriveSeed(setup.seed, 3));
+    setup.trajectory.yaw0_rad = params.initial_yaw_rad + yaw_rng.gaussian(params.initial_yaw_stddev_rad);
+    ImuGpsEstimator estimator(params);
+    std::size_t next = 0;
+    simulate(setup, estimator, [&](const TickView& v) {
+      if (v.t_s >= first_sample_s) {
+        squared_position_error += (v.estimate.state.position_m - v.truth.position_m).squaredNorm();
+        ++error_count;
+      }
+      if (next < samples && std::abs(v.t_s - r.sample_times_s[next]) < 1e-6) {
+        const auto& p = v.estimate.covariance;
+        r.nees_pos[next] += nees(v.truth.position_m - v.estimate.state.position_m, p.block<3, 3>(kErrPos, kErrPos));
+        r.nees_vel[next] += nees(v.truth.velocity_mps - v.estimate.state.velocity_mps, p.block<3, 3>(kErrVel, kErrVel));
+        r.nees_att[next] +=
+            nees(attitudeError(v.estimate.state.attitude, v.truth.attitude), p.block<3, 3>(kErrAtt, kErrAtt));
+        ++next;
+      }
+      if (std::abs(v.t_s - duration_s) < 1e-6) {
+        if (v.estimate.health != EstimatorHealth::kInitialising) ++r.initialised_runs;
+        const Eigen::Vector3d ea = v.imu.accelBias() - v.estimate.state.accel_bias_mps2;
+        const Eigen::Vector3d eg = v.imu.gyroBias() - v.estimate.state.gyro_bias_radps;
+        r.accel_bias_rms_error += ea.cwiseAbs2();
+        r.gyro_bias_rms_error += eg.cwiseAbs2();
+        r.accel_bias_rms_true += v.imu.accelBias().cwiseAbs2();
+        r.gyro_bias_rms_true += v.imu.gyroBias().cwiseAbs2();
+        Eigen::Matrix<double, 6, 1> e;
+        e << ea, eg;
+        const Eigen::Matrix<double, 6, 6> pb = v.estimate.covariance.block<6, 6>(kErrAccelBias, kErrAccelBias);
+        r.bias_nees_avg += e.dot(pb.ldlt().solve(e));
+      }
+    });
+  }
+  for (std::size_t i = 0; i < samples; ++i) {
+    r.nees_pos[i] /= runs;
+    r.nees_vel[i] /= runs;
+    r.nees_att[i] /= runs;
+  }
+  r.position_rmse_m = std::sqrt(squared_position_error / std::max<long>(error_count, 1));
+  r.accel_bias_rms_error = (r.accel_bias_rms_error / runs).cwiseSqrt();
+  r.gyro_bias_rms_error = (r.gyro_bias_rms_error / runs).cwiseSqrt();
+  r.accel_bias_rms_true = (r.accel_bias_rms_true / runs).cwiseSqrt();
+  r.gyro_bias_rms_true = (r.gyro_bias_rms_true / runs).cwiseSqrt();
+  r.bias_nees_avg /= runs;
+  return r;
+}
+
+void checkConsistency(const ImuGpsEstimatorParams& params, double max_position_rmse_m) {
+  const int runs = 50;
+  const double duration_s = 40.0;
+  const MonteCarloResult r = runMonteCarlo(runs, duration_s, 5.0, 1.0, params);
+  ASSERT_EQ(r.initialised_runs, runs);
+
+  const double lo = test::chiSquareQuantile(0.025, runs * 3.0) / runs;
+  const double hi = test::chiSquareQuantile(0.975, runs * 3.0) / runs;
+  int in_pos = 0, in_vel = 0, in_att = 0;
+  double mean_pos = 0, mean_vel = 0, mean_att = 0;
+  for (std::size_t i = 0; i < r.sample_times_s.size(); ++i) {
+    std::printf("t=%5.1f  NEES pos %.2f vel %.2f att %.2f\n", r.sample_times_s[i], r.nees_pos[i], r.nees_vel[i],
+                r.nees_att[i]);
+    in_pos += r.nees_pos[i] >= lo && r.nees_pos[i] <= hi;
+    in_vel += r.nees_vel[i] >= lo && r.nees_vel[i] <= hi;
+    in_att += r.nees_att[i] >= lo && r.nees_att[i] <= hi;
+    mean_pos += r.nees_pos[i];
+    mean_vel += r.nees_vel[i];
+    mean_att += r.nees_att[i];
+  }
+  const double n = static_cast<double>(r.sample_times_s.size());
+  mean_pos /= n;
+  mean_vel /= n;
+  mean_att /= n;
+  std::printf("95%% bounds [%.3f, %.3f]; inside: pos %d vel %d att %d of %d; means %.2f %.2f %.2f\n", lo, hi, in_pos,
+              in_vel, in_att, static_cast<int>(n), mean_pos, mean_vel, mean_att);
+  std::printf("position RMSE %.3f m; bias NEES (6 dof) %.2f\n", r.position_rmse_m, r.bias_nees_avg);
+  std::printf("accel bias rms error %.4f %.4f %.4f (true rms %.4f %.4f %.4f) m/s^2\n", r.accel_bias_rms_error.x(),
+              r.accel_bias_rms_error.y(), r.accel_bias_rms_error.z(), r.accel_bias_rms_true.x(),
+              r.accel_bias_rms_true.y(), r.accel_bias_rms_true.z());
+  std::printf("gyro bias rms error %.5f %.5f %.5f (true rms %.5f %.5f %.5f) rad/s\n", r.gyro_bias_rms_error.x(),
+              r.gyro_bias_rms_error.y(), r.gyro_bias_rms_error.z(), r.gyro_bias_rms_true.x(),
+              r.gyro_bias_rms_true.y(), r.gyro_bias_rms_true.z());
+
+  // Per sample time, the 95 % interval should hold the run-averaged NEES 95 % of the time; the
+  // samples are 1 s apart and correlated, so demand 80 % (a filter that is off by a factor of
+  // 1.5 in covariance lands inside well under half the time with 50 runs).
+  const int need = static_cast<int>(std::ceil(0.8 * n));
+  EXPECT_GE(in_pos, need);
+  EXPECT_GE(in_vel, need);
+  EXPECT_GE(in_att, need);
+  EXPECT_GT(mean_pos, lo);
+  EXPECT_LT(mean_pos, hi);
+  EXPECT_GT(mean_vel, lo);
+  EXPECT_LT(mean_vel, hi);
+  EXPECT_GT(mean_att, lo);
+  EXPECT_LT(mean_att, hi);
+
+  // Filtering must beat the raw GPS (0.25 m per axis, 0.43 m 3-D): the issue asks for the 3-D
+  // position RMSE to stay below the per-axis GPS sigma.
+  EXPECT_LT(r.position_rmse_m, max_position_rmse_m);
+
+  // Biases: the 6-dof NEES at the end within its 95 % interval, and the errors well below the
+  // spread of the simulated biases (the figure-8's tilts make horizontal accel bias only weakly
+  // observable, so it converges least).
+  EXPECT_GT(r.bias_nees_avg, test::chiSquareQuantile(0.025, runs * 6.0) / runs);
+  EXPECT_LT(r.bias_nees_avg, test::chiSquareQuantile(0.975, runs * 6.0) / runs);
+  EXPECT_LT(r.accel_bias_rms_error.z(), 0.25 * r.accel_bias_rms_true.z());
+  EXPECT_LT(r.accel_bias_rms_error.x(), 0.7 * r.accel_bias_rms_true.x());
+  EXPECT_LT(r.accel_bias_rms_error.y(), 0.7 * r.accel_bias_rms_true.y());
+  for (int i = 0; i < 3; ++i) EXPECT_LT(r.gyro_bias_rms_error[i], 0.4 * r.gyro_bias_rms_true[i]) << "axis " << i;
+}
+
+TEST(EstimatorConsistency, Figure8MonteCarloGpsPosition) {
+  // The paper's estimator: GPS position only.
+  checkConsistency(ImuGpsEstimatorParams(), 0.25);
+}
+
+TEST(EstimatorConsistency, Figure8MonteCarloGpsPositionAndVelocity) {
+  // The shipped configuration (config/estimator.yaml): GPS velocity too, which halves the error.
+  ImuGpsEstimatorParams params;
+  params.use_gps_velocity = true;
+  checkConsistency(params, 0.12);
+}
+
+TEST(EstimatorConsistency, TheNeesCheckCatchesAnOverconfidentFilter) {
+  // The same check on a filter that believes its sensors are twice as good as they are: the NEES
+  // must leave the 95 % interval, or the test above could not fail.
+  ImuGpsEstimatorParams overconfident;
+  overconfident.filter.accel_noise_stddev_mps2 *= 0.5;
+  overconfident.filter.gyro_noise_stddev_radps *= 0.5;
+  overconfident.gps_horizontal_stddev_m *= 0.5;
+  overconfident.gps_vertical_stddev_m *= 0.5;
+  overconfident.use_fix_stddev = false;
+  const int runs = 20;
+  const MonteCarloResult r = runMonteCarlo(runs, 20.0, 5.0, 1.0, overconfident);
+  const double hi = test::chiSquareQuantile(0.975, runs * 3.0) / runs;
+  int above = 0;
+  for (std::size_t i = 0; i < r.sample_times_s.size(); ++i) above += r.nees_pos[i] > hi;
+  EXPECT_GT(above, static_cast<int>(0.8 * r.sample_times_s.size()));
+}
+
+}  // namespace
+}  // namespace agri_fly
