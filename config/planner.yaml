@@ -1,0 +1,45 @@
+# depth_planner: RAPPIDS-style pyramid planner on the depth image (docs/planner.md).
+# Defaults follow the Agri-fly / RAPPIDS parameters (REFERENCE.md).
+planner:
+  min_thrust_mps2: 5.0            # mass-normalised collective thrust bounds [m/s^2]
+  max_thrust_mps2: 30.0
+  max_body_rate_radps: 20.0       # roll/pitch rate bound [rad/s]
+  feasibility_min_section_s: 0.02 # recursive feasibility test stops below this [s]
+  vehicle_radius_m: 0.174         # planning radius (physical 0.116 m) [m]
+  max_speed_per_axis_mps: 5.0     # |v| per camera-frame axis; 0 = no bound [m/s]
+  min_end_depth_m: 1.5            # sampled end point depth [m]
+  max_end_depth_m: 3.0
+  min_duration_s: 2.0             # sampled duration [s]
+  max_duration_s: 3.0
+  central_fraction: 0.8           # end pixels in the central 80 % of the image
+  max_candidates: 20000           # budget per depth frame [candidates]
+  max_pyramids: 64
+  no_return_depth_m: 10.0         # NaN pixels are free up to this depth [m]
+  fov_margin_px: 0
+  pyramid_grid_stride_px: 0       # pyramids grown on stride x stride cells (block minima); 0 = auto (width / 160)
+  near_field_margin_m: 0.3        # near the camera a section may leave the FOV by this much [m]
+  min_valid_pixel_fraction: 0.0
+  goal_reach_distance_m: 1.5
+  goal_sample_fraction: 0.25
+  goal_sample_stddev_m: 0.05
+  brake_deceleration_mps2: 4.0
+  min_brake_duration_s: 0.5
+  stop_check_interval: 8
+  recorded_candidates: 50         # sampled candidates shown in rviz
+  prune_by_cost: true             # drop candidates that cannot beat the best cost before generating them
+
+# Node-only settings.
+node:
+  seed: 1                         # per-frame seed = deriveSeed(seed, frame stamp in ns)
+  plan_latency_s: 0.02            # trajectory start_time = depth stamp + this [s]
+  divergence_threshold_m: 0.5     # restart from odometry when the reference is this far off [m]
+  wall_clock_cap_s: 0.0           # > 0: also stop searching after this much wall time (non-deterministic)
+  world_frame: world
+  base_frame: base_link
+  camera_frame: camera_depth_optical_frame
+  camera_extrinsic: [0.1, 0.0, 0.0, 0.5, -0.5, 0.5, -0.5]  # fallback camera in base_link: x y z qw qx qy qz
+  tf_timeout_s: 2.0
+  marker_trajectory_samples: 30
+  yaw_mode: goal                  # goal: turn the camera toward the goal; keep: publish no yaw
+  max_yaw_rate_radps: 1.0         # peak yaw rate of one plan [rad/s]
+  yaw_goal_min_distance_m: 0.5    # nearer than this (horizontally) the yaw is kept [m]

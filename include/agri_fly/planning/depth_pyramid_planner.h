@@ -1,0 +1,187 @@
+#pragma once
+// Collision-avoidance planning from one depth image (the RAPPIDS idea of Bucki, Lee & Mueller,
+// RA-L 2020, written from the paper's description): sample end points in the image, keep
+// dynamically feasible minimum-jerk primitives, prove them collision-free by fitting each
+// depth-monotone section inside a rectangular pyramid of free space carved out of the depth image,
+// and keep the cheapest one. Everything is in the camera optical frame of the depth frame
+// (x right, y down, z forward), taken as inertial for the duration of the plan.
+//
+// Deterministic: every draw comes from a Random seeded by the caller, and the budget is counted in
+// candidates. A caller-supplied stop callback can add a wall-clock cap (the core reads no clock).
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "agri_fly/planning/min_jerk_primitive.h"
+
+namespace agri_fly {
+
+/// Pinhole intrinsics of the depth image [pixels]. u = fx x/z + cx, v = fy y/z + cy; pixel (i, j)
+/// covers u in [i - 0.5, i + 0.5].
+struct CameraIntrinsics {
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  int width = 0, height = 0;
+  /// "" when usable, else the reason.
+  std::string validate() const;
+};
+
+/// A non-owning view of a metric depth image: z-depth [m] per pixel, row-major; NaN, inf or <= 0
+/// means no return. row_stride is in floats (0 = width).
+struct DepthImageView {
+  const float* data = nullptr;
+  int width = 0, height = 0;
+  int row_stride = 0;
+};
+
+/// A rectangular pyramid of free space: apex at the camera, lateral faces through the pixel edges
+/// of [u_min, u_max] x [v_min, v_max], base at base_depth_m. Inward unit normals; a point p is
+/// inside the inflated pyramid when normal . p >= vehicle radius for the four faces and
+/// p.z <= base_depth_m (the base already has the radius subtracted).
+struct DepthPyramid {
+  int u_min = 0, u_max = 0, v_min = 0, v_max = 0;
+  double base_depth_m = 0;
+  Eigen::Vector3d normals[4];  ///< left, right, top, bottom
+};
+
+/// The state the plan starts from, in the camera frame of the depth frame.
+struct PlannerStartState {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity_mps = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acceleration_mps2 = Eigen::Vector3d::Zero();
+};
+
+/// Pluggable cost of a candidate; lower is better. It sees only the end points and duration so
+/// it can reject a candidate before its primitive is even generated.
+class CandidateCost {
+ public:
+  virtual ~CandidateCost() = default;
+  /// start/end [m] in the camera frame, duration [s].
+  virtual double evaluate(const Eigen::Vector3d& start_m, const Eigen::Vector3d& end_m, double duration_s) const = 0;
+};
+
+/// Progress rate toward a goal: -(|start - goal| - |end - goal|) / duration [m/s, negated].
+class ProgressRateCost : public CandidateCost {
+ public:
+  explicit ProgressRateCost(const Eigen::Vector3d& goal_m) : goal_(goal_m) {}
+  double evaluate(const Eigen::Vector3d& start_m, const Eigen::Vector3d& end_m, double duration_s) const override;
+
+ private:
+  Eigen::Vector3d goal_;
+};
+
+struct DepthPyramidPlannerParams {
+  InputLimits limits;                  ///< thrust 5..30 m/s^2, body rate 20 rad/s, 20 ms sections
+  double vehicle_radius_m = 0.174;     ///< planning radius (physical 0.116 m plus margin) [m]
+  double max_speed_per_axis_mps = 5.0;  ///< |v| bound per camera-frame axis; 0 = no bound [m/s]
+  double min_end_depth_m = 1.5;        ///< sampled end point depth range [m]
+  double max_end_depth_m = 3.0;
+  double min_duration_s = 2.0;         ///< sampled duration range [s]
+  double max_duration_s = 3.0;
+  double central_fraction = 0.8;       ///< end pixels are drawn in this central part of the image (0, 1]
+  int max_candidates = 20000;          ///< budget per plan [candidates]
+  int max_pyramids = 64;               ///< pyramids per frame [count]
+  double no_return_depth_m = 10.0;     ///< pixels without return count as free up to here [m]
+  int fov_margin_px = 0;               ///< pyramids stay this many pixels inside the image border
+  /// Pyramids are grown on a grid of stride x stride pixel cells holding each block's nearest
+  /// depth (conservative), which makes building them ~stride^2 cheaper. 0 = auto: width / 160.
+  int pyramid_grid_stride_px = 0;
+  double near_field_margin_m = 0.3;    ///< near the camera, how far outside the field of view a section may go [m]
+  double min_valid_pixel_fraction = 0.0;  ///< below this fraction of valid pixels: fallback [0, 1]
+  double goal_reach_distance_m = 1.5;  ///< goal nearer than this (or within the end depth range): sample at it [m]
+  double goal_sample_fraction = 0.25;  ///< fraction of candidates drawn near a reachable goal [0, 1]
+  double goal_sample_stddev_m = 0.05;  ///< spread of those end points around the goal [m]
+  double brake_deceleration_mps2 = 4.0;  ///< sets the fallback's duration from the speed [m/s^2]
+  double min_brake_duration_s = 0.5;     ///< shortest fallback [s]
+  int stop_check_interval = 8;         ///< call the stop callback every this many candidates
+  int recorded_candidates = 0;         ///< keep this many sampled candidates for visualisation
+  /// true: a candidate that cannot beat the best cost is dropped before its primitive is even
+  /// generated (fast). false: every candidate runs the whole pipeline (generation, feasibility,
+  /// collision) and the cost only picks among the collision-free ones (for benchmarking like RAPPIDS).
+  bool prune_by_cost = true;
+  /// "" when usable, else the reason (names the field).
+  std::string validate() const;
+};
+
+/// Candidates at each stage of one plan.
+struct PlanStatistics {
+  int candidates = 0;           ///< sampled
+  int rejected_cost = 0;        ///< could not beat the best cost so far
+  int rejected_input = 0;       ///< not proven input-feasible (or over the speed bound)
+  int collision_checked = 0;    ///< reached the collision check
+  int rejected_collision = 0;   ///< not proven collision-free
+  int collision_free = 0;       ///< proven collision-free
+  int improved = 0;             ///< became the new best
+  int pyramids = 0;             ///< pyramids built this frame
+  int valid_pixels = 0;
+};
+
+/// One sampled candidate kept for visualisation.
+struct RecordedCandidate {
+  Eigen::Vector3d end_m;
+  double duration_s;
+  int stage;  ///< 0 cost, 1 input, 2 collision, 3 collision-free
+};
+
+struct PlanResult {
+  MinJerkPrimitive trajectory;  ///< camera frame, starts at the start state at t = 0
+  bool fallback = true;         ///< true: nothing collision-free; trajectory brakes to rest
+  std::string fallback_reason;  ///< why (empty on success)
+  double cost = 0;
+  PlanStatistics stats;
+};
+
+class DepthPyramidPlanner {
+ public:
+  /// Throws std::invalid_argument if params.validate() fails.
+  explicit DepthPyramidPlanner(const DepthPyramidPlannerParams& params);
+
+  /// Plans once. gravity_mps2 and goal_m are in the camera frame; seed fixes every random draw.
+  /// cost == nullptr uses ProgressRateCost(goal_m). stop (optional) is polled every
+  /// stop_check_interval candidates and ends the search early when it returns true. Never throws
+  /// on bad input: it returns the braking fallback with the reason.
+  PlanResult plan(const DepthImageView& depth, const CameraIntrinsics& intrinsics, const PlannerStartState& start,
+                  const Eigen::Vector3d& gravity_mps2, const Eigen::Vector3d& goal_m, std::uint64_t seed,
+                  const CandidateCost* cost = nullptr, const std::function<bool()>& stop = {});
+
+  /// Loads a depth frame for checkCollision() (plan() calls it). Returns "" or why it is unusable.
+  std::string prepareFrame(const DepthImageView& depth, const CameraIntrinsics& intrinsics);
+  /// True when the primitive is proven collision-free against the prepared frame (conservative).
+  bool checkCollision(const MinJerkPrimitive& trajectory);
+
+  /// The braking trajectory to rest used as fallback (camera frame).
+  MinJerkPrimitive brakingTrajectory(const PlannerStartState& start, const Eigen::Vector3d& gravity_mps2) const;
+
+  const std::vector<DepthPyramid>& pyramids() const { return pyramids_; }
+  const std::vector<RecordedCandidate>& recordedCandidates() const { return recorded_; }
+  const DepthPyramidPlannerParams& params() const { return params_; }
+
+ private:
+  bool sectionFree(const MinJerkPrimitive& trajectory, double t1, double t2);
+  bool buildPyramid(const Eigen::Vector3d& seed_point_m, DepthPyramid& out) const;
+
+  DepthPyramidPlannerParams params_;
+  CameraIntrinsics intrinsics_;
+  std::vector<float> depth_;  ///< grid of block minima; no-return pixels count as no_return_depth_m
+  int stride_ = 1, grid_w_ = 0, grid_h_ = 0;
+  double min_depth_m_ = 0;    ///< over the whole image
+  double near_field_depth_m_ = 0;  ///< sections below this depth are free of every observed point
+  Eigen::Vector3d fov_normals_[4];
+  int valid_pixels_ = 0;
+  std::vector<DepthPyramid> pyramids_;
+  std::vector<RecordedCandidate> recorded_;
+};
+
+}  // namespace agri_fly
+
+namespace agri_fly {
+
+struct PolynomialSegment;
+
+/// The primitive as one PolynomialSegment in another frame: p_out(t) = rotation * p(t) + translation
+/// (rotation/translation map camera coordinates into world coordinates) [m].
+PolynomialSegment transformedSegment(const MinJerkPrimitive& primitive, const Eigen::Matrix3d& rotation,
+                                     const Eigen::Vector3d& translation_m);
+
+}  // namespace agri_fly

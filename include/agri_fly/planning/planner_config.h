@@ -1,0 +1,15 @@
+#pragma once
+// Loading DepthPyramidPlannerParams from YAML (config/planner.yaml, key `planner`).
+#include <string>
+
+#include "agri_fly/planning/depth_pyramid_planner.h"
+
+namespace agri_fly {
+
+class YamlReader;
+
+/// Reads the planner's params from `reader` (rooted at the `planner` map). Absent keys keep the
+/// documented defaults; malformed or out-of-range ones throw ConfigError naming file and key.
+DepthPyramidPlannerParams loadDepthPyramidPlannerParams(const YamlReader& reader);
+
+}  // namespace agri_fly

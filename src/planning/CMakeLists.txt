@@ -1,0 +1,16 @@
+agri_fly_add_module(planning
+  SOURCES min_jerk_primitive.cpp depth_pyramid_planner.cpp planner_config.cpp
+  DEPS agri_fly_common)
+# The hot loop (primitive generation, feasibility, hull tests) is pure double arithmetic.
+target_compile_options(agri_fly_planning PRIVATE $<$<CONFIG:Release>:-O3>)
+
+agri_fly_add_gtest(test_planning
+  SOURCES ${PROJECT_SOURCE_DIR}/test/unit/planning/test_min_jerk_primitive.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/planning/test_depth_pyramid_planner.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/planning/test_planner_config.cpp
+  DEPS agri_fly_planning)
+
+# Benchmark: trajectories per budget, pyramids per frame, primitive throughput.
+add_executable(bench_planner ${PROJECT_SOURCE_DIR}/src/planning/bench/bench_planner.cpp)
+target_link_libraries(bench_planner agri_fly_planning)
+target_compile_options(bench_planner PRIVATE $<$<CONFIG:Release>:-O3>)

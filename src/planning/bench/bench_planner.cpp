@@ -1,0 +1,276 @@
+// Planner benchmark: candidates evaluated within CPU-time budgets (the only place the planner is
+// given a clock), pyramids per frame, collision-check cost, and motion-primitive throughput.
+// Usage: bench_planner [scenes_per_case=100] [seed=1] [collision]
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "agri_fly/common/random.h"
+#include "agri_fly/planning/depth_pyramid_planner.h"
+
+using namespace agri_fly;
+
+namespace {
+
+// Thread CPU time: the machine is shared, and "one core" figures should not count time spent
+// descheduled. (On an idle machine steady_clock gives the same.)
+struct Clock {
+  using duration = std::chrono::nanoseconds;
+  using time_point = std::chrono::time_point<Clock, duration>;
+  static time_point now() {
+    timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return time_point(duration(static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec));
+  }
+};
+
+const float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+CameraIntrinsics camera(int w, int h) {
+  CameraIntrinsics k;
+  k.width = w;
+  k.height = h;
+  k.fx = k.fy = 0.5 * w / std::tan(0.5 * 87.0 * M_PI / 180.0);  // D455-like 87 deg horizontal FOV
+  k.cx = 0.5 * w - 0.5;
+  k.cy = 0.5 * h - 0.5;
+  return k;
+}
+
+// RAPPIDS-like scene: two 0.2 m wide full-height obstacles at 1.5-3 m, nothing else (no return).
+void syntheticScene(Random& rng, const CameraIntrinsics& k, std::vector<float>& d) {
+  d.assign(k.width * k.height, kNaN);
+  for (int o = 0; o < 2; ++o) {
+    const double z = rng.uniform(1.5, 3.0);
+    const double half_view = z * (0.5 * k.width) / k.fx;
+    const double x = rng.uniform(-0.6 * half_view, 0.6 * half_view);
+    const int u0 = std::max(0, static_cast<int>(std::floor(k.fx * (x - 0.1) / z + k.cx)));
+    const int u1 = std::min(k.width - 1, static_cast<int>(std::ceil(k.fx * (x + 0.1) / z + k.cx)));
+    for (int v = 0; v < k.height; ++v)
+      for (int u = u0; u <= u1; ++u) {
+        float& p = d[v * k.width + u];
+        if (!(p <= z)) p = static_cast<float>(z);
+      }
+  }
+}
+
+// Orchard-like scene: rows of trunks (r 0.08-0.15 m) 3 m apart, trees every 1.5 m, flat ground,
+// camera 1.5 m up between two rows, looking along them with a random yaw of +-20 deg. Depth by
+// analytic ray casting (stand-in until the renderer's orchard depth is wired into the benchmark).
+void orchardScene(Random& rng, const CameraIntrinsics& k, std::vector<float>& d) {
+  struct Trunk {
+    double x, y, r;
+  };
+  std::vector<Trunk> trunks;
+  for (int row = -2; row <= 2; ++row)
+    for (int i = 0; i < 12; ++i)
+      trunks.push_back({1.0 + 1.5 * i + rng.symmetric(0.2), 3.0 * row + 1.5 + rng.symmetric(0.2), rng.uniform(0.08, 0.15)});
+  const double yaw = rng.symmetric(20.0 * M_PI / 180.0), cz = 1.5;
+  const double cy = rng.symmetric(0.5);
+  d.assign(k.width * k.height, kNaN);
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      // Optical (x right, y down, z forward) -> world (x forward, y left, z up), then yaw.
+      const double ox = (u - k.cx) / k.fx, oy = (v - k.cy) / k.fy;
+      const double fx = 1.0, fy = -ox, fz = -oy;
+      const double dx = std::cos(yaw) * fx - std::sin(yaw) * fy, dy = std::sin(yaw) * fx + std::cos(yaw) * fy;
+      double best = 10.0;
+      if (fz < 0) best = std::min(best, -cz / fz);
+      const double a = dx * dx + dy * dy;
+      for (const Trunk& t : trunks) {
+        const double px = -t.x, py = cy - t.y;
+        const double b = px * dx + py * dy, c = px * px + py * py - t.r * t.r;
+        const double disc = b * b - a * c;
+        if (disc < 0) continue;
+        const double s = (-b - std::sqrt(disc)) / a;
+        if (s > 0 && s < best) best = s;
+      }
+      if (best < 10.0) d[v * k.width + u] = static_cast<float>(best);
+    }
+}
+
+// Start state in the camera frame: lateral/vertical velocity U(-1,1) m/s, forward U(0,3) m/s,
+// acceleration U(-2,2) m/s^2 per axis.
+PlannerStartState randomStart(Random& rng) {
+  PlannerStartState s;
+  s.velocity_mps = Eigen::Vector3d(rng.symmetric(1.0), rng.symmetric(1.0), rng.uniform(0.0, 3.0));
+  s.acceleration_mps2 = Eigen::Vector3d(rng.symmetric(2.0), rng.symmetric(2.0), rng.symmetric(2.0));
+  return s;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0 : v[v.size() / 2];
+}
+
+struct CaseResult {
+  double trajectories, pyramids, fallbacks, generated, collision_checked;
+};
+
+CaseResult runCase(const CameraIntrinsics& k, double budget_ms, int scenes, std::uint64_t seed, bool orchard,
+                   bool prune) {
+  DepthPyramidPlannerParams params;
+  params.max_candidates = std::numeric_limits<int>::max();
+  params.stop_check_interval = 16;
+  params.prune_by_cost = prune;
+  DepthPyramidPlanner planner(params);
+  Random rng(seed);
+  std::vector<float> depth;
+  std::vector<double> counts, pyramids, generated, checked;
+  int fallbacks = 0;
+  const Eigen::Vector3d gravity(0, 9.80665, 0), goal(0, 0, 100);  // level camera, goal far ahead
+  for (int s = 0; s < scenes; ++s) {
+    if (orchard) orchardScene(rng, k, depth);
+    else syntheticScene(rng, k, depth);
+    const PlannerStartState start = randomStart(rng);
+    DepthImageView view{depth.data(), k.width, k.height, 0};
+    const Clock::time_point deadline =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(budget_ms));
+    const PlanResult r = planner.plan(view, k, start, gravity, goal, Random::deriveSeed(seed, s), nullptr,
+                                      [&] { return Clock::now() >= deadline; });
+    counts.push_back(r.stats.candidates);
+    pyramids.push_back(r.stats.pyramids);
+    generated.push_back(r.stats.candidates - r.stats.rejected_cost);
+    checked.push_back(r.stats.collision_checked);
+    fallbacks += r.fallback;
+  }
+  return {median(counts), median(pyramids), 100.0 * fallbacks / scenes, median(generated), median(checked)};
+}
+
+// Collision checks on random input-feasible candidates, pyramids built on the fly as in planning.
+double collisionCheckNs(const CameraIntrinsics& k, int scenes, std::uint64_t seed, double* pyramids_per_frame) {
+  DepthPyramidPlanner planner(DepthPyramidPlannerParams{});
+  Random rng(seed);
+  std::vector<float> depth;
+  std::vector<MinJerkPrimitive> prims;
+  double total_ns = 0, pyramids = 0;
+  long checks = 0;
+  const Eigen::Vector3d g(0, 9.80665, 0);
+  for (int s = 0; s < scenes; ++s) {
+    syntheticScene(rng, k, depth);
+    const PlannerStartState st = randomStart(rng);
+    prims.clear();
+    while (prims.size() < 1000) {
+      const double z = rng.uniform(1.5, 3.0);
+      const double u = rng.uniform(0.1, 0.9) * k.width, v = rng.uniform(0.1, 0.9) * k.height;
+      MinJerkPrimitive p;
+      p.reset(st.position_m, st.velocity_mps, st.acceleration_mps2, g);
+      p.setGoalPosition(Eigen::Vector3d((u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z));
+      p.setGoalVelocity(Eigen::Vector3d::Zero());
+      p.setGoalAcceleration(Eigen::Vector3d::Zero());
+      p.generate(rng.uniform(2.0, 3.0));
+      if (p.checkInputFeasibility(InputLimits{}) == InputFeasibility::Feasible) prims.push_back(p);
+    }
+    DepthImageView view{depth.data(), k.width, k.height, 0};
+    int free = 0;
+    const auto t0 = Clock::now();
+    planner.prepareFrame(view, k);  // counted: RAPPIDS' figure includes its image preparation too
+    for (const MinJerkPrimitive& p : prims) free += planner.checkCollision(p);
+    total_ns += std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
+    checks += prims.size();
+    pyramids += planner.pyramids().size();
+    if (getenv("BENCH_DEBUG")) {
+      std::printf("scene %d: %d/%zu free, %zu pyramids\n", s, free, prims.size(), planner.pyramids().size());
+      for (const DepthPyramid& p : planner.pyramids())
+        std::printf("  [%d %d]x[%d %d] base %.2f\n", p.u_min, p.u_max, p.v_min, p.v_max, p.base_depth_m);
+    }
+  }
+  if (pyramids_per_frame) *pyramids_per_frame = pyramids / scenes;
+  return total_ns / checks;
+}
+
+struct PrimitiveInput {
+  Eigen::Vector3d v0, a0, pf;
+  double T;
+};
+
+// Primitive throughput on fresh random cases (a 1 M-case table, larger than cache).
+void primitiveThroughput(std::uint64_t seed, double& gen_cost_per_s, double& gen_feas_per_s) {
+  Random rng(seed);
+  std::vector<PrimitiveInput> in(1 << 20);
+  for (PrimitiveInput& c : in) {
+    c.v0 = Eigen::Vector3d(rng.symmetric(1), rng.symmetric(1), rng.uniform(0, 3));
+    c.a0 = Eigen::Vector3d(rng.symmetric(2), rng.symmetric(2), rng.symmetric(2));
+    const double z = rng.uniform(1.5, 3.0);
+    c.pf = Eigen::Vector3d(rng.symmetric(0.8 * z), rng.symmetric(0.5 * z), z);
+    c.T = rng.uniform(2.0, 3.0);
+  }
+  const Eigen::Vector3d g(0, 9.80665, 0), zero = Eigen::Vector3d::Zero();
+  const InputLimits lim;
+  MinJerkPrimitive p;
+  double sink = 0;
+  auto t0 = Clock::now();
+  for (int rep = 0; rep < 4; ++rep)
+    for (const PrimitiveInput& c : in) {
+      p.reset(zero, c.v0, c.a0, g);
+      p.setGoalPosition(c.pf);
+      p.setGoalVelocity(zero);
+      p.setGoalAcceleration(zero);
+      p.generate(c.T);
+      sink += p.cost();
+    }
+  double s = std::chrono::duration<double>(Clock::now() - t0).count();
+  gen_cost_per_s = 4.0 * in.size() / s;
+  int feasible = 0;
+  t0 = Clock::now();
+  for (const PrimitiveInput& c : in) {
+    p.reset(zero, c.v0, c.a0, g);
+    p.setGoalPosition(c.pf);
+    p.setGoalVelocity(zero);
+    p.setGoalAcceleration(zero);
+    p.generate(c.T);
+    feasible += p.checkInputFeasibility(lim) == InputFeasibility::Feasible;
+  }
+  s = std::chrono::duration<double>(Clock::now() - t0).count();
+  gen_feas_per_s = in.size() / s;
+  std::printf("primitives: %.1f %% of the random cases feasible (checksum %.3g)\n", 100.0 * feasible / in.size(), sink);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int scenes = argc > 1 ? std::max(1, std::atoi(argv[1])) : 100;
+  const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+  if (argc > 3 && std::string(argv[3]) == "collision") {  // profiling aid: collision checks only
+    std::printf("collision check 160x120: %.0f ns\n", collisionCheckNs(camera(160, 120), scenes, seed, nullptr));
+    return 0;
+  }
+  const double budgets[] = {1.9, 5.1, 13.5, 36.0};
+  double headline = 0;
+  // "full": every candidate is generated, feasibility-tested and collision-checked (comparable
+  // to RAPPIDS' count); "pruned": the planner's default, where candidates that cannot beat the
+  // best cost are dropped before generation.
+  for (const bool prune : {false, true}) {
+    for (const bool orchard : {false, true}) {
+      for (const auto& res : {std::pair<int, int>{640, 480}, std::pair<int, int>{160, 120}}) {
+        const CameraIntrinsics k = camera(res.first, res.second);
+        for (double b : budgets) {
+          const CaseResult r = runCase(k, b, scenes, seed, orchard, prune);
+          std::printf("%s %s %dx%d %.1f ms: %.0f trajectories, %.0f pyramids per frame (median of %d scenes; "
+                      "%.0f generated+feasibility-tested, %.0f collision-checked, %.0f %% fallback)\n",
+                      prune ? "pruned" : "full", orchard ? "orchard" : "synthetic", res.first, res.second, b,
+                      r.trajectories, r.pyramids, scenes, r.generated, r.collision_checked, r.fallbacks);
+          std::fflush(stdout);
+          if (!prune && !orchard && res.first == 640 && b == 13.5) headline = r.trajectories / 13.5e-3;
+        }
+      }
+    }
+  }
+  for (const auto& res : {std::pair<int, int>{160, 120}, std::pair<int, int>{640, 480}}) {
+    double pyr = 0;
+    const double ns = collisionCheckNs(camera(res.first, res.second), std::max(1, scenes / 5), seed, &pyr);
+    std::printf("collision check %dx%d: %.0f ns per trajectory, %.1f pyramids per 1000 checks (incl. image preparation)\n",
+                res.first, res.second, ns, pyr);
+  }
+  double gc, gf;
+  primitiveThroughput(seed, gc, gf);
+  std::printf("primitives: generate + cost %.1f M/s, generate + input feasibility %.2f M/s\n", gc / 1e6, gf / 1e6);
+  std::printf("planner: %.0f trajectories/s (full pipeline, 640x480, 13.5 ms budget)\n", headline);
+  return 0;
+}

@@ -1,0 +1,559 @@
+#include "agri_fly/planning/depth_pyramid_planner.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "agri_fly/common/polynomial_trajectory.h"
+#include "agri_fly/common/random.h"
+
+namespace agri_fly {
+
+namespace {
+
+constexpr int kMaxSubdivision = 5;  // Bernstein subdivisions before a containment test gives up
+
+bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
+
+double evalPoly(const double* c, int degree, double t) {
+  double r = c[degree];
+  for (int k = degree - 1; k >= 0; --k) r = r * t + c[k];
+  return r;
+}
+
+// Roots of c (ascending, degree <= 4) in (lo, hi) where c changes sign, ascending. The roots of
+// the derivative split the interval into monotone pieces; each piece holds at most one root,
+// found by bisection to `tol`. Touching (even-multiplicity) roots are skipped: they change no
+// direction. The planner only uses these roots to choose section ends, and every section is then
+// checked in full, so their precision affects tightness, never safety.
+int signChangeRoots(const double* c, int degree, double lo, double hi, double tol, double* out) {
+  double scale = 0;
+  for (int k = 0; k <= degree; ++k) scale = std::max(scale, std::abs(c[k]));
+  if (scale == 0) return 0;
+  while (degree > 0 && std::abs(c[degree]) <= 1e-13 * scale) --degree;
+  if (degree == 0) return 0;
+  if (degree == 1) {
+    const double r = -c[0] / c[1];
+    if (r > lo && r < hi) {
+      out[0] = r;
+      return 1;
+    }
+    return 0;
+  }
+  if (degree == 2) {
+    const double disc = c[1] * c[1] - 4 * c[2] * c[0];
+    if (!(disc > 0)) return 0;
+    // Numerically stable pair of roots.
+    const double q = -0.5 * (c[1] + std::copysign(std::sqrt(disc), c[1]));
+    double r1 = q / c[2], r2 = q != 0 ? c[0] / q : r1;
+    if (r1 > r2) std::swap(r1, r2);
+    int n = 0;
+    if (r1 > lo && r1 < hi) out[n++] = r1;
+    if (r2 > lo && r2 < hi) out[n++] = r2;
+    return n;
+  }
+  double d[4];
+  for (int k = 1; k <= degree; ++k) d[k - 1] = k * c[k];
+  double breaks[6];
+  int nb = 0;
+  breaks[nb++] = lo;
+  nb += signChangeRoots(d, degree - 1, lo, hi, tol, breaks + 1);
+  breaks[nb++] = hi;
+  int n = 0;
+  for (int i = 0; i + 1 < nb; ++i) {
+    double a = breaks[i], b = breaks[i + 1];
+    double fa = evalPoly(c, degree, a), fb = evalPoly(c, degree, b);
+    if (!(fa * fb < 0)) continue;
+    // Regula falsi (Illinois) with a bisection fallback: converges in a handful of steps.
+    int side = 0;
+    for (int it = 0; it < 40 && b - a > tol; ++it) {
+      double m = (a * fb - b * fa) / (fb - fa);
+      if (!(m > a && m < b)) m = 0.5 * (a + b);
+      const double fm = evalPoly(c, degree, m);
+      if ((fm < 0) == (fa < 0)) {
+        a = m;
+        fa = fm;
+        if (side == -1) fb *= 0.5;
+        side = -1;
+      } else {
+        b = m;
+        fb = fm;
+        if (side == 1) fa *= 0.5;
+        side = 1;
+      }
+      if (fm == 0) {
+        a = b = m;
+        break;
+      }
+    }
+    out[n++] = 0.5 * (a + b);
+  }
+  return n;
+}
+
+// Control points (Bernstein, per axis) of the primitive on [t1, t2].
+struct SectionHull {
+  double b[3][6];
+};
+
+void sectionHull(const MinJerkPrimitive& p, double t1, double t2, SectionHull& h) {
+  for (int axis = 0; axis < 3; ++axis) {
+    double c[6];
+    p.positionCoefficients(axis, c);
+    quinticToBernstein(c, t1, t2, h.b[axis]);
+  }
+}
+
+// Proves, for all s in [0, 1], normal_i . p(s) >= lateral_offset for the four lateral faces and
+// p(s).z <= base, by the convex hull property of the Bernstein control points, subdividing where
+// the hull is undecided. False when it cannot be proven.
+bool hullInsidePyramid(const SectionHull& h, const Eigen::Vector3d* normals, double lateral_offset, double base,
+                       int depth) {
+  // End points (control points 0 and 5 lie on the curve) decide "outside" at once.
+  if (h.b[2][0] > base || h.b[2][5] > base) return false;
+  bool undecided = false;
+  for (int k = 1; k < 5; ++k) undecided = undecided || h.b[2][k] > base;
+  for (int i = 0; i < 4; ++i) {
+    const double nx = normals[i].x(), ny = normals[i].y(), nz = normals[i].z();
+    double d[6];
+    for (int k = 0; k < 6; ++k) d[k] = nx * h.b[0][k] + ny * h.b[1][k] + nz * h.b[2][k] - lateral_offset;
+    if (d[0] < 0 || d[5] < 0) return false;
+    for (int k = 1; k < 5; ++k) undecided = undecided || d[k] < 0;
+  }
+  if (!undecided) return true;
+  if (depth == 0) return false;
+  SectionHull left, right;
+  for (int axis = 0; axis < 3; ++axis) {
+    double w[6];
+    std::copy(h.b[axis], h.b[axis] + 6, w);
+    for (int r = 0; r < 6; ++r) {
+      left.b[axis][r] = w[0];
+      right.b[axis][5 - r] = w[5 - r];
+      for (int k = 0; k < 5 - r; ++k) w[k] = 0.5 * (w[k] + w[k + 1]);
+    }
+  }
+  return hullInsidePyramid(left, normals, lateral_offset, base, depth - 1) &&
+         hullInsidePyramid(right, normals, lateral_offset, base, depth - 1);
+}
+
+// Inward unit normals of the planes through the camera centre and the pixel edges u = u_edge
+// (left/right) and v = v_edge (top/bottom).
+void faceNormals(const CameraIntrinsics& k, double u_left, double u_right, double v_top, double v_bottom,
+                 Eigen::Vector3d out[4]) {
+  out[0] = Eigen::Vector3d(1, 0, -(u_left - k.cx) / k.fx).normalized();
+  out[1] = Eigen::Vector3d(-1, 0, (u_right - k.cx) / k.fx).normalized();
+  out[2] = Eigen::Vector3d(0, 1, -(v_top - k.cy) / k.fy).normalized();
+  out[3] = Eigen::Vector3d(0, -1, (v_bottom - k.cy) / k.fy).normalized();
+}
+
+}  // namespace
+
+std::string CameraIntrinsics::validate() const {
+  std::ostringstream why;
+  if (width <= 0 || height <= 0) why << "image size must be positive (got " << width << "x" << height << ")";
+  else if (!(fx > 0) || !(fy > 0) || !std::isfinite(fx) || !std::isfinite(fy))
+    why << "focal lengths must be finite and > 0 (got fx " << fx << ", fy " << fy << ")";
+  else if (!std::isfinite(cx) || !std::isfinite(cy)) why << "principal point must be finite";
+  return why.str();
+}
+
+double ProgressRateCost::evaluate(const Eigen::Vector3d& start, const Eigen::Vector3d& end, double T) const {
+  return -((start - goal_).norm() - (end - goal_).norm()) / T;
+}
+
+std::string DepthPyramidPlannerParams::validate() const {
+  std::ostringstream why;
+  const std::string lim = limits.validate();
+  if (!lim.empty()) return "limits." + lim;
+  auto positive = [&](const char* name, double v) {
+    if (why.tellp() == 0 && !(v > 0 && std::isfinite(v))) why << name << " must be finite and > 0 (got " << v << ")";
+  };
+  positive("vehicle_radius_m", vehicle_radius_m);
+  positive("min_end_depth_m", min_end_depth_m);
+  positive("min_duration_s", min_duration_s);
+  positive("no_return_depth_m", no_return_depth_m);
+  positive("brake_deceleration_mps2", brake_deceleration_mps2);
+  positive("min_brake_duration_s", min_brake_duration_s);
+  if (why.tellp() != 0) return why.str();
+  if (!(max_end_depth_m >= min_end_depth_m) || !std::isfinite(max_end_depth_m))
+    why << "max_end_depth_m must be finite and >= min_end_depth_m (got " << max_end_depth_m << ")";
+  else if (!(max_duration_s >= min_duration_s) || !std::isfinite(max_duration_s))
+    why << "max_duration_s must be finite and >= min_duration_s (got " << max_duration_s << ")";
+  else if (!(central_fraction > 0 && central_fraction <= 1))
+    why << "central_fraction must be in (0, 1] (got " << central_fraction << ")";
+  else if (!(max_speed_per_axis_mps >= 0) || !std::isfinite(max_speed_per_axis_mps))
+    why << "max_speed_per_axis_mps must be finite and >= 0 (got " << max_speed_per_axis_mps << ")";
+  else if (max_candidates < 0) why << "max_candidates must be >= 0 (got " << max_candidates << ")";
+  else if (max_pyramids < 1) why << "max_pyramids must be >= 1 (got " << max_pyramids << ")";
+  else if (fov_margin_px < 0) why << "fov_margin_px must be >= 0 (got " << fov_margin_px << ")";
+  else if (pyramid_grid_stride_px < 0)
+    why << "pyramid_grid_stride_px must be >= 0 (0 = auto) (got " << pyramid_grid_stride_px << ")";
+  else if (!(near_field_margin_m >= 0) || !std::isfinite(near_field_margin_m))
+    why << "near_field_margin_m must be finite and >= 0 (got " << near_field_margin_m << ")";
+  else if (!(min_valid_pixel_fraction >= 0 && min_valid_pixel_fraction <= 1))
+    why << "min_valid_pixel_fraction must be in [0, 1] (got " << min_valid_pixel_fraction << ")";
+  else if (!(goal_reach_distance_m >= 0) || !std::isfinite(goal_reach_distance_m))
+    why << "goal_reach_distance_m must be finite and >= 0 (got " << goal_reach_distance_m << ")";
+  else if (!(goal_sample_fraction >= 0 && goal_sample_fraction <= 1))
+    why << "goal_sample_fraction must be in [0, 1] (got " << goal_sample_fraction << ")";
+  else if (!(goal_sample_stddev_m >= 0) || !std::isfinite(goal_sample_stddev_m))
+    why << "goal_sample_stddev_m must be finite and >= 0 (got " << goal_sample_stddev_m << ")";
+  else if (stop_check_interval < 1) why << "stop_check_interval must be >= 1 (got " << stop_check_interval << ")";
+  else if (recorded_candidates < 0) why << "recorded_candidates must be >= 0 (got " << recorded_candidates << ")";
+  return why.str();
+}
+
+DepthPyramidPlanner::DepthPyramidPlanner(const DepthPyramidPlannerParams& params) : params_(params) {
+  const std::string why = params.validate();
+  if (!why.empty()) throw std::invalid_argument("DepthPyramidPlannerParams: " + why);
+  pyramids_.reserve(params.max_pyramids);
+  recorded_.reserve(params.recorded_candidates);
+}
+
+std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const CameraIntrinsics& k) {
+  pyramids_.clear();
+  valid_pixels_ = 0;
+  near_field_depth_m_ = -std::numeric_limits<double>::infinity();
+  std::string why = k.validate();
+  if (!why.empty()) return "camera intrinsics: " + why;
+  if (depth.data == nullptr || depth.width <= 0 || depth.height <= 0) return "depth image is empty";
+  if (depth.width != k.width || depth.height != k.height) {
+    std::ostringstream s;
+    s << "depth image is " << depth.width << "x" << depth.height << " but camera info says " << k.width << "x"
+      << k.height;
+    return s.str();
+  }
+  const int stride = depth.row_stride > 0 ? depth.row_stride : depth.width;
+  if (stride < depth.width) return "depth image row stride is shorter than its width";
+  intrinsics_ = k;
+  stride_ = params_.pyramid_grid_stride_px > 0 ? params_.pyramid_grid_stride_px
+                                               : std::max(1, static_cast<int>(std::lround(k.width / 160.0)));
+  grid_w_ = (k.width + stride_ - 1) / stride_;
+  grid_h_ = (k.height + stride_ - 1) / stride_;
+  const float far = static_cast<float>(params_.no_return_depth_m);
+  depth_.assign(static_cast<std::size_t>(grid_w_) * grid_h_, far);
+  float min_depth = far;
+  // Each grid cell keeps the nearest depth of its stride x stride block, so a rectangle of cells
+  // is free wherever the full-resolution rectangle it covers is (conservative by construction).
+  for (int v = 0; v < k.height; ++v) {
+    const float* row = depth.data + static_cast<std::size_t>(v) * stride;
+    float* out = depth_.data() + static_cast<std::size_t>(v / stride_) * grid_w_;
+    for (int u = 0; u < k.width; ++u) {
+      const float d = row[u];
+      if (std::isfinite(d) && d > 0.0f) {
+        ++valid_pixels_;
+        min_depth = std::min(min_depth, d);
+        float& cell = out[u / stride_];
+        cell = std::min(cell, d);
+      }
+    }
+  }
+  if (valid_pixels_ == 0) return "depth image has no valid pixel (all NaN, zero or inf)";
+  if (valid_pixels_ < params_.min_valid_pixel_fraction * k.width * k.height) {
+    std::ostringstream s;
+    s << "depth image has only " << valid_pixels_ << " valid pixels (min_valid_pixel_fraction "
+      << params_.min_valid_pixel_fraction << ")";
+    return s.str();
+  }
+  min_depth_m_ = min_depth;
+  // Every observed point has z >= min_depth, so anything shallower than min_depth - radius clears
+  // them all; this is what lets a trajectory leave the pyramids' apex region.
+  near_field_depth_m_ = min_depth_m_ - params_.vehicle_radius_m;
+  faceNormals(k, -0.5, k.width - 0.5, -0.5, k.height - 0.5, fov_normals_);
+  return "";
+}
+
+bool DepthPyramidPlanner::buildPyramid(const Eigen::Vector3d& seed, DepthPyramid& out) const {
+  const CameraIntrinsics& k = intrinsics_;
+  if (!(seed.z() > 0)) return false;
+  const double u = k.fx * seed.x() / seed.z() + k.cx, v = k.fy * seed.y() / seed.z() + k.cy;
+  if (!(u >= -0.5 && u < k.width - 0.5 && v >= -0.5 && v < k.height - 0.5)) return false;
+  const int m = (params_.fov_margin_px + stride_ - 1) / stride_;  // margin in grid cells
+  const int lo_u = m, hi_u = grid_w_ - 1 - m, lo_v = m, hi_v = grid_h_ - 1 - m;
+  if (lo_u > hi_u || lo_v > hi_v) return false;
+  const int fu = std::clamp(static_cast<int>(std::floor(u + 0.5)), 0, k.width - 1);
+  const int fv = std::clamp(static_cast<int>(std::floor(v + 0.5)), 0, k.height - 1);
+  if (fu / stride_ < lo_u || fu / stride_ > hi_u || fv / stride_ < lo_v || fv / stride_ > hi_v) return false;
+  const int iu = fu / stride_, iv = fv / stride_;
+  // Pixels must lie deeper than the seed by the radius so the base (min depth - radius) is
+  // behind the seed point.
+  const float threshold = static_cast<float>(seed.z() + params_.vehicle_radius_m);
+  const float* img = depth_.data();
+  const int w = grid_w_;
+  float dmin = img[iv * w + iu];
+  if (!(dmin > threshold)) return false;
+  int u0 = iu, u1 = iu, v0 = iv, v1 = iv;
+  bool left = false, right = false, top = false, bottom = false;
+  auto column = [&](int uc, float& mn) {
+    for (int r = v0; r <= v1; ++r) {
+      const float d = img[r * w + uc];
+      if (!(d > threshold)) return false;
+      mn = std::min(mn, d);
+    }
+    return true;
+  };
+  auto row = [&](int vr, float& mn) {
+    const float* p = img + vr * w;
+    for (int c = u0; c <= u1; ++c) {
+      const float d = p[c];
+      if (!(d > threshold)) return false;
+      mn = std::min(mn, d);
+    }
+    return true;
+  };
+  // Grow one pixel per side per round, so the rectangle stays roughly centred on the seed.
+  while (!(left && right && top && bottom)) {
+    float mn = dmin;
+    if (!left) {
+      if (u0 > lo_u && column(u0 - 1, mn)) --u0, dmin = mn;
+      else left = true;
+    }
+    mn = dmin;
+    if (!right) {
+      if (u1 < hi_u && column(u1 + 1, mn)) ++u1, dmin = mn;
+      else right = true;
+    }
+    mn = dmin;
+    if (!top) {
+      if (v0 > lo_v && row(v0 - 1, mn)) --v0, dmin = mn;
+      else top = true;
+    }
+    mn = dmin;
+    if (!bottom) {
+      if (v1 < hi_v && row(v1 + 1, mn)) ++v1, dmin = mn;
+      else bottom = true;
+    }
+  }
+  // Back to full-resolution pixels: the faces pass through the outer edges of the cells.
+  out.u_min = u0 * stride_;
+  out.u_max = std::min(u1 * stride_ + stride_ - 1, k.width - 1);
+  out.v_min = v0 * stride_;
+  out.v_max = std::min(v1 * stride_ + stride_ - 1, k.height - 1);
+  out.base_depth_m = dmin - params_.vehicle_radius_m;
+  faceNormals(k, out.u_min - 0.5, out.u_max + 0.5, out.v_min - 0.5, out.v_max + 0.5, out.normals);
+  return true;
+}
+
+bool DepthPyramidPlanner::sectionFree(const MinJerkPrimitive& p, double t1, double t2) {
+  const double r = params_.vehicle_radius_m;
+  SectionHull hull;
+  // Near field: shallower than every observed point minus the radius, and inside the field of
+  // view widened by near_field_margin_m (the start sits just behind the camera).
+  auto nearFree = [&](double a, double b) {
+    sectionHull(p, a, b, hull);
+    return hullInsidePyramid(hull, fov_normals_, -params_.near_field_margin_m, near_field_depth_m_, kMaxSubdivision);
+  };
+  const double z1 = p.position(t1).z(), z2 = p.position(t2).z();
+  const double nf = near_field_depth_m_;
+  if (std::max(z1, z2) <= nf) return nearFree(t1, t2);
+  double ta = t1, tb = t2;
+  if (std::min(z1, z2) < nf) {
+    // The section is depth-monotone: one crossing of the near-field depth. Any split time is
+    // safe (both parts are checked); bisection to 1e-3 of the section only keeps it tight.
+    double zc[6];
+    p.positionCoefficients(2, zc);
+    double a = t1, b = t2;
+    const bool rising = z1 < z2;
+    const double tol = 1e-3 * (t2 - t1);
+    while (b - a > tol) {
+      const double m = 0.5 * (a + b);
+      if ((evalPoly(zc, 5, m) < nf) == rising) a = m;
+      else b = m;
+    }
+    const double tc = rising ? a : b;  // the near part ends on the near side
+    if (rising) {
+      if (!nearFree(t1, tc)) return false;
+      ta = tc;
+    } else {
+      if (!nearFree(tc, t2)) return false;
+      tb = tc;
+    }
+  }
+  sectionHull(p, ta, tb, hull);
+  const Eigen::Vector3d pa = p.position(ta), pb = p.position(tb);
+  auto inside = [&](const DepthPyramid& pyr) {
+    // End points first: most pyramids fail on them, at a fraction of the hull test's cost.
+    if (pa.z() > pyr.base_depth_m || pb.z() > pyr.base_depth_m) return false;
+    for (int i = 0; i < 4; ++i)
+      if (pyr.normals[i].dot(pa) < r || pyr.normals[i].dot(pb) < r) return false;
+    return hullInsidePyramid(hull, pyr.normals, r, pyr.base_depth_m, kMaxSubdivision);
+  };
+  for (const DepthPyramid& pyr : pyramids_)
+    if (inside(pyr)) return true;
+  if (static_cast<int>(pyramids_.size()) >= params_.max_pyramids) return false;
+  const Eigen::Vector3d& deepest = pa.z() > pb.z() ? pa : pb;
+  // A pyramid grown from a seed that an existing pyramid already holds would cover much the same
+  // free space the section just failed to fit in: skip the (image-scanning) build.
+  // (Tested on the seed's projection, without the radius margin, so seeds near a face count.)
+  for (const DepthPyramid& pyr : pyramids_) {
+    bool holds = deepest.z() <= pyr.base_depth_m;
+    for (int i = 0; i < 4 && holds; ++i) holds = pyr.normals[i].dot(deepest) >= 0;
+    if (holds) return false;
+  }
+  DepthPyramid fresh;
+  if (!buildPyramid(deepest, fresh)) return false;
+  pyramids_.push_back(fresh);
+  return inside(pyramids_.back());
+}
+
+bool DepthPyramidPlanner::checkCollision(const MinJerkPrimitive& p) {
+  if (depth_.empty() || !std::isfinite(near_field_depth_m_)) return false;
+  const double T = p.duration();
+  {
+    // O(1) early out: an end point deeper than its pixel's depth minus the radius is in no
+    // pyramid (their bases are at most that deep) nor in the near field, so it cannot be proven.
+    const Eigen::Vector3d e = p.position(T);
+    if (e.z() > near_field_depth_m_) {
+      if (!(e.z() > 0)) return false;  // behind the camera and outside the near field
+      const CameraIntrinsics& k = intrinsics_;
+      const double u = std::floor(k.fx * e.x() / e.z() + k.cx + 0.5), v = std::floor(k.fy * e.y() / e.z() + k.cy + 0.5);
+      if (!(u >= 0 && u < k.width && v >= 0 && v < k.height)) return false;
+      const std::size_t cell = static_cast<std::size_t>(v) / stride_ * grid_w_ + static_cast<std::size_t>(u) / stride_;
+      if (e.z() > depth_[cell] - params_.vehicle_radius_m) return false;
+    }
+  }
+  // Split where the depth changes direction, so each section's deepest point is an end point.
+  double c[6];
+  p.positionCoefficients(2, c);
+  const double dz[5] = {c[1], 2 * c[2], 3 * c[3], 4 * c[4], 5 * c[5]};
+  double splits[4];
+  int n = 0;
+  // Fast path: when the Bernstein hull of dz/dt keeps one sign the depth is monotone (the usual
+  // case for a forward flight) and no roots are needed.
+  const double dz5[6] = {dz[0], dz[1], dz[2], dz[3], dz[4], 0.0};
+  double bz[6];
+  quinticToBernstein(dz5, 0.0, T, bz);
+  const double bz_min = *std::min_element(bz, bz + 6), bz_max = *std::max_element(bz, bz + 6);
+  if (bz_min < 0 && bz_max > 0) n = signChangeRoots(dz, 4, 0.0, T, 1e-4 * T, splits);
+  double t_prev = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double t_next = i < n ? splits[i] : T;
+    if (t_next > t_prev && !sectionFree(p, t_prev, t_next)) return false;
+    t_prev = t_next;
+  }
+  return true;
+}
+
+MinJerkPrimitive DepthPyramidPlanner::brakingTrajectory(const PlannerStartState& s, const Eigen::Vector3d& g) const {
+  MinJerkPrimitive p;
+  const Eigen::Vector3d v = finite(s.velocity_mps) ? s.velocity_mps : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d a = finite(s.acceleration_mps2) ? s.acceleration_mps2 : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d pos = finite(s.position_m) ? s.position_m : Eigen::Vector3d::Zero();
+  p.reset(pos, v, a, finite(g) ? g : Eigen::Vector3d(0, 0, 0));
+  p.setGoalVelocity(Eigen::Vector3d::Zero());
+  p.setGoalAcceleration(Eigen::Vector3d::Zero());
+  p.generate(std::max(params_.min_brake_duration_s, v.norm() / params_.brake_deceleration_mps2));
+  return p;
+}
+
+PlanResult DepthPyramidPlanner::plan(const DepthImageView& depth, const CameraIntrinsics& k,
+                                     const PlannerStartState& start, const Eigen::Vector3d& gravity,
+                                     const Eigen::Vector3d& goal, std::uint64_t seed, const CandidateCost* cost,
+                                     const std::function<bool()>& stop) {
+  PlanResult result;
+  recorded_.clear();
+  std::string why = prepareFrame(depth, k);
+  result.stats.valid_pixels = valid_pixels_;
+  if (why.empty() && !(finite(start.position_m) && finite(start.velocity_mps) && finite(start.acceleration_mps2)))
+    why = "start state is not finite";
+  if (why.empty() && !finite(goal)) why = "goal is not finite";
+  if (why.empty() && !finite(gravity)) why = "gravity is not finite";
+  if (!why.empty()) {
+    result.trajectory = brakingTrajectory(start, gravity);
+    result.fallback_reason = why;
+    return result;
+  }
+  const ProgressRateCost default_cost(goal);
+  const CandidateCost& J = cost ? *cost : default_cost;
+  Random rng(seed);
+
+  const double f = params_.central_fraction;
+  const double u_lo = 0.5 * (1 - f) * k.width - 0.5, u_hi = 0.5 * (1 + f) * k.width - 0.5;
+  const double v_lo = 0.5 * (1 - f) * k.height - 0.5, v_hi = 0.5 * (1 + f) * k.height - 0.5;
+  bool goal_reachable = (goal - start.position_m).norm() < params_.goal_reach_distance_m;
+  if (!goal_reachable && goal.z() > 0 && goal.z() <= params_.max_end_depth_m) {
+    const double gu = k.fx * goal.x() / goal.z() + k.cx, gv = k.fy * goal.y() / goal.z() + k.cy;
+    goal_reachable = gu >= -0.5 && gu < k.width - 0.5 && gv >= -0.5 && gv < k.height - 0.5;
+  }
+  const double goal_fraction = goal_reachable ? params_.goal_sample_fraction : 0.0;
+
+  MinJerkPrimitive candidate;
+  double best_cost = std::numeric_limits<double>::infinity();
+  bool found = false;
+  PlanStatistics& st = result.stats;
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  for (int n = 0; n < params_.max_candidates; ++n) {
+    if (stop && n % params_.stop_check_interval == 0 && stop()) break;
+    ++st.candidates;
+    Eigen::Vector3d end;
+    if (goal_fraction > 0 && rng.uniform() < goal_fraction) {
+      end = goal + rng.gaussian3(params_.goal_sample_stddev_m);
+    } else {
+      const double u = rng.uniform(u_lo, u_hi), v = rng.uniform(v_lo, v_hi);
+      const double d = rng.uniform(params_.min_end_depth_m, params_.max_end_depth_m);
+      end = Eigen::Vector3d((u - k.cx) * d / k.fx, (v - k.cy) * d / k.fy, d);
+    }
+    const double T = rng.uniform(params_.min_duration_s, params_.max_duration_s);
+    const bool record = static_cast<int>(recorded_.size()) < params_.recorded_candidates;
+    const double c = J.evaluate(start.position_m, end, T);
+    if (params_.prune_by_cost && !(c < best_cost)) {
+      ++st.rejected_cost;
+      if (record) recorded_.push_back({end, T, 0});
+      continue;
+    }
+    candidate.reset(start.position_m, start.velocity_mps, start.acceleration_mps2, gravity);
+    candidate.setGoalPosition(end);
+    candidate.setGoalVelocity(zero);
+    candidate.setGoalAcceleration(zero);
+    candidate.generate(T);
+    if (candidate.checkInputFeasibility(params_.limits) != InputFeasibility::Feasible ||
+        (params_.max_speed_per_axis_mps > 0 && !candidate.velocityWithin(params_.max_speed_per_axis_mps))) {
+      ++st.rejected_input;
+      if (record) recorded_.push_back({end, T, 1});
+      continue;
+    }
+    ++st.collision_checked;
+    if (!checkCollision(candidate)) {
+      ++st.rejected_collision;
+      if (record) recorded_.push_back({end, T, 2});
+      continue;
+    }
+    if (record) recorded_.push_back({end, T, 3});
+    ++st.collision_free;
+    if (!(c < best_cost)) continue;
+    ++st.improved;
+    best_cost = c;
+    result.trajectory = candidate;
+    found = true;
+  }
+  st.pyramids = static_cast<int>(pyramids_.size());
+  if (found) {
+    result.fallback = false;
+    result.cost = best_cost;
+  } else {
+    result.trajectory = brakingTrajectory(start, gravity);
+    std::ostringstream s;
+    s << "no collision-free candidate among " << st.candidates << " (" << st.rejected_input
+      << " not input-feasible, " << st.rejected_collision << " in collision)";
+    result.fallback_reason = s.str();
+  }
+  return result;
+}
+
+PolynomialSegment transformedSegment(const MinJerkPrimitive& p, const Eigen::Matrix3d& R, const Eigen::Vector3d& t) {
+  PolynomialSegment seg;
+  seg.duration_s = p.duration();
+  double c[3][6];
+  for (int axis = 0; axis < 3; ++axis) p.positionCoefficients(axis, c[axis]);
+  for (int row = 0; row < 3; ++row) {
+    seg.position_coefficients[row].assign(6, 0.0);
+    for (int k = 0; k < 6; ++k)
+      seg.position_coefficients[row][k] = R(row, 0) * c[0][k] + R(row, 1) * c[1][k] + R(row, 2) * c[2][k];
+    seg.position_coefficients[row][0] += t[row];
+  }
+  return seg;
+}
+
+}  // namespace agri_fly

@@ -1,0 +1,49 @@
+#include "agri_fly/planning/planner_config.h"
+
+#include "agri_fly/common/yaml_reader.h"
+
+namespace agri_fly {
+
+DepthPyramidPlannerParams loadDepthPyramidPlannerParams(const YamlReader& r) {
+  DepthPyramidPlannerParams p;
+  InputLimits& l = p.limits;
+  l.min_thrust_mps2 = r.getDouble("min_thrust_mps2", l.min_thrust_mps2);
+  l.max_thrust_mps2 = r.getDouble("max_thrust_mps2", l.max_thrust_mps2);
+  l.max_body_rate_radps = r.getDouble("max_body_rate_radps", l.max_body_rate_radps);
+  l.min_section_s = r.getDouble("feasibility_min_section_s", l.min_section_s);
+  p.vehicle_radius_m = r.getDouble("vehicle_radius_m", p.vehicle_radius_m);
+  p.max_speed_per_axis_mps = r.getDouble("max_speed_per_axis_mps", p.max_speed_per_axis_mps);
+  p.min_end_depth_m = r.getDouble("min_end_depth_m", p.min_end_depth_m);
+  p.max_end_depth_m = r.getDouble("max_end_depth_m", p.max_end_depth_m);
+  p.min_duration_s = r.getDouble("min_duration_s", p.min_duration_s);
+  p.max_duration_s = r.getDouble("max_duration_s", p.max_duration_s);
+  p.central_fraction = r.getDouble("central_fraction", p.central_fraction);
+  p.max_candidates = r.getInt("max_candidates", p.max_candidates);
+  p.max_pyramids = r.getInt("max_pyramids", p.max_pyramids);
+  p.no_return_depth_m = r.getDouble("no_return_depth_m", p.no_return_depth_m);
+  p.fov_margin_px = r.getInt("fov_margin_px", p.fov_margin_px);
+  p.pyramid_grid_stride_px = r.getInt("pyramid_grid_stride_px", p.pyramid_grid_stride_px);
+  p.near_field_margin_m = r.getDouble("near_field_margin_m", p.near_field_margin_m);
+  p.min_valid_pixel_fraction = r.getDouble("min_valid_pixel_fraction", p.min_valid_pixel_fraction);
+  p.goal_reach_distance_m = r.getDouble("goal_reach_distance_m", p.goal_reach_distance_m);
+  p.goal_sample_fraction = r.getDouble("goal_sample_fraction", p.goal_sample_fraction);
+  p.goal_sample_stddev_m = r.getDouble("goal_sample_stddev_m", p.goal_sample_stddev_m);
+  p.brake_deceleration_mps2 = r.getDouble("brake_deceleration_mps2", p.brake_deceleration_mps2);
+  p.min_brake_duration_s = r.getDouble("min_brake_duration_s", p.min_brake_duration_s);
+  p.stop_check_interval = r.getInt("stop_check_interval", p.stop_check_interval);
+  p.recorded_candidates = r.getInt("recorded_candidates", p.recorded_candidates);
+  p.prune_by_cost = r.getBool("prune_by_cost", p.prune_by_cost);
+  const std::string why = p.validate();
+  if (!why.empty()) {
+    // Name the offending key: validate() starts its reason with the field name.
+    std::string field = why.substr(0, why.find(' '));
+    if (field.rfind("limits.", 0) == 0) {
+      field = field.substr(7);
+      if (field == "min_section_s") field = "feasibility_min_section_s";
+    }
+    r.fail(field, why);
+  }
+  return p;
+}
+
+}  // namespace agri_fly

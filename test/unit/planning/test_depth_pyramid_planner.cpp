@@ -1,0 +1,395 @@
+// The pyramid planner against brute force and closed-loop flights through analytic forests.
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "agri_fly/common/polynomial_trajectory.h"
+#include "agri_fly/common/random.h"
+#include "agri_fly/planning/depth_pyramid_planner.h"
+
+namespace agri_fly {
+namespace {
+
+const float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+CameraIntrinsics makeCamera(int w, int h, double hfov_deg = 87.0) {
+  CameraIntrinsics k;
+  k.width = w;
+  k.height = h;
+  k.fx = k.fy = 0.5 * w / std::tan(0.5 * hfov_deg * M_PI / 180.0);
+  k.cx = 0.5 * w - 0.5;
+  k.cy = 0.5 * h - 0.5;
+  return k;
+}
+
+DepthImageView view(const std::vector<float>& d, const CameraIntrinsics& k) {
+  DepthImageView v;
+  v.data = d.data();
+  v.width = k.width;
+  v.height = k.height;
+  return v;
+}
+
+Eigen::Vector3d backProject(const CameraIntrinsics& k, int u, int v, double z) {
+  return Eigen::Vector3d((u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z);
+}
+
+// Camera-frame gravity when the optical axis is horizontal (y points down).
+const Eigen::Vector3d kGravityCam(0, 9.80665, 0);
+
+// --- Conservative collision checking against brute force ------------------------------------
+
+// A random depth image: a far background with holes plus a few fronto-parallel boxes.
+std::vector<float> randomDepthImage(Random& rng, const CameraIntrinsics& k) {
+  std::vector<float> d(k.width * k.height);
+  const float background = static_cast<float>(rng.uniform(3.0, 10.0));
+  for (float& x : d) x = rng.bernoulli(0.05) ? kNaN : background;
+  const int boxes = rng.uniformInt(0, 4);
+  for (int b = 0; b < boxes; ++b) {
+    const int u0 = rng.uniformInt(0, k.width - 1), v0 = rng.uniformInt(0, k.height - 1);
+    const int u1 = std::min(k.width - 1, u0 + rng.uniformInt(0, k.width / 2));
+    const int v1 = std::min(k.height - 1, v0 + rng.uniformInt(0, k.height));
+    const float z = static_cast<float>(rng.uniform(0.6, 4.0));
+    for (int v = v0; v <= v1; ++v)
+      for (int u = u0; u <= u1; ++u) d[v * k.width + u] = std::min(d[v * k.width + u], z);
+  }
+  return d;
+}
+
+void bruteForceCollisionCheck(int grid_stride, int trials, std::uint64_t seed) {
+  const CameraIntrinsics k = makeCamera(40, 30);
+  DepthPyramidPlannerParams params;
+  params.pyramid_grid_stride_px = grid_stride;
+  DepthPyramidPlanner planner(params);
+  const double r = params.vehicle_radius_m;
+  Random rng(seed);
+  int reported_free = 0, truly_free = 0, false_alarms = 0;
+  std::vector<Eigen::Vector3d> points;
+  for (int trial = 0; trial < trials; ++trial) {
+    const std::vector<float> depth = randomDepthImage(rng, k);
+    ASSERT_EQ(planner.prepareFrame(view(depth, k), k), "");
+    points.clear();
+    for (int v = 0; v < k.height; ++v)
+      for (int u = 0; u < k.width; ++u) {
+        const float z = depth[v * k.width + u];
+        if (std::isfinite(z)) points.push_back(backProject(k, u, v, z));
+      }
+    MinJerkPrimitive p;
+    const Eigen::Vector3d start(0, 0, rng.uniform(-0.1, 0.0));
+    p.reset(start, Eigen::Vector3d(rng.symmetric(1), rng.symmetric(1), rng.uniform(0, 3)),
+            Eigen::Vector3d(rng.symmetric(2), rng.symmetric(2), rng.symmetric(2)), kGravityCam);
+    const double ez = rng.uniform(0.5, 4.0);
+    p.setGoalPosition(backProject(k, rng.uniformInt(0, k.width - 1), rng.uniformInt(0, k.height - 1), ez));
+    p.setGoalVelocity(Eigen::Vector3d::Zero());
+    p.setGoalAcceleration(Eigen::Vector3d::Zero());
+    p.generate(rng.uniform(1.0, 3.0));
+    const bool free = planner.checkCollision(p);
+    double clearance = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 150; ++i) {
+      const Eigen::Vector3d x = p.position(p.duration() * i / 150);
+      for (const Eigen::Vector3d& q : points) clearance = std::min(clearance, (x - q).squaredNorm());
+    }
+    clearance = std::sqrt(clearance);
+    if (free) {
+      ++reported_free;
+      EXPECT_GE(clearance, r - 1e-9) << "trial " << trial;
+    }
+    if (clearance >= r) {
+      ++truly_free;
+      if (!free) ++false_alarms;
+    }
+  }
+  std::printf("collision check (grid stride %d): %d/%d reported free, %d with clearance >= radius; "
+              "false-alarm rate %.1f %%\n", grid_stride, reported_free, trials, truly_free,
+              100.0 * false_alarms / std::max(1, truly_free));
+  // Both outcomes must occur in the sample, or the test shows nothing.
+  EXPECT_GT(reported_free, trials / 20);
+  EXPECT_LT(reported_free, trials);
+}
+
+TEST(DepthPyramidPlanner, CollisionCheckIsConservativeAgainstBruteForce) { bruteForceCollisionCheck(1, 10000, 21); }
+
+// Pyramids grown on a coarse grid of block minima (as at 640x480) stay conservative.
+TEST(DepthPyramidPlanner, CoarseGridCollisionCheckIsConservative) { bruteForceCollisionCheck(3, 3000, 22); }
+
+// --- Closed loop through a cylinder forest --------------------------------------------------
+
+struct Cylinder {
+  double x, y, radius;
+};
+
+struct Forest {
+  std::vector<Cylinder> trees;
+  Eigen::Vector3d goal;
+};
+
+Forest makeForest(std::uint64_t seed, int count) {
+  Random rng(seed);
+  Forest f;
+  f.goal = Eigen::Vector3d(16, 0, 1.5);
+  while (static_cast<int>(f.trees.size()) < count) {
+    Cylinder c{rng.uniform(3, 13), rng.uniform(-4, 4), rng.uniform(0.1, 0.25)};
+    bool ok = true;
+    for (const Cylinder& o : f.trees) ok = ok && std::hypot(o.x - c.x, o.y - c.y) > o.radius + c.radius + 0.8;
+    if (ok) f.trees.push_back(c);
+  }
+  return f;
+}
+
+// Camera optical frame -> world, camera looking along world +x (x right = -y, y down = -z).
+Eigen::Matrix3d worldFromCamera() {
+  Eigen::Matrix3d R;
+  R.col(0) = Eigen::Vector3d(0, -1, 0);
+  R.col(1) = Eigen::Vector3d(0, 0, -1);
+  R.col(2) = Eigen::Vector3d(1, 0, 0);
+  return R;
+}
+
+// z-depth of the first hit of the ray through each pixel: vertical cylinders and the ground z=0.
+void renderForest(const Forest& f, const Eigen::Vector3d& camera, const CameraIntrinsics& k, std::vector<float>& out) {
+  const Eigen::Matrix3d R = worldFromCamera();
+  out.assign(k.width * k.height, kNaN);
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < k.width; ++u) {
+      const Eigen::Vector3d d = R * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);  // depth == ray parameter
+      double best = 10.0;
+      if (d.z() < 0) best = std::min(best, -camera.z() / d.z());
+      const double a = d.x() * d.x() + d.y() * d.y();
+      for (const Cylinder& c : f.trees) {
+        const double ox = camera.x() - c.x, oy = camera.y() - c.y;
+        const double b = ox * d.x() + oy * d.y(), cc = ox * ox + oy * oy - c.radius * c.radius;
+        const double disc = b * b - a * cc;
+        if (disc < 0) continue;
+        const double t = (-b - std::sqrt(disc)) / a;
+        if (t > 0) best = std::min(best, t);
+      }
+      if (best < 10.0) out[v * k.width + u] = static_cast<float>(best);
+    }
+}
+
+double clearance(const Forest& f, const Eigen::Vector3d& p) {
+  double c = p.z();  // ground
+  for (const Cylinder& t : f.trees) c = std::min(c, std::hypot(p.x() - t.x, p.y() - t.y) - t.radius);
+  return c;
+}
+
+struct FlightLog {
+  bool reached = false;
+  double min_clearance = std::numeric_limits<double>::infinity();
+  int frames = 0, fallbacks = 0;
+  std::vector<Eigen::Vector3d> positions;
+};
+
+// Render, plan, follow the plan perfectly for one frame period, repeat.
+FlightLog fly(const Forest& forest, std::uint64_t seed, int max_frames = 600) {
+  const CameraIntrinsics k = makeCamera(160, 120);
+  DepthPyramidPlannerParams params;
+  params.max_candidates = 1500;
+  DepthPyramidPlanner planner(params);
+  const Eigen::Matrix3d R = worldFromCamera();
+  const Eigen::Vector3d camera_offset(0.1, 0, 0);  // camera 0.1 m ahead of the body origin
+  const Eigen::Vector3d gravity = R.transpose() * Eigen::Vector3d(0, 0, -9.80665);
+  Eigen::Vector3d p(0, 0, 1.5), v = Eigen::Vector3d::Zero(), a = Eigen::Vector3d::Zero();
+  const double dt = 1.0 / 15.0;
+  FlightLog log;
+  std::vector<float> depth;
+  for (int frame = 0; frame < max_frames; ++frame) {
+    const Eigen::Vector3d camera = p + camera_offset;
+    renderForest(forest, camera, k, depth);
+    PlannerStartState s;
+    s.position_m = R.transpose() * (p - camera);
+    s.velocity_mps = R.transpose() * v;
+    s.acceleration_mps2 = R.transpose() * a;
+    const PlanResult plan = planner.plan(view(depth, k), k, s, gravity, R.transpose() * (forest.goal - camera),
+                                         Random::deriveSeed(seed, frame));
+    log.fallbacks += plan.fallback;
+    for (int i = 1; i <= 10; ++i) {
+      const double t = std::min(dt * i / 10, plan.trajectory.duration());
+      log.min_clearance = std::min(log.min_clearance, clearance(forest, R * plan.trajectory.position(t) + camera));
+    }
+    const double t = std::min(dt, plan.trajectory.duration());
+    p = R * plan.trajectory.position(t) + camera;
+    v = t < dt ? Eigen::Vector3d::Zero() : Eigen::Vector3d(R * plan.trajectory.velocity(t));
+    a = t < dt ? Eigen::Vector3d::Zero() : Eigen::Vector3d(R * plan.trajectory.acceleration(t));
+    log.positions.push_back(p);
+    log.frames = frame + 1;
+    if ((p - forest.goal).norm() < 0.3 && v.norm() < 0.5) {
+      log.reached = true;
+      break;
+    }
+  }
+  return log;
+}
+
+TEST(DepthPyramidPlanner, ClosedLoopReachesGoalsThroughCylinderForests) {
+  const double physical_radius = 0.116;
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Forest forest = makeForest(100 + seed, 14);
+    const FlightLog log = fly(forest, seed);
+    std::printf("forest %d: reached %d in %d frames (%.1f s), %d fallbacks, min clearance %.3f m\n",
+                static_cast<int>(seed), log.reached, log.frames, log.frames / 15.0, log.fallbacks, log.min_clearance);
+    EXPECT_TRUE(log.reached) << "seed " << seed << " stopped at " << log.positions.back().transpose();
+    EXPECT_GE(log.min_clearance, physical_radius) << "seed " << seed;
+  }
+}
+
+TEST(DepthPyramidPlanner, SameSeedSamePlan) {
+  const Forest forest = makeForest(7, 14);
+  const FlightLog a = fly(forest, 5, 60), b = fly(forest, 5, 60), c = fly(forest, 6, 60);
+  ASSERT_EQ(a.positions.size(), b.positions.size());
+  for (std::size_t i = 0; i < a.positions.size(); ++i) EXPECT_EQ(a.positions[i], b.positions[i]) << i;  // bitwise
+  bool differs = false;
+  for (std::size_t i = 0; i < std::min(a.positions.size(), c.positions.size()); ++i)
+    differs = differs || a.positions[i] != c.positions[i];
+  EXPECT_TRUE(differs) << "a different seed should give a different flight";
+}
+
+// --- Simple closed cases --------------------------------------------------------------------
+
+TEST(DepthPyramidPlanner, WallInFrontLimitsTheEndDepth) {
+  const CameraIntrinsics k = makeCamera(64, 48);
+  std::vector<float> wall(k.width * k.height, 2.2f);
+  // A near box in the corner keeps the near field shallow, so the plan needs pyramids.
+  for (int v = 40; v < 48; ++v)
+    for (int u = 0; u < 6; ++u) wall[v * k.width + u] = 0.9f;
+  DepthPyramidPlanner planner(DepthPyramidPlannerParams{});
+  const PlanResult r = planner.plan(view(wall, k), k, PlannerStartState{}, kGravityCam, Eigen::Vector3d(0, 0, 50), 3);
+  ASSERT_FALSE(r.fallback) << r.fallback_reason;
+  const double T = r.trajectory.duration();
+  for (int i = 0; i <= 100; ++i) EXPECT_LE(r.trajectory.position(T * i / 100).z(), 2.2 - 0.174 + 1e-9);
+  EXPECT_GT(r.stats.candidates, 0);
+  EXPECT_EQ(r.stats.candidates, r.stats.rejected_cost + r.stats.rejected_input + r.stats.collision_checked);
+  EXPECT_EQ(r.stats.collision_checked, r.stats.rejected_collision + r.stats.collision_free);
+  EXPECT_GE(r.stats.collision_free, r.stats.improved);
+  EXPECT_GE(r.stats.pyramids, 1);
+}
+
+// Without cost pruning every candidate runs the whole pipeline, and the best cost can only be
+// as good as with pruning on the same samples (pruning never drops a better collision-free one).
+TEST(DepthPyramidPlanner, CostPruningKeepsTheSameBest) {
+  const CameraIntrinsics k = makeCamera(64, 48);
+  std::vector<float> wall(k.width * k.height, 2.2f);
+  for (int v = 40; v < 48; ++v)
+    for (int u = 0; u < 6; ++u) wall[v * k.width + u] = 0.9f;
+  DepthPyramidPlannerParams params;
+  params.max_candidates = 3000;
+  DepthPyramidPlanner pruned(params);
+  params.prune_by_cost = false;
+  DepthPyramidPlanner full(params);
+  const Eigen::Vector3d goal(1, 0, 30);
+  const PlanResult a = pruned.plan(view(wall, k), k, PlannerStartState{}, kGravityCam, goal, 4);
+  const PlanResult b = full.plan(view(wall, k), k, PlannerStartState{}, kGravityCam, goal, 4);
+  ASSERT_FALSE(a.fallback);
+  ASSERT_FALSE(b.fallback);
+  EXPECT_EQ(b.stats.rejected_cost, 0);
+  EXPECT_GT(b.stats.collision_checked, a.stats.collision_checked);
+  EXPECT_DOUBLE_EQ(a.cost, b.cost);
+  EXPECT_EQ(a.trajectory.position(1.0), b.trajectory.position(1.0));
+}
+
+TEST(DepthPyramidPlanner, ObstacleAtTheCameraGivesTheBrakingFallback) {
+  const CameraIntrinsics k = makeCamera(64, 48);
+  std::vector<float> close(k.width * k.height, 0.3f);
+  DepthPyramidPlanner planner(DepthPyramidPlannerParams{});
+  PlannerStartState s;
+  s.velocity_mps = Eigen::Vector3d(0, 0, 2.0);
+  const PlanResult r = planner.plan(view(close, k), k, s, kGravityCam, Eigen::Vector3d(0, 0, 50), 3);
+  EXPECT_TRUE(r.fallback);
+  EXPECT_NE(r.fallback_reason.find("no collision-free"), std::string::npos) << r.fallback_reason;
+  const double T = r.trajectory.duration();
+  EXPECT_NEAR(r.trajectory.velocity(T).norm(), 0, 1e-9);
+  EXPECT_NEAR(r.trajectory.acceleration(T).norm(), 0, 1e-9);
+  EXPECT_NEAR((r.trajectory.velocity(0) - s.velocity_mps).norm(), 0, 1e-12);
+}
+
+TEST(DepthPyramidPlanner, ReachableGoalIsSampledAndReachedAtRest) {
+  const CameraIntrinsics k = makeCamera(64, 48);
+  std::vector<float> open(k.width * k.height, 8.0f);
+  DepthPyramidPlanner planner(DepthPyramidPlannerParams{});
+  const Eigen::Vector3d goal(0.3, -0.2, 1.0);  // nearer than the sampled depth range
+  const PlanResult r = planner.plan(view(open, k), k, PlannerStartState{}, kGravityCam, goal, 9);
+  ASSERT_FALSE(r.fallback) << r.fallback_reason;
+  const double T = r.trajectory.duration();
+  EXPECT_LT((r.trajectory.position(T) - goal).norm(), 0.2);
+  EXPECT_NEAR(r.trajectory.velocity(T).norm(), 0, 1e-9);
+}
+
+TEST(DepthPyramidPlanner, BadInputGivesFallbackWithReason) {
+  const CameraIntrinsics k = makeCamera(32, 24);
+  DepthPyramidPlanner planner(DepthPyramidPlannerParams{});
+  PlannerStartState s;
+  s.velocity_mps = Eigen::Vector3d(0.5, 0, 1);
+  const Eigen::Vector3d goal(0, 0, 10);
+  auto expectFallback = [&](const DepthImageView& d, const CameraIntrinsics& kk, const PlannerStartState& st,
+                            const std::string& words) {
+    const PlanResult r = planner.plan(d, kk, st, kGravityCam, goal, 1);
+    EXPECT_TRUE(r.fallback);
+    EXPECT_NE(r.fallback_reason.find(words), std::string::npos) << r.fallback_reason;
+    EXPECT_TRUE(std::isfinite(r.trajectory.duration()) && r.trajectory.duration() > 0);
+    EXPECT_NEAR(r.trajectory.velocity(r.trajectory.duration()).norm(), 0, 1e-9);
+  };
+  expectFallback(DepthImageView{}, k, s, "empty");
+  std::vector<float> nan(k.width * k.height, kNaN);
+  expectFallback(view(nan, k), k, s, "no valid pixel");
+  std::vector<float> ok(k.width * k.height, 5.0f);
+  expectFallback(view(ok, k), CameraIntrinsics{}, s, "camera intrinsics");  // missing camera_info
+  expectFallback(view(ok, makeCamera(16, 12)), k, s, "but camera info says");
+  PlannerStartState bad = s;
+  bad.velocity_mps.x() = std::nan("");
+  expectFallback(view(ok, k), k, bad, "start state");
+  // And the good image plans normally.
+  EXPECT_FALSE(planner.plan(view(ok, k), k, s, kGravityCam, goal, 1).fallback);
+}
+
+TEST(DepthPyramidPlanner, InvalidParamsAreRejected) {
+  DepthPyramidPlannerParams p;
+  EXPECT_EQ(p.validate(), "");
+  p.max_end_depth_m = 1.0;
+  EXPECT_NE(p.validate().find("max_end_depth_m"), std::string::npos);
+  EXPECT_THROW(DepthPyramidPlanner{p}, std::invalid_argument);
+  p = DepthPyramidPlannerParams{};
+  p.vehicle_radius_m = std::nan("");
+  EXPECT_NE(p.validate().find("vehicle_radius_m"), std::string::npos);
+}
+
+TEST(DepthPyramidPlanner, BudgetAndStopCallback) {
+  const CameraIntrinsics k = makeCamera(64, 48);
+  std::vector<float> open(k.width * k.height, 8.0f);
+  DepthPyramidPlannerParams params;
+  params.max_candidates = 123;
+  DepthPyramidPlanner planner(params);
+  PlanResult r = planner.plan(view(open, k), k, PlannerStartState{}, kGravityCam, Eigen::Vector3d(0, 0, 20), 1);
+  EXPECT_EQ(r.stats.candidates, 123);
+  int calls = 0;
+  r = planner.plan(view(open, k), k, PlannerStartState{}, kGravityCam, Eigen::Vector3d(0, 0, 20), 1, nullptr,
+                   [&] { return ++calls > 3; });
+  EXPECT_EQ(r.stats.candidates, 3 * params.stop_check_interval);
+}
+
+TEST(DepthPyramidPlanner, TransformedSegmentMapsEveryPoint) {
+  MinJerkPrimitive p;
+  p.reset(Eigen::Vector3d(0.1, 0.2, -0.1), Eigen::Vector3d(0.3, 0, 1), Eigen::Vector3d(0, 1, 0), kGravityCam);
+  p.setGoalPosition(Eigen::Vector3d(0.5, -0.3, 2.5));
+  p.setGoalVelocity(Eigen::Vector3d::Zero());
+  p.setGoalAcceleration(Eigen::Vector3d::Zero());
+  p.generate(2.5);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Vector3d t(3, -1, 2);
+  const PolynomialTrajectory traj(10.0, {transformedSegment(p, R, t)});
+  ASSERT_EQ(traj.validate(), "");
+  for (int i = 0; i <= 10; ++i) {
+    const double tau = 2.5 * i / 10;
+    const TrajectoryPoint w = traj.evaluate(10.0 + tau);
+    EXPECT_NEAR((w.position_m - (R * p.position(tau) + t)).norm(), 0, 1e-12);
+    if (i > 0 && i < 10) {  // evaluate() holds at rest outside the open interval
+      EXPECT_NEAR((w.velocity_mps - R * p.velocity(tau)).norm(), 0, 1e-12);
+      EXPECT_NEAR((w.acceleration_mps2 - R * p.acceleration(tau)).norm(), 0, 1e-12);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace agri_fly
