@@ -1,0 +1,252 @@
+// mission_manager: runs a mission file (config/missions/*.json or the original CSV). At every
+// mission tick it decides from inputs matched by exact stamp (the estimate of that tick, the
+// planner diagnostics of the frames before it), publishes the planner goal and, for take-off and
+// landing, the trajectory, and at the end writes report.json / report.md into the run folder and
+// exits (a required node: the launch ends with it).
+#include <agri_fly/Collision.h>
+#include <agri_fly/MissionStatus.h>
+#include <agri_fly/PlannerDiagnostics.h>
+#include <agri_fly/Trajectory.h>
+#include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include <cmath>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "agri_fly/common/tick_clock.h"
+#include "agri_fly/common/yaml_reader.h"
+#include "agri_fly/dynamics/airframe.h"
+#include "agri_fly/mission/flight_log.h"
+#include "agri_fly/mission/mission_manager.h"
+#include "agri_fly/mission/mission_spec.h"
+#include "ros_conversions.h"
+
+namespace agri_fly {
+namespace {
+
+struct MissionNodeConfig {
+  MissionManagerParams manager;
+  double ok_stddev_m = 1.5, diverged_stddev_m = 10.0, planner_rate_hz = 30.0;
+};
+
+MissionNodeConfig loadConfig(const YamlReader& r) {
+  MissionNodeConfig c;
+  MissionManagerParams& p = c.manager;
+  p.tick_rate_hz = r.getDouble("tick_rate_hz", p.tick_rate_hz);
+  p.estimator_settle_s = r.getDouble("estimator_settle_s", p.estimator_settle_s);
+  p.spool_up_s = r.getDouble("spool_up_s", p.spool_up_s);
+  p.takeoff_speed_mps = r.getDouble("takeoff_speed_mps", p.takeoff_speed_mps);
+  p.hover_s = r.getDouble("hover_s", p.hover_s);
+  p.plan_latency_s = r.getDouble("plan_latency_s", p.plan_latency_s);
+  p.ground_height_m = r.getDouble("ground_height_m", p.ground_height_m);
+  p.landed_speed_mps = r.getDouble("landed_speed_mps", p.landed_speed_mps);
+  p.max_consecutive_fallbacks = r.getInt("max_consecutive_fallbacks", p.max_consecutive_fallbacks);
+  c.ok_stddev_m = r.getDouble("estimator_ok_position_stddev_m", c.ok_stddev_m);
+  c.diverged_stddev_m = r.getDouble("estimator_diverged_position_stddev_m", c.diverged_stddev_m);
+  c.planner_rate_hz = r.getDouble("planner_rate_hz", c.planner_rate_hz);
+  const std::string reason = p.validate();
+  if (!reason.empty()) {
+    const auto colon = reason.find(": ");
+    r.fail(reason.substr(0, colon), colon == std::string::npos ? reason : reason.substr(colon + 2));
+  }
+  if (!(c.ok_stddev_m > 0.0) || !(c.diverged_stddev_m > c.ok_stddev_m))
+    r.fail("estimator_diverged_position_stddev_m", "must exceed estimator_ok_position_stddev_m > 0");
+  if (!(c.planner_rate_hz >= 0.0)) r.fail("planner_rate_hz", "must be >= 0");
+  return c;
+}
+
+class MissionManagerNode {
+ public:
+  MissionManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
+      : spec_(loadMissionFile(ros_conversions::requiredParam(pnh, "mission"))),
+        config_(loadConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config")))),
+        manager_(spec_, withAirframe(config_.manager, pnh)),
+        run_dir_(ros_conversions::requiredParam(pnh, "run_dir")) {
+    const auto hints = ros::TransportHints().tcpNoDelay();
+    goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("mission/goal", 10);
+    trajectory_pub_ = nh.advertise<agri_fly::Trajectory>("trajectory", 10);
+    status_pub_ = nh.advertise<agri_fly::MissionStatus>("mission/status", 10, /*latch=*/true);
+    odometry_sub_ = nh.subscribe("odometry", 0, &MissionManagerNode::onOdometry, this, hints);
+    truth_sub_ = nh.subscribe("ground_truth/odometry", 0, &MissionManagerNode::onTruth, this, hints);
+    diagnostics_sub_ = nh.subscribe("planner/diagnostics", 0, &MissionManagerNode::onDiagnostics, this, hints);
+    collision_sub_ = nh.subscribe("collisions", 100, &MissionManagerNode::onCollision, this, hints);
+    ROS_INFO("mission_manager: '%s', %zu waypoints, time limit %.0f s; run folder %s", spec_.name.c_str(),
+             spec_.waypoints.size(), spec_.time_limit_s, run_dir_.c_str());
+  }
+
+  bool finished() const { return written_; }
+  int exitCode() const { return manager_.succeeded() ? 0 : 2; }
+
+ private:
+  static MissionManagerParams withAirframe(MissionManagerParams p, const ros::NodeHandle& pnh) {
+    p.landing_gear_height_m = loadAirframeUrdf(ros_conversions::requiredParam(pnh, "airframe_urdf")).landing_gear_height_m;
+    return p;
+  }
+
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    const double t = msg->header.stamp.toSec();
+    if (!clock_.fires(config_.manager.tick_rate_hz, clock_.toTick(t))) return;
+    estimates_[msg->header.stamp.toNSec()] = msg;
+    processReadyTicks();
+  }
+
+  void onDiagnostics(const agri_fly::PlannerDiagnostics::ConstPtr& msg) {
+    diagnostics_[msg->header.stamp.toNSec()] = msg->has_goal && msg->is_fallback;
+    processReadyTicks();
+  }
+
+  void onCollision(const agri_fly::Collision::ConstPtr& msg) {
+    ++collisions_;
+    std::ostringstream what;
+    what << msg->part_type << " (part " << msg->part_id << ", plant " << msg->plant_id << ")";
+    last_collision_ = what.str();
+  }
+
+  void onTruth(const nav_msgs::Odometry::ConstPtr& msg) {
+    FlightSample s;
+    s.stamp_s = msg->header.stamp.toSec();
+    s.state = ros_conversions::fromOdometry(*msg);
+    truth_.push_back(s);
+  }
+
+  // The planner frames whose diagnostics a tick at t must have seen: those at least 50 ms older.
+  bool diagnosticsReady(double t) {
+    if (config_.planner_rate_hz <= 0.0) return true;
+    const std::int64_t due = clock_.toTick(t - 0.05);
+    if (due < 0) return true;
+    std::int64_t frame_tick = clock_.nextEventTick(config_.planner_rate_hz, 0);
+    // The newest frame tick <= due.
+    std::int64_t n = static_cast<std::int64_t>(std::floor(clock_.toSeconds(due) * config_.planner_rate_hz)) + 1;
+    while (n >= 0 && clock_.eventTick(config_.planner_rate_hz, n) > due) --n;
+    if (n < 0) return true;
+    frame_tick = clock_.eventTick(config_.planner_rate_hz, n);
+    const std::uint64_t stamp_ns = static_cast<std::uint64_t>(std::llround(clock_.toSeconds(frame_tick) * 1e9));
+    const auto it = diagnostics_.find(stamp_ns);
+    if (it == diagnostics_.end()) return false;
+    // Count fallbacks over every frame up to this one, once each, in stamp order.
+    for (auto d = diagnostics_.begin(); d != diagnostics_.end() && d->first <= stamp_ns;) {
+      consecutive_fallbacks_ = d->second ? consecutive_fallbacks_ + 1 : 0;
+      d = diagnostics_.erase(d);
+    }
+    return true;
+  }
+
+  void processReadyTicks() {
+    while (!estimates_.empty() && !written_) {
+      const auto& [stamp_ns, msg] = *estimates_.begin();
+      const double t = msg->header.stamp.toSec();
+      if (!diagnosticsReady(t)) return;  // its planner answers will come (lockstep contract)
+      MissionInputs in;
+      in.stamp_s = t;
+      in.estimate = ros_conversions::fromOdometry(*msg);
+      const double sigma = std::sqrt(std::max({msg->pose.covariance[0], msg->pose.covariance[7], msg->pose.covariance[14]}));
+      in.health = sigma < config_.ok_stddev_m ? EstimatorHealth::kOk
+                  : sigma > config_.diverged_stddev_m && seen_ok_ ? EstimatorHealth::kDiverged
+                                                                  : EstimatorHealth::kInitialising;
+      seen_ok_ = seen_ok_ || in.health == EstimatorHealth::kOk;
+      in.collisions = collisions_;
+      in.last_collision = last_collision_;
+      in.consecutive_planner_fallbacks = consecutive_fallbacks_;
+      const MissionCommand c = manager_.tick(in);
+      publish(c, msg->header.stamp);
+      estimates_.erase(estimates_.begin());
+      if (manager_.finished()) writeReport(t);
+    }
+  }
+
+  void publish(const MissionCommand& c, const ros::Time& stamp) {
+    geometry_msgs::PoseStamped goal;
+    goal.header.stamp = stamp;
+    goal.header.frame_id = "world";
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    goal.pose.position = c.goal_m ? ros_conversions::toPoint(*c.goal_m) : ros_conversions::toPoint({nan, nan, nan});
+    goal.pose.orientation.w = 1.0;
+    goal_pub_.publish(goal);
+    // Every tick answers with a trajectory message (empty: no change), so lockstep can wait for it.
+    agri_fly::Trajectory traj = c.trajectory ? ros_conversions::toTrajectoryMsg(*c.trajectory, stamp, "world", "mission_manager")
+                                             : agri_fly::Trajectory();
+    traj.header.stamp = stamp;
+    traj.header.frame_id = "world";
+    traj.source = "mission_manager";
+    trajectory_pub_.publish(traj);
+    agri_fly::MissionStatus status;
+    status.header.stamp = stamp;
+    status.phase = missionPhaseName(c.phase);
+    status.waypoint_index = c.waypoint_index;
+    status.waypoints_reached = manager_.waypointsReached();
+    status.waypoints_total = static_cast<int>(spec_.waypoints.size());
+    status.capture = c.capture;
+    status.text = c.status;
+    if (status.text != last_status_text_) {
+      ROS_INFO("mission_manager: %.1f s: %s", stamp.toSec(), status.text.c_str());
+      last_status_text_ = status.text;
+    }
+    status_pub_.publish(status);
+  }
+
+  void writeReport(double t) {
+    const double duration = manager_.startTime() >= 0.0 ? t - manager_.startTime() : 0.0;
+    nlohmann::json report = {
+        {"mission", spec_.name},
+        {"success", manager_.succeeded()},
+        {"reason", manager_.succeeded() ? "landed" : manager_.abortReason()},
+        {"collisions", collisions_},
+        {"waypoints_reached", manager_.waypointsReached()},
+        {"waypoints_total", spec_.waypoints.size()},
+        {"duration_s", duration},
+        {"path_length_m", pathLength_m(truth_)},
+    };
+    writeFlightCsv(run_dir_ + "/ground_truth.csv", truth_);
+    writeFileAtomically(run_dir_ + "/report.json", report.dump(2) + "\n");
+    std::ostringstream md;
+    md << "# Mission report: " << spec_.name << "\n\n"
+       << "| | |\n|---|---|\n"
+       << "| result | " << (manager_.succeeded() ? "success" : "FAILED: " + manager_.abortReason()) << " |\n"
+       << "| waypoints | " << manager_.waypointsReached() << " of " << spec_.waypoints.size() << " |\n"
+       << "| collisions | " << collisions_ << " |\n"
+       << "| duration | " << duration << " s |\n"
+       << "| path length | " << pathLength_m(truth_) << " m |\n";
+    writeFileAtomically(run_dir_ + "/report.md", md.str());
+    ROS_INFO("mission_manager: %s; report %s/report.json", manager_.succeeded() ? "success" : "FAILED",
+             run_dir_.c_str());
+    written_ = true;
+  }
+
+  MissionSpec spec_;
+  MissionNodeConfig config_;
+  MissionManager manager_;
+  std::string run_dir_;
+  TickClock clock_{0.001};
+  ros::Publisher goal_pub_, trajectory_pub_, status_pub_;
+  ros::Subscriber odometry_sub_, truth_sub_, diagnostics_sub_, collision_sub_;
+  std::map<std::uint64_t, nav_msgs::Odometry::ConstPtr> estimates_;
+  std::map<std::uint64_t, bool> diagnostics_;  // frame stamp -> was a fallback
+  std::vector<FlightSample> truth_;
+  int collisions_ = 0;
+  std::string last_collision_;
+  int consecutive_fallbacks_ = 0;
+  bool seen_ok_ = false;
+  bool written_ = false;
+  std::string last_status_text_;
+};
+
+}  // namespace
+}  // namespace agri_fly
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "mission_manager");
+  ros::NodeHandle nh, pnh("~");
+  try {
+    agri_fly::MissionManagerNode node(nh, pnh);
+    while (ros::ok() && !node.finished()) ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.05));
+    return node.exitCode();
+  } catch (const std::exception& e) {
+    ROS_FATAL("mission_manager: %s", e.what());
+    return 1;
+  }
+}
