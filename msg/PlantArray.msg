@@ -1,0 +1,7 @@
+# Every plant of the scene (latched on scene/plants).
+std_msgs/Header header          # frame_id: the world frame
+string scene                    # scene name
+uint64 seed                     # scene seed
+uint32 part_count               # parts in the whole scene (ids 1..part_count)
+agri_fly/PlantInfo[] plants
+agri_fly/PlantInfo[] fixtures   # ground and structures

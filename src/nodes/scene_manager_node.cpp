@@ -1,0 +1,317 @@
+// scene_manager: builds the scene a scene file describes and publishes its ground truth.
+//   latched scene/plants (agri_fly/PlantArray), scene/parts (agri_fly/PlantParts, one message per
+//   plant plus one for the fixtures, re-sent to every new subscriber, e.g. rosbag record),
+//   latched scene/markers (visualization_msgs/MarkerArray, coloured by part type);
+//   services scene/get_parts (agri_fly/GetSceneParts) and scene/export (agri_fly/ExportScene).
+// Params (private): scene (name or path), models_dir, scenes_dir, seed (>= 0 overrides the
+// file's), config (YAML, see config/scene_manager.yaml).
+#include <agri_fly/ExportScene.h>
+#include <agri_fly/GetSceneParts.h>
+#include <agri_fly/PlantArray.h>
+#include <agri_fly/PlantParts.h>
+#include <ros/ros.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <chrono>
+#include <memory>
+
+#include "agri_fly/common/config_error.h"
+#include "agri_fly/common/yaml_reader.h"
+#include "agri_fly/plants/plant_factory.h"
+#include "agri_fly/scene/scene.h"
+#include "agri_fly/scene/scene_export.h"
+#include "ros_conversions.h"
+
+namespace agri_fly {
+namespace {
+
+namespace rc = ros_conversions;
+
+struct SceneManagerParams {
+  std::string frame_id = "world";
+  int build_threads = 2;
+  bool markers_enabled = true;
+  int markers_lod = -1;            ///< -1: each chunk's lightest
+  bool markers_leaves = true;
+  long markers_max_triangles = 4000000;  ///< 0: no limit
+
+  std::string validate() const {
+    if (frame_id.empty()) return "frame_id: must not be empty";
+    if (build_threads < 1) return "build_threads: must be >= 1";
+    if (markers_lod < -1) return "markers.lod: must be >= -1";
+    if (markers_max_triangles < 0) return "markers.max_triangles: must be >= 0";
+    return "";
+  }
+};
+
+SceneManagerParams loadSceneManagerParams(const YamlReader& r) {
+  SceneManagerParams p;
+  p.frame_id = r.getString("frame_id", p.frame_id);
+  p.build_threads = r.getInt("build_threads", p.build_threads);
+  p.markers_enabled = r.getBool("markers.enabled", p.markers_enabled);
+  p.markers_lod = r.getInt("markers.lod", p.markers_lod);
+  p.markers_leaves = r.getBool("markers.leaves", p.markers_leaves);
+  p.markers_max_triangles = static_cast<long>(r.getDouble("markers.max_triangles", p.markers_max_triangles));
+  const std::string reason = p.validate();
+  if (!reason.empty()) {
+    const auto colon = reason.find(':');
+    r.fail(reason.substr(0, colon), reason.substr(colon + 2));
+  }
+  return p;
+}
+
+std_msgs::ColorRGBA typeColor(PartType t) {
+  std_msgs::ColorRGBA c;
+  c.a = 1.0f;
+  switch (t) {
+    case PartType::kGround: c.r = 0.43f, c.g = 0.35f, c.b = 0.24f; break;
+    case PartType::kTrunk: c.r = 0.35f, c.g = 0.25f, c.b = 0.15f; break;
+    case PartType::kBranch: c.r = 0.55f, c.g = 0.40f, c.b = 0.25f; break;
+    case PartType::kLeaf: c.r = 0.20f, c.g = 0.60f, c.b = 0.20f; break;
+    case PartType::kFruit: c.r = 0.90f, c.g = 0.20f, c.b = 0.15f; break;
+    case PartType::kFlower: c.r = 0.95f, c.g = 0.85f, c.b = 0.90f; break;
+    case PartType::kStructure: c.r = 0.65f, c.g = 0.65f, c.b = 0.70f; break;
+  }
+  return c;
+}
+
+agri_fly::PlantInfo toPlantInfo(const PlacedPlant& p) {
+  agri_fly::PlantInfo m;
+  m.plant_id = p.plant_id;
+  m.species = p.species;
+  m.pose.position = rc::toPoint(p.pose.translation());
+  m.pose.orientation = rc::toQuaternion(Eigen::Quaterniond(p.pose.linear()));
+  m.scale = p.scale;
+  m.seed = p.seed;
+  m.bounds_min = rc::toPoint(p.world_bounds.min().cast<double>());
+  m.bounds_max = rc::toPoint(p.world_bounds.max().cast<double>());
+  m.first_part_id = p.first_part_id;
+  m.part_count = p.part_count;
+  return m;
+}
+
+void appendPart(const Part& p, agri_fly::PlantParts* m) {
+  m->ids.push_back(p.id);
+  m->types.push_back(static_cast<std::uint8_t>(p.type));
+  m->levels.push_back(p.level);
+  m->parent_ids.push_back(p.parent_id);
+  m->positions.insert(m->positions.end(), {p.position_m.x(), p.position_m.y(), p.position_m.z()});
+  m->orientations.insert(m->orientations.end(),
+                         {p.orientation.w(), p.orientation.x(), p.orientation.y(), p.orientation.z()});
+  m->sizes.insert(m->sizes.end(), {p.size_m.x(), p.size_m.y(), p.size_m.z()});
+}
+
+class SceneManager {
+ public:
+  SceneManager(ros::NodeHandle& nh, ros::NodeHandle& pnh, SceneManagerParams params, Scene scene)
+      : params_(std::move(params)), scene_(std::move(scene)) {
+    const auto t0 = std::chrono::steady_clock::now();
+    buildPartMessages();
+    plants_pub_ = nh.advertise<agri_fly::PlantArray>("scene/plants", 1, true);
+    // Not latched (a latched topic keeps one message): every new subscriber gets all of them.
+    parts_pub_ = nh.advertise<agri_fly::PlantParts>(
+        "scene/parts", static_cast<std::uint32_t>(part_messages_.size() + 8),
+        [this](const ros::SingleSubscriberPublisher& pub) {
+          for (const auto& m : part_messages_) pub.publish(m);
+        });
+    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("scene/markers", 1, true);
+    get_parts_srv_ = nh.advertiseService("scene/get_parts", &SceneManager::getParts, this);
+    export_srv_ = nh.advertiseService("scene/export", &SceneManager::exportScene, this);
+    publishPlants();
+    if (params_.markers_enabled) publishMarkers();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ROS_INFO("scene_manager: '%s' ready: %zu plants, %zu parts in %zu messages, %zu triangles (prepared in %.2f s)",
+             scene_.params().name.c_str(), scene_.plants().size(), scene_.parts().size(), part_messages_.size(),
+             scene_.triangleCount(0), seconds);
+  }
+
+ private:
+  std_msgs::Header header() const {
+    std_msgs::Header h;
+    h.frame_id = params_.frame_id;
+    h.stamp = ros::Time(0);  // static ground truth: valid at every time
+    return h;
+  }
+
+  void buildPartMessages() {
+    agri_fly::PlantParts fixtures;
+    fixtures.header = header();
+    fixtures.plant_id = 0;
+    fixtures.species = "fixtures";
+    for (const PlacedPlant& f : scene_.fixtures())
+      for (std::uint32_t i = 0; i < f.part_count; ++i) appendPart(scene_.part(f.first_part_id + i), &fixtures);
+    part_messages_.push_back(std::move(fixtures));
+    for (const PlacedPlant& p : scene_.plants()) {
+      agri_fly::PlantParts m;
+      m.header = header();
+      m.plant_id = p.plant_id;
+      m.species = p.species;
+      m.ids.reserve(p.part_count);
+      for (std::uint32_t i = 0; i < p.part_count; ++i) appendPart(scene_.part(p.first_part_id + i), &m);
+      part_messages_.push_back(std::move(m));
+    }
+  }
+
+  void publishPlants() {
+    agri_fly::PlantArray msg;
+    msg.header = header();
+    msg.scene = scene_.params().name;
+    msg.seed = scene_.params().seed;
+    msg.part_count = static_cast<std::uint32_t>(scene_.parts().size());
+    for (const PlacedPlant& p : scene_.plants()) msg.plants.push_back(toPlantInfo(p));
+    for (const PlacedPlant& p : scene_.fixtures()) msg.fixtures.push_back(toPlantInfo(p));
+    plants_pub_.publish(msg);
+  }
+
+  void publishMarkers() {
+    visualization_msgs::MarkerArray array;
+    long total = 0;
+    int id = 0;
+    for (const SceneChunk& chunk : scene_.chunks()) {
+      const std::size_t lod = params_.markers_lod < 0
+                                  ? chunk.lods.size() - 1
+                                  : std::min<std::size_t>(static_cast<std::size_t>(params_.markers_lod), chunk.lods.size() - 1);
+      const TriangleMesh& mesh = chunk.lods[lod];
+      if (params_.markers_max_triangles > 0 &&
+          total + static_cast<long>(mesh.triangleCount()) > params_.markers_max_triangles) {
+        ROS_WARN("scene_manager: markers stop at %ld triangles (markers.max_triangles)", total);
+        break;
+      }
+      visualization_msgs::Marker m;
+      m.header = header();
+      m.ns = chunk.plant_id ? "plants" : "fixtures";
+      m.id = id++;
+      m.type = visualization_msgs::Marker::TRIANGLE_LIST;
+      m.action = visualization_msgs::Marker::ADD;
+      m.pose.orientation.w = 1.0;
+      m.scale.x = m.scale.y = m.scale.z = 1.0;
+      m.color.a = 1.0f;
+      m.points.reserve(3 * mesh.triangleCount());
+      m.colors.reserve(3 * mesh.triangleCount());
+      for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+        const PartType type = scene_.part(mesh.triangle_part_ids[t]).type;
+        if (!params_.markers_leaves && type == PartType::kLeaf) continue;
+        const std_msgs::ColorRGBA c = typeColor(type);
+        for (int k = 0; k < 3; ++k) {
+          m.points.push_back(rc::toPoint(mesh.vertices_m[mesh.triangles[t][k]].cast<double>()));
+          m.colors.push_back(c);
+        }
+      }
+      total += static_cast<long>(m.points.size() / 3);
+      if (!m.points.empty()) array.markers.push_back(std::move(m));
+    }
+    markers_pub_.publish(array);
+  }
+
+  bool getParts(agri_fly::GetSceneParts::Request& req, agri_fly::GetSceneParts::Response& res) {
+    PartType type = PartType::kGround;
+    if (!req.type.empty() && !parsePartType(req.type, &type)) {
+      res.success = false;
+      res.message = "unknown part type '" + req.type + "' (ground, trunk, branch, leaf, fruit, flower, structure)";
+      return true;
+    }
+    std::vector<PartId> candidates;
+    if (req.plant_id != 0) {
+      candidates = scene_.partsOfPlant(req.plant_id);
+      if (candidates.empty()) {
+        res.success = false;
+        res.message = "no plant with id " + std::to_string(req.plant_id) + " (1.." +
+                      std::to_string(scene_.plants().size()) + ")";
+        return true;
+      }
+    } else if (req.use_box) {
+      const Eigen::AlignedBox3f box(rc::fromPoint(req.box_min).cast<float>(), rc::fromPoint(req.box_max).cast<float>());
+      candidates = scene_.partsInBox(box);
+    } else if (!req.type.empty()) {
+      candidates = scene_.partsOfType(type);
+    } else {
+      candidates.resize(scene_.parts().size());
+      for (std::size_t i = 0; i < candidates.size(); ++i) candidates[i] = static_cast<PartId>(i + 1);
+    }
+    const Eigen::AlignedBox3f box(rc::fromPoint(req.box_min).cast<float>(), rc::fromPoint(req.box_max).cast<float>());
+    res.parts.header = header();
+    res.parts.plant_id = req.plant_id;
+    if (req.plant_id != 0) res.parts.species = scene_.plants()[req.plant_id - 1].species;
+    res.truncated = false;
+    for (PartId id : candidates) {
+      const Part& p = scene_.part(id);
+      if (!req.type.empty() && p.type != type) continue;
+      if (req.use_box && !box.contains(p.position_m)) continue;
+      if (req.max_parts > 0 && res.parts.ids.size() >= req.max_parts) {
+        res.truncated = true;
+        break;
+      }
+      appendPart(p, &res.parts);
+    }
+    res.success = true;
+    res.message = std::to_string(res.parts.ids.size()) + " parts";
+    return true;
+  }
+
+  bool exportScene(agri_fly::ExportScene::Request& req, agri_fly::ExportScene::Response& res) {
+    try {
+      if (req.directory.empty()) throw ConfigError("", "directory", "must not be empty");
+      const std::string base = req.directory + "/" + scene_.params().name;
+      if (req.ground_truth) {
+        writeGroundTruthCsv(scene_, base + "_parts.csv");
+        res.files.push_back(base + "_parts.csv");
+        writeGroundTruthJson(scene_, base + "_ground_truth.json");
+        res.files.push_back(base + "_ground_truth.json");
+      }
+      for (const std::string& f : req.mesh_formats) {
+        exportSceneMesh(scene_, base + "." + f, req.lod);
+        res.files.push_back(base + "." + f);
+      }
+      res.success = true;
+      res.message = "wrote " + std::to_string(res.files.size()) + " files";
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();
+    }
+    return true;
+  }
+
+  SceneManagerParams params_;
+  Scene scene_;
+  std::vector<agri_fly::PlantParts> part_messages_;
+  ros::Publisher plants_pub_, parts_pub_, markers_pub_;
+  ros::ServiceServer get_parts_srv_, export_srv_;
+};
+
+}  // namespace
+}  // namespace agri_fly
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "scene_manager");
+  ros::NodeHandle nh, pnh("~");
+  using namespace agri_fly;
+  std::unique_ptr<SceneManager> manager;
+  try {
+    SceneManagerParams params;
+    std::string config;
+    if (pnh.getParam("config", config)) params = loadSceneManagerParams(YamlReader::fromFile(config));
+    const std::string scene_arg = ros_conversions::requiredParam(pnh, "scene");
+    std::string models_dir, scenes_dir;
+    pnh.param<std::string>("models_dir", models_dir, std::string(AGRI_FLY_SOURCE_DIR) + "/models");
+    pnh.param<std::string>("scenes_dir", scenes_dir, std::string(AGRI_FLY_SOURCE_DIR) + "/scenes");
+    int seed = -1;
+    pnh.param("seed", seed, -1);
+    const std::string path = resolveScenePath(scene_arg, scenes_dir);
+    SceneParams scene_params = loadSceneParams(YamlReader::fromFile(path));
+    if (seed >= 0) scene_params.seed = static_cast<std::uint64_t>(seed);
+    scene_params.build_threads = params.build_threads;
+    const auto t0 = std::chrono::steady_clock::now();
+    Scene scene(scene_params, PlantFactory(models_dir));
+    ROS_INFO("scene_manager: built '%s' from %s in %.2f s", scene_params.name.c_str(), path.c_str(),
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    manager = std::make_unique<SceneManager>(nh, pnh, params, std::move(scene));
+  } catch (const ConfigError& e) {
+    ROS_FATAL("scene_manager: %s", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    ROS_FATAL("scene_manager: %s", e.what());
+    return 1;
+  }
+  ros::spin();
+  return 0;
+}
