@@ -1,5 +1,6 @@
 #include "agri_fly/simulation/lockstep_gate.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace agri_fly {
@@ -33,17 +34,21 @@ void LockstepGate::acknowledge(const std::string& source, std::int64_t frame_tic
 }
 
 std::optional<MissingAck> LockstepGate::missingBefore(std::int64_t tick) {
+  std::int64_t max_latency = 0;
   for (auto& t : trackers_) {
-    auto& acked = acks_[t.requirement.source];
+    max_latency = std::max(max_latency, t.latency_ticks);
+    const auto& acked = acks_[t.requirement.source];
     while (true) {
       const std::int64_t frame = clock_.eventTick(t.requirement.rate_hz, t.next_frame);
       if (frame + t.latency_ticks > tick) break;
       if (!acked.count(frame)) return MissingAck{t.requirement.source, frame};
-      // Acks are retired once used; older ones can no longer matter.
-      acked.erase(acked.begin(), acked.upper_bound(frame));
       ++t.next_frame;
     }
   }
+  // Several requirements may share a source (a renderer's cameras at different rates), so acks
+  // are kept until no requirement can ask for them any more.
+  const std::int64_t oldest_needed = tick - max_latency - 1;
+  for (auto& [source, acked] : acks_) acked.erase(acked.begin(), acked.lower_bound(oldest_needed));
   return std::nullopt;
 }
 

@@ -41,3 +41,22 @@ TEST(LockstepGate, StartSourcesAndFirstFrame) {
   EXPECT_NE(LockstepGate::validate(clock, {{"x", 30.0, 0.0, 0.0}}), "");
   EXPECT_EQ(LockstepGate::validate(clock, {{"x", 30.0, 0.002, 0.0}}), "");
 }
+
+TEST(LockstepGate, RequirementsMayShareASource) {
+  const TickClock clock(0.001);
+  // One renderer acknowledging a 30 Hz camera and a 7 Hz camera whose frames rarely coincide.
+  LockstepGate gate(clock, {{"renderer", 30.0, 0.002, 0.0}, {"renderer", 7.0, 0.002, 0.0}}, {});
+  for (std::int64_t k = 0; k <= 2000; ++k) {
+    if (clock.fires(30.0, k) || clock.fires(7.0, k)) gate.acknowledge("renderer", k);
+    ASSERT_FALSE(gate.missingBefore(k + 2)) << k;
+  }
+  // A 7 Hz frame (tick 429, no 30 Hz frame there) never acknowledged blocks, though 30 Hz frames go on.
+  ASSERT_TRUE(clock.fires(7.0, 429));
+  ASSERT_FALSE(clock.fires(30.0, 429));
+  LockstepGate strict(clock, {{"renderer", 30.0, 0.002, 0.0}, {"renderer", 7.0, 0.002, 0.0}}, {});
+  for (std::int64_t k = 0; k <= 600; ++k)
+    if (clock.fires(30.0, k) || (clock.fires(7.0, k) && k != 429)) strict.acknowledge("renderer", k);
+  EXPECT_FALSE(strict.missingBefore(430));
+  ASSERT_TRUE(strict.missingBefore(431));
+  EXPECT_EQ(strict.missingBefore(431)->frame_tick, 429);
+}
