@@ -15,6 +15,7 @@
   <arg name="initial_yaw" default="0.0"/>
   <arg name="sim_required" default="false" doc="end the launch when the simulator exits"/>
   <arg name="lockstep_requirements" default="[]" doc="YAML list of periodic acknowledgements the simulator waits for"/>
+  <arg name="scene" default="" doc="scene for collision checks (empty: ground only)"/>
   <arg name="start_gate" default="[controller]" doc="sources that must acknowledge something before the first step"/>
 
   <arg name="nodelets" default="false" doc="load sim and controller as nodelets into one manager (faster lockstep)"/>
@@ -40,6 +41,7 @@
     <rosparam param="lockstep_requirements" subst_value="true">$(arg lockstep_requirements)</rosparam>
     <rosparam param="start_gate" subst_value="true">$(arg start_gate)</rosparam>
     <param unless="$(arg estimator)" name="ground_truth_as_frame" value="base_link"/>
+    <param name="scene" value="$(arg scene)"/>
   </node>
 
   <node pkg="$(eval 'nodelet' if arg('nodelets') else 'agri_fly')"

@@ -9,6 +9,7 @@
 #include <agri_fly/Trajectory.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/Odometry.h>
+#include <nav_msgs/Path.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
@@ -71,6 +72,7 @@ class MissionManagerNode {
     goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("mission/goal", 10);
     trajectory_pub_ = nh.advertise<agri_fly::Trajectory>("trajectory", 10);
     status_pub_ = nh.advertise<agri_fly::MissionStatus>("mission/status", 10, /*latch=*/true);
+    path_pub_ = nh.advertise<nav_msgs::Path>("mission/flown_path", 1, /*latch=*/true);
     odometry_sub_ = nh.subscribe("odometry", 0, &MissionManagerNode::onOdometry, this, hints);
     truth_sub_ = nh.subscribe("ground_truth/odometry", 0, &MissionManagerNode::onTruth, this, hints);
     diagnostics_sub_ = nh.subscribe("planner/diagnostics", 0, &MissionManagerNode::onDiagnostics, this, hints);
@@ -112,6 +114,16 @@ class MissionManagerNode {
     s.stamp_s = msg->header.stamp.toSec();
     s.state = ros_conversions::fromOdometry(*msg);
     truth_.push_back(s);
+    // The flown path for rviz, 10 poses a second.
+    if (flown_path_.poses.empty() || s.stamp_s - flown_path_.poses.back().header.stamp.toSec() >= 0.1) {
+      geometry_msgs::PoseStamped pose;
+      pose.header = msg->header;
+      pose.pose = msg->pose.pose;
+      flown_path_.header.frame_id = msg->header.frame_id;
+      flown_path_.header.stamp = msg->header.stamp;
+      flown_path_.poses.push_back(pose);
+      if (flown_path_.poses.size() % 10 == 0) path_pub_.publish(flown_path_);
+    }
   }
 
   // The planner frames whose diagnostics a tick at t must have seen: those at least 50 ms older.
@@ -222,7 +234,8 @@ class MissionManagerNode {
   MissionManager manager_;
   std::string run_dir_;
   TickClock clock_{0.001};
-  ros::Publisher goal_pub_, trajectory_pub_, status_pub_;
+  ros::Publisher goal_pub_, trajectory_pub_, status_pub_, path_pub_;
+  nav_msgs::Path flown_path_;
   ros::Subscriber odometry_sub_, truth_sub_, diagnostics_sub_, collision_sub_;
   std::map<std::uint64_t, nav_msgs::Odometry::ConstPtr> estimates_;
   std::map<std::uint64_t, bool> diagnostics_;  // frame stamp -> was a fallback

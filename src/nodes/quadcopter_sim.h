@@ -9,6 +9,7 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/TwistWithCovarianceStamped.h>
 #include <ros/callback_queue.h>
+#include <ros/package.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Imu.h>
@@ -20,11 +21,14 @@
 #include <atomic>
 #include <chrono>
 #include <map>
+#include <memory>
 #include <thread>
 
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/sensors/sensor_config.h"
 #include "agri_fly/simulation/lockstep_gate.h"
+#include "agri_fly/plants/plant_factory.h"
+#include "agri_fly/scene/scene.h"
 #include "agri_fly/simulation/vehicle_simulator.h"
 #include "ros_conversions.h"
 
@@ -152,6 +156,7 @@ class QuadcopterSimNode {
     command_sub_ = input_nh.subscribe("command/rotor_speeds", 100, &QuadcopterSimNode::onCommand, this, hints);
     ack_sub_ = input_nh.subscribe("lockstep/ack", 100, &QuadcopterSimNode::onAck, this, hints);
     for (const auto& r : config_.airframe.rotors) joint_names_.push_back(r.name);
+    loadSceneForCollisions(pnh);
   }
 
   /// Makes run() return at the next tick (nodelet unload).
@@ -190,6 +195,25 @@ class QuadcopterSimNode {
   }
 
  private:
+  // With a `scene` parameter the vehicle sphere is checked against the scene's trunks, branches
+  // and structures (the ground is the dynamics' own contact model).
+  void loadSceneForCollisions(const ros::NodeHandle& pnh) {
+    std::string scene;
+    if (!pnh.getParam("scene", scene) || scene.empty()) return;
+    const std::string package = ros::package::getPath("agri_fly");
+    std::string scenes_dir = package + "/scenes", models_dir = package + "/models";
+    pnh.getParam("scenes_dir", scenes_dir);
+    pnh.getParam("models_dir", models_dir);
+    const PlantFactory factory(models_dir);
+    scene_ = std::make_unique<Scene>(Scene::load(scene, scenes_dir, factory));
+    sim_.setObstacleQuery([this](const Eigen::Vector3d& c, double r) -> std::optional<ObstacleContact> {
+      const auto contact = scene_->sphereCollision(c.cast<float>(), static_cast<float>(r));
+      if (!contact || contact->type == PartType::kGround) return std::nullopt;
+      return ObstacleContact{contact->part_id, contact->plant_id, contact->type, contact->penetration_m};
+    });
+    ROS_INFO("quadcopter_sim: collisions against scene '%s' (%zu plants)", scene.c_str(), scene_->plants().size());
+  }
+
   bool running() const { return ros::ok() && !stop_requested_; }
 
   void onCommand(const agri_fly::RotorSpeeds::ConstPtr& msg) {
@@ -396,6 +420,7 @@ class QuadcopterSimNode {
   std::map<std::int64_t, Eigen::VectorXd> commands_;
   std::vector<std::string> joint_names_;
   std::atomic<bool> stop_requested_{false};
+  std::unique_ptr<Scene> scene_;
 };
 
 }  // namespace sim_node

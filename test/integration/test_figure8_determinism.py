@@ -18,4 +18,4 @@ def test_same_seed_same_flight(ros_env, tmp_path):
     assert len(first.splitlines()) > 10000
     assert first == second
     assert first != other  # the seed reaches the sensor noise the controller sees
-    assert report["figure8_rmse_m"] < 0.05
+    assert report["figure8_rmse_m"] < 0.20  # flown on the IMU/GPS estimate (issue 5: < 20 cm)
