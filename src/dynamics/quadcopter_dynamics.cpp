@@ -18,7 +18,7 @@ struct QuadcopterDynamics::Derivative {
   Eigen::Vector3d acceleration;
   Eigen::Quaterniond attitude_rate;  // dq/dt, not a unit quaternion
   Eigen::Vector3d angular_acceleration;
-  Eigen::VectorXd rotor_acceleration;
+  RotorVector rotor_acceleration;
 };
 
 QuadcopterDynamics::QuadcopterDynamics(const AirframeParams& airframe, const DynamicsParams& params)
@@ -45,7 +45,7 @@ void QuadcopterDynamics::reset(const RigidBodyState& state, const Eigen::VectorX
   on_ground_ = false;
   if (params_.ground_enabled) applyGroundContact();
   last_impact_speed_mps_ = 0.0;
-  if (!on_ground_) state_.acceleration_mps2 = derivative(state_, rotor_speeds_radps_).acceleration;
+  if (!on_ground_) state_.acceleration_mps2 = derivative(state_, RotorVector(rotor_speeds_radps_)).acceleration;
 }
 
 void QuadcopterDynamics::setRotorSpeedCommands(const Eigen::VectorXd& commands_radps) {
@@ -59,7 +59,7 @@ void QuadcopterDynamics::setRotorSpeedCommands(const Eigen::VectorXd& commands_r
   }
 }
 
-Wrench QuadcopterDynamics::wrench(const RigidBodyState& s, const Eigen::VectorXd& w) const {
+Wrench QuadcopterDynamics::wrench(const RigidBodyState& s, const Eigen::Ref<const Eigen::VectorXd>& w) const {
   Wrench out;
   double thrust = 0.0;
   for (std::size_t i = 0; i < airframe_.rotors.size(); ++i) {
@@ -77,7 +77,7 @@ Wrench QuadcopterDynamics::wrench(const RigidBodyState& s, const Eigen::VectorXd
   return out;
 }
 
-QuadcopterDynamics::Derivative QuadcopterDynamics::derivative(const RigidBodyState& s, const Eigen::VectorXd& w) const {
+QuadcopterDynamics::Derivative QuadcopterDynamics::derivative(const RigidBodyState& s, const RotorVector& w) const {
   Derivative d;
   const int n = static_cast<int>(airframe_.rotors.size());
   d.rotor_acceleration.resize(n);
@@ -127,17 +127,17 @@ void QuadcopterDynamics::step(double dt_s) {
     if (tau <= 0.0) rotor_speeds_radps_[i] = commands_radps_[i];
   }
   const RigidBodyState& s0 = state_;
-  const Eigen::VectorXd& w0 = rotor_speeds_radps_;
+  const RotorVector w0 = rotor_speeds_radps_;
   const Derivative k1 = derivative(s0, w0);
   const double h = dt_s;
   const RigidBodyState s1 = advanced(s0, k1.velocity, k1.acceleration, k1.attitude_rate, k1.angular_acceleration, h / 2);
-  const Eigen::VectorXd w1 = w0 + h / 2 * k1.rotor_acceleration;
+  const RotorVector w1 = w0 + h / 2 * k1.rotor_acceleration;
   const Derivative k2 = derivative(s1, w1);
   const RigidBodyState s2 = advanced(s0, k2.velocity, k2.acceleration, k2.attitude_rate, k2.angular_acceleration, h / 2);
-  const Eigen::VectorXd w2 = w0 + h / 2 * k2.rotor_acceleration;
+  const RotorVector w2 = w0 + h / 2 * k2.rotor_acceleration;
   const Derivative k3 = derivative(s2, w2);
   const RigidBodyState s3 = advanced(s0, k3.velocity, k3.acceleration, k3.attitude_rate, k3.angular_acceleration, h);
-  const Eigen::VectorXd w3 = w0 + h * k3.rotor_acceleration;
+  const RotorVector w3 = w0 + h * k3.rotor_acceleration;
   const Derivative k4 = derivative(s3, w3);
 
   RigidBodyState next = s0;
@@ -149,7 +149,7 @@ void QuadcopterDynamics::step(double dt_s) {
   next.attitude.normalize();
   next.angular_velocity_radps +=
       h / 6 * (k1.angular_acceleration + 2 * k2.angular_acceleration + 2 * k3.angular_acceleration + k4.angular_acceleration);
-  Eigen::VectorXd w_next = w0 + h / 6 * (k1.rotor_acceleration + 2 * k2.rotor_acceleration + 2 * k3.rotor_acceleration +
+  RotorVector w_next = w0 + h / 6 * (k1.rotor_acceleration + 2 * k2.rotor_acceleration + 2 * k3.rotor_acceleration +
                                           k4.rotor_acceleration);
   // A first-order lag never overshoots its command; RK4 could by rounding when tau ~ dt.
   for (int i = 0; i < w_next.size(); ++i) {
@@ -160,7 +160,7 @@ void QuadcopterDynamics::step(double dt_s) {
   rotor_speeds_radps_ = w_next;
   time_s_ += dt_s;
   last_impact_speed_mps_ = 0.0;
-  state_.acceleration_mps2 = derivative(state_, rotor_speeds_radps_).acceleration;
+  state_.acceleration_mps2 = derivative(state_, w_next).acceleration;
   on_ground_ = false;
   if (params_.ground_enabled) applyGroundContact();
 }

@@ -51,7 +51,7 @@ class QuadcopterDynamics {
   double lastImpactSpeed_mps() const { return last_impact_speed_mps_; }
 
   /// The wrench for a given state and rotor speeds (no ground force).
-  Wrench wrench(const RigidBodyState& state, const Eigen::VectorXd& rotor_speeds_radps) const;
+  Wrench wrench(const RigidBodyState& state, const Eigen::Ref<const Eigen::VectorXd>& rotor_speeds_radps) const;
   /// Angular momentum of body plus rotors in world [kg m^2/s].
   Eigen::Vector3d angularMomentumWorld() const;
   /// Kinetic energy of the body [J].
@@ -61,8 +61,10 @@ class QuadcopterDynamics {
   const DynamicsParams& params() const { return params_; }
 
  private:
+  /// Rotor speeds in the integrator: heap-free for up to 8 rotors.
+  using RotorVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1>;
   struct Derivative;
-  Derivative derivative(const RigidBodyState& s, const Eigen::VectorXd& w) const;
+  Derivative derivative(const RigidBodyState& s, const RotorVector& w) const;
   void applyGroundContact();
 
   AirframeParams airframe_;
