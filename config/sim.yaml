@@ -6,7 +6,7 @@ initial_position_m: [0.0, 0.0, 0.0]   # z is raised to the landing gear height
 initial_yaw_rad: 0.0
 hard_landing_speed_mps: 1.0  # ground contacts faster than this are reported on `collisions`
 tf_rate_hz: 100.0            # world -> base_link_gt broadcast rate
-clock_rate_hz: 500.0        # /clock publications; nodes act on message stamps, /clock only sets ros::Time::now()
+clock_rate_hz: 100.0        # /clock publications; nodes act on message stamps, /clock only sets ros::Time::now()
 joint_state_rate_hz: 30.0    # rotor angles for robot_state_publisher
 duration_s: 0.0              # stop after this much simulated time (0: run until shut down)
 lockstep:
