@@ -10,5 +10,6 @@ landed_speed_mps: 0.15
 max_consecutive_fallbacks: 60      # planner frames in a row without a collision-free plan before aborting
 estimator_ok_position_stddev_m: 1.5   # the estimate counts as usable below this position sigma
 estimator_diverged_position_stddev_m: 10.0
+frame_tick_s: 0.002          # depth frames fall on the 2 ms control grid (config/cameras.yaml tick_s)
 planner_rate_hz: 30.0        # the depth camera rate: each tick waits for the planner's diagnostics
                              # of the last frame at least 50 ms old (0: no planner, do not wait)

@@ -26,7 +26,6 @@ bool TickClock::fires(double rate_hz, std::int64_t tick) const {
 
 std::string TickClock::validate() const {
   if (!(tick_s_ > 0.0) || !std::isfinite(tick_s_)) return "tick must be positive";
-  if (tick_s_ > 0.001 + 1e-12) return "physics tick must be <= 1 ms";
   return "";
 }
 

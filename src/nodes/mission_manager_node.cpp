@@ -33,6 +33,7 @@ namespace {
 struct MissionNodeConfig {
   MissionManagerParams manager;
   double ok_stddev_m = 1.5, diverged_stddev_m = 10.0, planner_rate_hz = 30.0;
+  double frame_tick_s = 0.002;  ///< base tick of the depth-frame schedule (the control period)
 };
 
 MissionNodeConfig loadConfig(const YamlReader& r) {
@@ -50,6 +51,8 @@ MissionNodeConfig loadConfig(const YamlReader& r) {
   c.ok_stddev_m = r.getDouble("estimator_ok_position_stddev_m", c.ok_stddev_m);
   c.diverged_stddev_m = r.getDouble("estimator_diverged_position_stddev_m", c.diverged_stddev_m);
   c.planner_rate_hz = r.getDouble("planner_rate_hz", c.planner_rate_hz);
+  c.frame_tick_s = r.getDouble("frame_tick_s", c.frame_tick_s);
+  if (!(c.frame_tick_s > 0.0)) r.fail("frame_tick_s", "must be positive");
   const std::string reason = p.validate();
   if (!reason.empty()) {
     const auto colon = reason.find(": ");
@@ -129,15 +132,15 @@ class MissionManagerNode {
   // The planner frames whose diagnostics a tick at t must have seen: those at least 50 ms older.
   bool diagnosticsReady(double t) {
     if (config_.planner_rate_hz <= 0.0) return true;
-    const std::int64_t due = clock_.toTick(t - 0.05);
+    const TickClock frames(config_.frame_tick_s);
+    const std::int64_t due = frames.toTick(t - 0.05);
     if (due < 0) return true;
-    std::int64_t frame_tick = clock_.nextEventTick(config_.planner_rate_hz, 0);
     // The newest frame tick <= due.
-    std::int64_t n = static_cast<std::int64_t>(std::floor(clock_.toSeconds(due) * config_.planner_rate_hz)) + 1;
-    while (n >= 0 && clock_.eventTick(config_.planner_rate_hz, n) > due) --n;
+    std::int64_t n = static_cast<std::int64_t>(std::floor(frames.toSeconds(due) * config_.planner_rate_hz)) + 1;
+    while (n >= 0 && frames.eventTick(config_.planner_rate_hz, n) > due) --n;
     if (n < 0) return true;
-    frame_tick = clock_.eventTick(config_.planner_rate_hz, n);
-    const std::uint64_t stamp_ns = static_cast<std::uint64_t>(std::llround(clock_.toSeconds(frame_tick) * 1e9));
+    const std::int64_t frame_tick = frames.eventTick(config_.planner_rate_hz, n);
+    const std::uint64_t stamp_ns = static_cast<std::uint64_t>(std::llround(frames.toSeconds(frame_tick) * 1e9));
     const auto it = diagnostics_.find(stamp_ns);
     if (it == diagnostics_.end()) return false;
     // Count fallbacks over every frame up to this one, once each, in stamp order.

@@ -77,8 +77,8 @@ inline SimNodeConfig loadConfig(const ros::NodeHandle& pnh) {
     for (const auto& key : lock.sequence("start_gate")) c.start_gate.push_back(key.getString(""));
   if (lock.has("requirements"))
     for (const auto& r : lock.sequence("requirements"))
-      c.requirements.push_back(
-          {r.getString("source"), r.getDouble("rate_hz"), r.getDouble("latency_s"), r.getDouble("first_frame_s", 0.0)});
+      c.requirements.push_back({r.getString("source"), r.getDouble("rate_hz"), r.getDouble("latency_s"),
+                                r.getDouble("first_frame_s", 0.0), r.getDouble("schedule_tick_s", 0.0)});
   if (c.real_time_factor < 0.0) sim.fail("lockstep.real_time_factor", "must be >= 0");
   if (!(c.timeout_s > 0.0)) sim.fail("lockstep.timeout_s", "must be positive");
   throwIfInvalid(c.simulator.validate(), sim.file());
@@ -115,8 +115,9 @@ inline SimNodeConfig loadConfig(const ros::NodeHandle& pnh) {
         if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(v);
         throw ConfigError("ROS parameter server", key + "." + name, "expected a number");
       };
-      LockstepRequirement req{static_cast<std::string>(r["source"]), number("rate_hz"), number("latency_s"), 0.0};
+      LockstepRequirement req{static_cast<std::string>(r["source"]), number("rate_hz"), number("latency_s"), 0.0, 0.0};
       if (r.hasMember("first_frame_s")) req.first_frame_s = number("first_frame_s");
+      if (r.hasMember("schedule_tick_s")) req.schedule_tick_s = number("schedule_tick_s");
       c.requirements.push_back(req);
     }
     throwIfInvalid(LockstepGate::validate(TickClock(c.simulator.physics_step_s), c.requirements), "ROS parameter server",

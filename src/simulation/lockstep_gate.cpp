@@ -11,9 +11,12 @@ LockstepGate::LockstepGate(const TickClock& clock, std::vector<LockstepRequireme
   for (auto& r : requirements) {
     Tracker t;
     t.latency_ticks = clock_.toTick(r.latency_s);
-    t.next_frame = 0;
-    while (clock_.eventTick(r.rate_hz, t.next_frame) < clock_.toTick(r.first_frame_s)) ++t.next_frame;
+    const double base = r.schedule_tick_s > 0.0 ? r.schedule_tick_s : clock_.tickSeconds();
+    t.schedule = TickClock(base);
+    t.ticks_per_schedule_tick = clock_.toTick(base);
     t.requirement = std::move(r);
+    t.next_frame = 0;
+    while (t.frameTick(t.next_frame) < clock_.toTick(t.requirement.first_frame_s)) ++t.next_frame;
     trackers_.push_back(std::move(t));
   }
 }
@@ -24,6 +27,11 @@ std::string LockstepGate::validate(const TickClock& clock, const std::vector<Loc
     if (!(r.rate_hz > 0.0) || r.rate_hz * clock.tickSeconds() > 1.0) return r.source + ": rate_hz must be in (0, 1/tick]";
     if (clock.toTick(r.latency_s) < 1) return r.source + ": latency_s must be at least one tick";
     if (!(r.first_frame_s >= 0.0)) return r.source + ": first_frame_s must be >= 0";
+    if (r.schedule_tick_s < 0.0) return r.source + ": schedule_tick_s must be >= 0";
+    if (r.schedule_tick_s > 0.0) {
+      const double ratio = r.schedule_tick_s / clock.tickSeconds();
+      if (std::abs(ratio - std::round(ratio)) > 1e-9) return r.source + ": schedule_tick_s must be a multiple of the tick";
+    }
   }
   return "";
 }
@@ -39,7 +47,7 @@ std::optional<MissingAck> LockstepGate::missingBefore(std::int64_t tick) {
     max_latency = std::max(max_latency, t.latency_ticks);
     const auto& acked = acks_[t.requirement.source];
     while (true) {
-      const std::int64_t frame = clock_.eventTick(t.requirement.rate_hz, t.next_frame);
+      const std::int64_t frame = t.frameTick(t.next_frame);
       if (frame + t.latency_ticks > tick) break;
       if (!acked.count(frame)) return MissingAck{t.requirement.source, frame};
       ++t.next_frame;

@@ -13,6 +13,7 @@ constexpr std::uint64_t kGpsStream = 2;
 std::string SimulatorParams::validate() const {
   const std::string tick = TickClock(physics_step_s).validate();
   if (!tick.empty()) return "physics_step_s: " + tick;
+  if (physics_step_s > 0.001 + 1e-12) return "physics_step_s: must be <= 1 ms";
   if (!(control_rate_hz > 0.0) || control_rate_hz * physics_step_s > 1.0 + 1e-12)
     return "control_rate_hz must be in (0, 1/physics_step_s]";
   const double ticks_per_control = 1.0 / (control_rate_hz * physics_step_s);

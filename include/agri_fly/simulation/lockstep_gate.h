@@ -21,6 +21,9 @@ struct LockstepRequirement {
   double rate_hz = 30.0;   ///< frame rate of the input
   double latency_s = 0.002;  ///< how long after the frame the answer may arrive (>= one tick)
   double first_frame_s = 0.0;  ///< frames before this time are not waited for
+  /// The base tick of the input's schedule (0: the simulator's tick). Cameras and planners run on
+  /// the 2 ms control grid, so their 30 Hz frames fall on ticks that carry ground truth.
+  double schedule_tick_s = 0.0;
 };
 
 struct MissingAck {
@@ -51,6 +54,11 @@ class LockstepGate {
     LockstepRequirement requirement;
     std::int64_t latency_ticks = 0;
     std::int64_t next_frame = 0;  // index n of the next frame not yet satisfied
+    TickClock schedule{0.001};
+    std::int64_t ticks_per_schedule_tick = 1;
+    std::int64_t frameTick(std::int64_t n) const {
+      return schedule.eventTick(requirement.rate_hz, n) * ticks_per_schedule_tick;
+    }
   };
   TickClock clock_;
   std::vector<Tracker> trackers_;

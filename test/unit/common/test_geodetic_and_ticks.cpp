@@ -44,5 +44,8 @@ TEST(TickClock, PeriodicEventsFallOnIntegerTicks) {
   EXPECT_EQ(clock.eventTick(30.0, 2), 67);
   EXPECT_EQ(clock.nextEventTick(30.0, 34), 67);
   EXPECT_EQ(clock.nextEventTick(30.0, 67), 67);
-  EXPECT_NE(TickClock(0.002).validate(), "");
+  EXPECT_NE(TickClock(0.0).validate(), "");
+  // A coarser schedule base (the 2 ms control period) puts every 30 Hz frame on a control tick.
+  const TickClock control(0.002);
+  EXPECT_EQ(control.eventTick(30.0, 1), 17);  // 34 ms
 }

@@ -60,3 +60,16 @@ TEST(LockstepGate, RequirementsMayShareASource) {
   ASSERT_TRUE(strict.missingBefore(431));
   EXPECT_EQ(strict.missingBefore(431)->frame_tick, 429);
 }
+
+TEST(LockstepGate, ScheduleOnTheControlGrid) {
+  const TickClock clock(0.001);
+  LockstepRequirement r{"renderer", 30.0, 0.002, 0.0, 0.002};
+  EXPECT_EQ(LockstepGate::validate(clock, {r}), "");
+  LockstepGate gate(clock, {r}, {});
+  gate.acknowledge("renderer", 0);
+  // Frame 1 is at 34 ms (17 control ticks), not 33 ms.
+  EXPECT_FALSE(gate.missingBefore(35));
+  ASSERT_TRUE(gate.missingBefore(36));
+  EXPECT_EQ(gate.missingBefore(36)->frame_tick, 34);
+  EXPECT_NE(LockstepGate::validate(clock, {{"x", 30.0, 0.002, 0.0, 0.0015}}), "");
+}

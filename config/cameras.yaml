@@ -1,0 +1,93 @@
+# Cameras served by the `renderer` node (docs/renderer.md). Mounts are in base_link (x forward,
+# y left, z up) and match models/*.urdf: camera_<name> links, optical frames <name>_optical
+# (rpy -90, 0, -90 deg on top of the mount). Rates are in sim time on TickClock ticks of tick_s.
+tick_s: 0.002   # frames on the 2 ms control grid, where ground truth and estimates exist
+seed: 1                      # sensor-noise seed (streams per camera and tick are derived from it)
+
+renderer:
+  sun_direction: [0.35, 0.25, 0.9]   # towards the sun, world frame
+  ambient: 0.45
+  diffuse: 0.6
+  sky_color: [150, 195, 235]
+  frustum_culling: true
+  level_of_detail: true
+  lod_distance_scale: 1.5            # > 1: coarser LODs nearer (faster); 1.5 = front camera at ~25 fps on 2 cores
+  cull_cell_size_m: 2.0              # meshes are frustum-culled in cells of this size (0: whole chunks)
+  # Renderer-made LODs beyond the scene's: a hashed subset of the leaves, enlarged to keep the
+  # canopy's cover (kept leaves keep their ids; fruit and wood untouched).
+  thinned_lods:
+    - {from_distance_m: 8.0, leaf_keep_fraction: 0.3}
+    - {from_distance_m: 16.0, leaf_keep_fraction: 0.1}
+  llvmpipe_threads: 2                # LP_NUM_THREADS when unset
+
+cameras:
+  # D455-like depth camera with aligned RGB; the planner's input (launch remaps camera/* -> front/*).
+  - name: front
+    rate_hz: 30
+    width_px: 640
+    height_px: 480
+    hfov_deg: 87
+    near_m: 0.3
+    far_m: 10.0
+    view_distance_m: 20.0            # colour/instance see this far along the axis; culls beyond (30 m: ~14 fps)
+    position_m: [0.1, 0.0, 0.0]      # 0.1 m ahead of the centre (REFERENCE.md)
+    rpy_deg: [0, 0, 0]
+    rgb: true
+    depth: true
+    instance: true
+    # All zero = ground truth. RealSense-like values: depth_noise_sigma_at_1m_m: 0.003,
+    # depth_edge_hole_probability: 0.3, depth_blur_sigma_px: 0.7, rgb_noise_sigma: 2, rgb_blur_sigma_px: 0.6
+    effects:
+      depth_noise_sigma_const_m: 0.0
+      depth_noise_sigma_at_1m_m: 0.0
+      depth_edge_hole_probability: 0.0
+      depth_edge_relative_step: 0.05
+      depth_blur_sigma_px: 0.0
+      rgb_noise_sigma: 0.0
+      rgb_blur_sigma_px: 0.0
+
+  # Data-collection cameras yawed +-90 deg (the paper saves side images every 0.3 s).
+  - name: left
+    rate_hz: 3.3333333333
+    width_px: 1280
+    height_px: 960
+    hfov_deg: 80
+    near_m: 0.1
+    far_m: 20.0
+    view_distance_m: 40.0
+    position_m: [0.0, 0.05, 0.0]
+    rpy_deg: [0, 0, 90]
+    rgb: true
+    depth: true
+    instance: true
+    dataset: true                    # full_detail defaults to true for dataset cameras
+
+  - name: right
+    rate_hz: 3.3333333333
+    width_px: 1280
+    height_px: 960
+    hfov_deg: 80
+    near_m: 0.1
+    far_m: 20.0
+    view_distance_m: 40.0
+    position_m: [0.0, -0.05, 0.0]
+    rpy_deg: [0, 0, -90]
+    rgb: true
+    depth: true
+    instance: true
+    dataset: true
+
+  # Chase camera for videos: behind and above, pitched down 15 deg; colour only.
+  - name: chase
+    rate_hz: 10
+    width_px: 640
+    height_px: 360
+    hfov_deg: 75
+    near_m: 0.1
+    far_m: 60.0
+    view_distance_m: 60.0
+    position_m: [-2.5, 0.0, 1.0]
+    rpy_deg: [0, 15, 0]
+    rgb: true
+    depth: false
+    instance: false

@@ -1,0 +1,54 @@
+#pragma once
+// The cameras a renderer serves (config/cameras.yaml): intrinsics, mount in base_link, rate,
+// outputs and sensor effects per camera, plus the renderer's lighting and culling options.
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "agri_fly/render/camera_model.h"
+#include "agri_fly/render/osmesa_renderer.h"
+#include "agri_fly/render/sensor_effects.h"
+
+namespace agri_fly {
+
+class YamlReader;
+
+struct CameraConfig {
+  PinholeCameraParams intrinsics;
+  double rate_hz = 30.0;                 ///< frames per second of sim time (on TickClock ticks)
+  /// Camera body mount in base_link (x forward, y left, z up); the optical frame adds the fixed
+  /// body->optical rotation. Default: 0.1 m ahead of the centre (REFERENCE.md).
+  Eigen::Vector3d position_m = Eigen::Vector3d(0.1, 0.0, 0.0);
+  Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();
+  std::string frame_id;                  ///< optical frame name; "" -> "<name>_optical"
+  bool rgb = true, depth = true, instance = true;
+  bool dataset = false;                  ///< frames go to the dataset writer when one is configured
+  /// Draw every chunk at full detail (no LOD): exact labels at a higher cost. Default: = dataset.
+  bool full_detail = false;
+  SensorEffectsParams effects;
+
+  /// base_T_optical.
+  Eigen::Isometry3d baseToOptical() const { return mountToOptical(position_m, rpy_rad); }
+  std::string opticalFrame() const { return frame_id.empty() ? intrinsics.name + "_optical" : frame_id; }
+  std::string validate() const;
+};
+
+struct RendererConfig {
+  double tick_s = 0.001;                 ///< physics tick; camera ticks are TickClock events at rate_hz
+  std::uint64_t seed = 1;                ///< sensor-effect noise seed (per camera and tick streams are derived)
+  RendererParams renderer;
+  std::vector<CameraConfig> cameras;
+
+  const CameraConfig* find(const std::string& name) const;
+  std::string validate() const;
+};
+
+/// Reads the `cameras.yaml` layout (see config/cameras.yaml). Throws ConfigError naming the file
+/// and key of a missing or bad value (zero resolution, FOV >= 180 deg, duplicate names, ...).
+RendererConfig loadRendererConfig(const YamlReader& yaml);
+
+/// Noise seed of one camera frame: independent across cameras and ticks, fixed by the config seed.
+std::uint64_t frameNoiseSeed(std::uint64_t config_seed, std::size_t camera_index, std::int64_t tick);
+
+}  // namespace agri_fly

@@ -1,0 +1,127 @@
+#pragma once
+// Headless OpenGL renderer (OSMesa / Mesa llvmpipe, core profile) producing, in one pass, an RGB
+// image, a metric depth image and an instance image (part id per pixel) for a pinhole camera.
+// Meshes are uploaded once; per frame only chunks in the frustum and in range are drawn, each at
+// the level of detail its distance selects, so a frame costs what is in view.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "agri_fly/common/part.h"
+#include "agri_fly/common/triangle_mesh.h"
+#include "agri_fly/render/camera_model.h"
+
+namespace agri_fly {
+
+/// The renderer could not do what was asked (no OSMesa context, GL error, bad request).
+class RenderError : public std::runtime_error {
+ public:
+  explicit RenderError(const std::string& what) : std::runtime_error(what) {}
+};
+
+/// A renderer-made level of detail: beyond from_distance_m, a chunk is drawn from a copy of its
+/// coarsest scene LOD in which only a deterministic subset of the leaves is kept, each enlarged about its
+/// centre to keep the canopy's covered area (leaf area / keep fraction). Kept leaves keep their
+/// ids; fruit, wood and everything else are untouched.
+struct ThinnedLodParams {
+  float from_distance_m = 10.0f;   ///< chunk distance (after lod_distance_scale) where it starts [m]
+  float leaf_keep_fraction = 0.3f; ///< in (0, 1]
+};
+
+struct RendererParams {
+  Eigen::Vector3f sun_direction = Eigen::Vector3f(0.35f, 0.25f, 0.9f);  ///< towards the sun, world frame (normalised on use)
+  float ambient = 0.45f;            ///< light on faces turned away from the sun (fraction of the part colour)
+  float diffuse = 0.6f;             ///< extra light at normal incidence
+  Rgb8 sky_color{150, 195, 235};    ///< where nothing is hit
+  bool frustum_culling = true;      ///< skip chunks outside the view frustum (its far plane is at view_distance_m along the axis)
+  bool level_of_detail = true;      ///< false: always draw lods[0]
+  /// Meshes are split at upload into cubic cells of this side [m], each culled on its own (0: whole chunks).
+  float cull_cell_size_m = 2.0f;
+  /// Chunk distances are multiplied by this before choosing a LOD: > 1 switches to coarser LODs
+  /// nearer (a speed/quality knob that needs no scene rebuild).
+  float lod_distance_scale = 1.0f;
+  /// Ascending from_distance_m. Needs part types (setPartTypes) before addChunk to find leaves.
+  std::vector<ThinnedLodParams> thinned_lods{{8.0f, 0.3f}, {16.0f, 0.1f}};
+  int gl_major_version = 3;         ///< requested core-profile version (>= 3.3 needed)
+  int gl_minor_version = 3;
+  /// Exported as LP_NUM_THREADS (llvmpipe rasteriser threads) when that variable is unset; 0 leaves it.
+  int llvmpipe_threads = 2;
+
+  /// "" if usable, else the reason.
+  std::string validate() const;
+};
+
+/// Which images to produce, and which part types to draw (bit i set = draw PartType i).
+struct RenderRequest {
+  bool rgb = true;
+  bool depth = true;
+  bool instance = true;
+  std::uint32_t part_type_mask = 0xFFFFFFFFu;
+  /// Draw lods[0] of every chunk (no LOD, no thinning): ground-truth labels and visibility.
+  bool full_detail = false;
+  static std::uint32_t maskOf(PartType type) { return 1u << static_cast<unsigned>(type); }
+};
+
+struct RenderStats {
+  std::size_t chunks_total = 0;
+  std::size_t chunks_drawn = 0;
+  std::size_t triangles_drawn = 0;  ///< sum over drawn chunks of the chosen LOD's triangle count
+};
+
+/// The thinned copy of `mesh` (see ThinnedLodParams): leaf parts (by `type_by_part_id`) kept with
+/// probability keep_fraction by a hash of their id, kept leaves scaled by 1/sqrt(keep_fraction)
+/// about their vertex centroid.
+TriangleMesh thinLeaves(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id, float keep_fraction);
+
+/// Images of one frame, row-major from the top-left pixel. Empty vectors for images not requested.
+struct RenderedFrame {
+  int width_px = 0;
+  int height_px = 0;
+  std::vector<std::uint8_t> rgb;     ///< 3 bytes per pixel (rgb8)
+  std::vector<float> depth_m;        ///< z along the optical axis [m] (REP 118); NaN outside [near_m, far_m] or nothing hit
+  std::vector<PartId> instance;      ///< part id per pixel; kNoPart where nothing was hit
+  RenderStats stats;
+
+  std::size_t index(int u, int v) const { return static_cast<std::size_t>(v) * width_px + u; }
+};
+
+class OsmesaRenderer {
+ public:
+  /// Creates the OSMesa core-profile context. Throws RenderError naming the cause when it cannot
+  /// (library missing a core profile, version not supported, invalid params).
+  explicit OsmesaRenderer(const RendererParams& params = RendererParams());
+  ~OsmesaRenderer();
+  OsmesaRenderer(const OsmesaRenderer&) = delete;
+  OsmesaRenderer& operator=(const OsmesaRenderer&) = delete;
+
+  /// Uploads one render chunk: world-frame LOD meshes (lods[0] full detail) sharing part ids, and
+  /// the distance [m] up to which each LOD is used (ascending; beyond the last, the last LOD is
+  /// used). `bounds` must contain every LOD. Returns the chunk index. Throws RenderError on an
+  /// inconsistent mesh or LOD table.
+  std::size_t addChunk(const Eigen::AlignedBox3f& bounds, const std::vector<TriangleMesh>& lods,
+                       const std::vector<float>& lod_max_distance_m);
+  /// Convenience: a single-LOD chunk bounded by its mesh.
+  std::size_t addMesh(const TriangleMesh& mesh);
+  /// Type of every part id (index = id; ids not listed draw as PartType::kStructure for masks).
+  /// Call before addChunk so that thinned LODs can find the leaves.
+  void setPartTypes(const std::vector<PartType>& type_by_part_id);
+  std::size_t chunkCount() const;
+
+  /// Renders `camera` at `world_T_optical` (the optical frame in world). Throws RenderError if the
+  /// camera is invalid or GL fails.
+  RenderedFrame render(const PinholeCameraParams& camera, const Eigen::Isometry3d& world_T_optical,
+                       const RenderRequest& request = RenderRequest());
+
+  /// The GL renderer and version strings, e.g. "llvmpipe (LLVM 15.0.6, 256 bits) | 4.5 (Core Profile) Mesa 22.3.6".
+  std::string glDescription() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace agri_fly

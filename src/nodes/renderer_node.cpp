@@ -1,0 +1,333 @@
+// renderer: renders every camera of config/cameras.yaml at its frame ticks (sim time) from the
+// ground-truth pose and publishes, per camera <cam>: <cam>/image (rgb8) + <cam>/camera_info,
+// <cam>/depth/image (32FC1 m, NaN = no data) + <cam>/depth/camera_info, <cam>/instance (32SC1
+// part ids, 0 = nothing), all stamped with the frame tick in frame <cam>_optical. After a tick's
+// images it publishes agri_fly/LockstepAck {stamp, source: "renderer"} so the simulator can step.
+// Service fruit_visibility answers which fruits a camera sees; an optional dataset writer saves
+// COCO-annotated images of the cameras marked `dataset: true`.
+#include <agri_fly/FruitVisibility.h>
+#include <agri_fly/LockstepAck.h>
+#include <agri_fly/VisibleFruit.h>
+#include <image_transport/image_transport.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/image_encodings.h>
+
+#include <cstring>
+#include <memory>
+#include <optional>
+
+#include "agri_fly/common/yaml_reader.h"
+#include "agri_fly/plants/plant_factory.h"
+#include "agri_fly/render/camera_config.h"
+#include "agri_fly/render/dataset_writer.h"
+#include "agri_fly/render/frame_schedule.h"
+#include "agri_fly/render/osmesa_renderer.h"
+#include "agri_fly/render/scene_adapter.h"
+#include "agri_fly/render/sensor_effects.h"
+#include "agri_fly/scene/scene.h"
+#include "ros_conversions.h"
+
+namespace agri_fly {
+namespace {
+
+using ros_conversions::stampToTick;
+using ros_conversions::tickToStamp;
+
+struct NodeSettings {
+  std::string config_path;
+  RendererConfig config;
+  std::string scene;       // name in scenes_dir or a path
+  std::string scenes_dir;
+  std::string models_dir;
+  int scene_seed = -1;     // < 0: the scene file's seed
+  std::string world_frame = "world";
+  std::string dataset_dir; // "" = no dataset
+};
+
+std::string dirName(const std::string& path) {
+  const auto slash = path.find_last_of('/');
+  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
+}
+
+NodeSettings loadSettings(const ros::NodeHandle& pnh) {
+  NodeSettings s;
+  s.config_path = ros_conversions::requiredParam(pnh, "config");
+  s.config = loadRendererConfig(YamlReader::fromFile(s.config_path));
+  const std::string package_dir = dirName(s.config_path) + "/..";
+  pnh.param<std::string>("scene", s.scene, "almond_orchard");
+  pnh.param<std::string>("scenes_dir", s.scenes_dir, package_dir + "/scenes");
+  pnh.param<std::string>("models_dir", s.models_dir, package_dir + "/models");
+  pnh.param("scene_seed", s.scene_seed, -1);
+  pnh.param<std::string>("world_frame", s.world_frame, "world");
+  pnh.param<std::string>("dataset_dir", s.dataset_dir, "");
+  return s;
+}
+
+sensor_msgs::CameraInfo cameraInfo(const PinholeCameraParams& k, const ros::Time& stamp, const std::string& frame) {
+  sensor_msgs::CameraInfo info;
+  info.header.stamp = stamp;
+  info.header.frame_id = frame;
+  info.width = static_cast<std::uint32_t>(k.width_px);
+  info.height = static_cast<std::uint32_t>(k.height_px);
+  info.distortion_model = "plumb_bob";
+  info.D.assign(5, 0.0);
+  info.K = {k.fx_px, 0.0, k.cx_px, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 1.0};
+  info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  info.P = {k.fx_px, 0.0, k.cx_px, 0.0, 0.0, k.fy_px, k.cy_px, 0.0, 0.0, 0.0, 1.0, 0.0};
+  return info;
+}
+
+template <typename T>
+sensor_msgs::ImagePtr image(const std::vector<T>& data, int w, int h, int channels, const std::string& encoding,
+                            const ros::Time& stamp, const std::string& frame) {
+  sensor_msgs::ImagePtr msg(new sensor_msgs::Image);
+  msg->header.stamp = stamp;
+  msg->header.frame_id = frame;
+  msg->width = static_cast<std::uint32_t>(w);
+  msg->height = static_cast<std::uint32_t>(h);
+  msg->encoding = encoding;
+  msg->is_bigendian = 0;
+  msg->step = static_cast<std::uint32_t>(w * channels * sizeof(T));
+  msg->data.resize(data.size() * sizeof(T));
+  std::memcpy(msg->data.data(), data.data(), msg->data.size());
+  return msg;
+}
+
+class RendererNode {
+ public:
+  RendererNode(ros::NodeHandle nh, NodeSettings settings, std::unique_ptr<Scene> scene)
+      : nh_(nh), s_(std::move(settings)), scene_(std::move(scene)), clock_(s_.config.tick_s),
+        tick_ns_(static_cast<std::int64_t>(std::llround(s_.config.tick_s * 1e9))), renderer_(s_.config.renderer),
+        it_(nh) {
+    const std::size_t triangles = uploadScene(*scene_, &renderer_);
+    ROS_INFO("renderer: %s; scene '%s': %zu plants, %zu chunks, %zu full-detail triangles", renderer_.glDescription().c_str(),
+             scene_->params().name.c_str(), scene_->plants().size(), scene_->chunks().size(), triangles);
+    for (const CameraConfig& c : s_.config.cameras) {
+      const std::string& name = c.intrinsics.name;
+      CameraTopics t;
+      if (c.rgb) t.rgb = it_.advertiseCamera(name + "/image", 5);
+      if (c.depth) t.depth = it_.advertiseCamera(name + "/depth/image", 5);
+      if (c.instance) t.instance = it_.advertise(name + "/instance", 5);
+      topics_.push_back(t);
+      rates_.push_back(c.rate_hz);
+      ROS_INFO("renderer: camera '%s' %dx%d, %.1f deg HFOV, %.3f Hz, frame %s%s", name.c_str(), c.intrinsics.width_px,
+               c.intrinsics.height_px, c.intrinsics.horizontalFovDeg(), c.rate_hz, c.opticalFrame().c_str(),
+               c.effects.any() ? ", sensor effects on" : "");
+    }
+    if (!s_.dataset_dir.empty()) {
+      dataset_ = std::make_unique<DatasetWriter>(s_.dataset_dir, sceneCategoryResolver(*scene_, s_.models_dir));
+      ROS_INFO("renderer: writing a COCO dataset to %s", s_.dataset_dir.c_str());
+    }
+    ack_pub_ = nh_.advertise<agri_fly::LockstepAck>("lockstep/ack", 100);
+    odom_sub_ = nh_.subscribe("ground_truth/odometry", 1000, &RendererNode::onOdometry, this,
+                              ros::TransportHints().tcpNoDelay());
+    visibility_srv_ = nh_.advertiseService("fruit_visibility", &RendererNode::onVisibility, this);
+    // Until the first odometry arrives, announce readiness (source "renderer", stamp 0) so a
+    // simulator with "renderer" in its lockstep start gate does not step before we subscribe.
+    ready_timer_ = nh_.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) {
+      if (last_.tick >= 0) {
+        ready_timer_.stop();
+        return;
+      }
+      agri_fly::LockstepAck ack;
+      ack.header.frame_id = s_.world_frame;
+      ack.source = "renderer";
+      ack_pub_.publish(ack);
+    });
+  }
+
+ private:
+  struct CameraTopics {
+    image_transport::CameraPublisher rgb, depth;
+    image_transport::Publisher instance;
+  };
+  struct Pose {
+    std::int64_t tick = -1;
+    Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
+  };
+
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    Pose now;
+    now.tick = stampToTick(msg->header.stamp, tick_ns_);
+    now.world_T_base.linear() = ros_conversions::fromQuaternion(msg->pose.pose.orientation).normalized().toRotationMatrix();
+    now.world_T_base.translation() = ros_conversions::fromPoint(msg->pose.pose.position);
+    if (last_.tick >= 0 && now.tick <= last_.tick) {
+      if (now.tick < last_.tick) ROS_WARN_THROTTLE(5.0, "renderer: odometry went back in time; restarting the schedule");
+      if (now.tick == last_.tick) return;  // a re-sent tick: its frames are done
+      last_ = Pose();
+    }
+    for (const DueFrame& due : framesDue(clock_, rates_, last_.tick, now.tick)) {
+      const double s = last_.tick < 0 ? 1.0 : static_cast<double>(due.tick - last_.tick) / (now.tick - last_.tick);
+      const Eigen::Isometry3d world_T_base =
+          last_.tick < 0 ? now.world_T_base : interpolatePose(last_.world_T_base, now.world_T_base, s);
+      renderFrame(due, world_T_base);
+    }
+    last_ = now;
+  }
+
+  void renderFrame(const DueFrame& due, const Eigen::Isometry3d& world_T_base) {
+    const ros::Time stamp = tickToStamp(due.tick, tick_ns_);
+    for (std::size_t index : due.cameras) {
+      const CameraConfig& c = s_.config.cameras[index];
+      const Eigen::Isometry3d world_T_optical = world_T_base * c.baseToOptical();
+      RenderRequest request;
+      request.rgb = c.rgb || (c.dataset && dataset_);
+      request.depth = c.depth;
+      request.instance = c.instance || (c.dataset && dataset_);
+      request.full_detail = c.full_detail;
+      RenderedFrame frame;
+      try {
+        frame = renderer_.render(c.intrinsics, world_T_optical, request);
+        applySensorEffects(c.effects, c.intrinsics, frameNoiseSeed(s_.config.seed, index, due.tick), &frame);
+      } catch (const std::exception& e) {
+        ROS_FATAL("renderer: camera '%s' at %.3f s: %s", c.intrinsics.name.c_str(), stamp.toSec(), e.what());
+        ros::shutdown();
+        return;
+      }
+      const std::string frame_id = c.opticalFrame();
+      const int w = frame.width_px, h = frame.height_px;
+      const sensor_msgs::CameraInfo info = cameraInfo(c.intrinsics, stamp, frame_id);
+      if (c.rgb) {
+        topics_[index].rgb.publish(image(frame.rgb, w, h, 3, sensor_msgs::image_encodings::RGB8, stamp, frame_id),
+                                   sensor_msgs::CameraInfoPtr(new sensor_msgs::CameraInfo(info)));
+      }
+      if (c.depth) {
+        topics_[index].depth.publish(
+            image(frame.depth_m, w, h, 1, sensor_msgs::image_encodings::TYPE_32FC1, stamp, frame_id),
+            sensor_msgs::CameraInfoPtr(new sensor_msgs::CameraInfo(info)));
+      }
+      if (c.instance) {
+        topics_[index].instance.publish(
+            image(frame.instance, w, h, 1, sensor_msgs::image_encodings::TYPE_32SC1, stamp, frame_id));
+      }
+      if (c.dataset && dataset_) writeDataset(c, stamp, world_T_optical, frame);
+    }
+    agri_fly::LockstepAck ack;
+    ack.header.stamp = stamp;
+    ack.header.frame_id = s_.world_frame;
+    ack.source = "renderer";
+    ack_pub_.publish(ack);
+    latest_world_T_base_ = world_T_base;
+    latest_stamp_ = stamp;
+  }
+
+  void writeDataset(const CameraConfig& c, const ros::Time& stamp, const Eigen::Isometry3d& world_T_optical,
+                    const RenderedFrame& frame) {
+    try {
+      std::unordered_map<PartId, double> fractions;
+      for (const auto& v : computeVisibility(&renderer_, c.intrinsics, world_T_optical, RenderRequest::maskOf(PartType::kFruit))) {
+        fractions[v.part_id] = v.visible_fraction;
+      }
+      dataset_->addFrame(c.intrinsics.name, static_cast<std::int64_t>(stamp.toNSec()), c.intrinsics, world_T_optical, frame,
+                         fractions);
+    } catch (const std::exception& e) {
+      ROS_ERROR_THROTTLE(5.0, "renderer: dataset: %s", e.what());
+    }
+  }
+
+  bool onVisibility(agri_fly::FruitVisibility::Request& req, agri_fly::FruitVisibility::Response& res) {
+    const CameraConfig* c = s_.config.find(req.camera);
+    res.header.frame_id = s_.world_frame;
+    if (!c) {
+      std::string names;
+      for (const auto& cam : s_.config.cameras) names += (names.empty() ? "" : ", ") + cam.intrinsics.name;
+      res.success = false;
+      res.message = "unknown camera '" + req.camera + "' (configured: " + names + ")";
+      return true;
+    }
+    Eigen::Isometry3d world_T_optical;
+    if (req.use_pose) {
+      world_T_optical = Eigen::Isometry3d::Identity();
+      world_T_optical.linear() = ros_conversions::fromQuaternion(req.pose.orientation).normalized().toRotationMatrix();
+      world_T_optical.translation() = ros_conversions::fromPoint(req.pose.position);
+      res.header.stamp = latest_stamp_ ? *latest_stamp_ : ros::Time();
+    } else {
+      if (!latest_stamp_) {
+        res.success = false;
+        res.message = "no ground-truth pose rendered yet; pass use_pose = true";
+        return true;
+      }
+      world_T_optical = *latest_world_T_base_ * c->baseToOptical();
+      res.header.stamp = *latest_stamp_;
+    }
+    if (!world_T_optical.matrix().allFinite()) {
+      res.success = false;
+      res.message = "pose is not finite";
+      return true;
+    }
+    try {
+      for (const FruitInView& f : visibleFruits(&renderer_, *scene_, c->intrinsics, world_T_optical, req.include_occluded,
+                                                 std::max(0, req.raycast_samples))) {
+        agri_fly::VisibleFruit m;
+        m.part_id = f.visibility.part_id;
+        m.plant_id = f.plant_id;
+        m.visible_pixels = static_cast<std::uint32_t>(f.visibility.visible_px);
+        m.unoccluded_pixels = static_cast<std::uint32_t>(f.visibility.unoccluded_px);
+        m.visible_fraction = static_cast<float>(f.visibility.visible_fraction);
+        m.raycast_visible_fraction = static_cast<float>(f.raycast_visible_fraction);
+        m.bbox.x_offset = static_cast<std::uint32_t>(f.visibility.bbox_min_u);
+        m.bbox.y_offset = static_cast<std::uint32_t>(f.visibility.bbox_min_v);
+        m.bbox.width = static_cast<std::uint32_t>(f.visibility.bbox_max_u - f.visibility.bbox_min_u + 1);
+        m.bbox.height = static_cast<std::uint32_t>(f.visibility.bbox_max_v - f.visibility.bbox_min_v + 1);
+        m.distance_m = static_cast<float>(f.distance_m);
+        m.mean_depth_m = static_cast<float>(f.visibility.mean_depth_m);
+        m.radius_m = static_cast<float>(f.radius_m);
+        m.position = ros_conversions::toPoint(f.position_m.cast<double>());
+        res.fruits.push_back(m);
+      }
+    } catch (const std::exception& e) {
+      res.success = false;
+      res.message = e.what();
+      return true;
+    }
+    res.success = true;
+    return true;
+  }
+
+  ros::NodeHandle nh_;
+  NodeSettings s_;
+  std::unique_ptr<Scene> scene_;
+  TickClock clock_;
+  std::int64_t tick_ns_;
+  OsmesaRenderer renderer_;
+  image_transport::ImageTransport it_;
+  std::vector<CameraTopics> topics_;
+  std::vector<double> rates_;
+  std::unique_ptr<DatasetWriter> dataset_;
+  ros::Publisher ack_pub_;
+  ros::Subscriber odom_sub_;
+  ros::ServiceServer visibility_srv_;
+  ros::WallTimer ready_timer_;
+  Pose last_;
+  std::optional<Eigen::Isometry3d> latest_world_T_base_;
+  std::optional<ros::Time> latest_stamp_;
+};
+
+}  // namespace
+}  // namespace agri_fly
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, "renderer");
+  ros::NodeHandle nh, pnh("~");
+  std::unique_ptr<agri_fly::RendererNode> node;
+  try {
+    agri_fly::NodeSettings settings = agri_fly::loadSettings(pnh);
+    agri_fly::PlantFactory factory(settings.models_dir);
+    std::optional<std::uint64_t> seed;
+    if (settings.scene_seed >= 0) seed = static_cast<std::uint64_t>(settings.scene_seed);
+    auto scene = std::make_unique<agri_fly::Scene>(
+        agri_fly::Scene::load(settings.scene, settings.scenes_dir, factory, seed));
+    node = std::make_unique<agri_fly::RendererNode>(nh, std::move(settings), std::move(scene));
+  } catch (const agri_fly::ConfigError& e) {
+    ROS_FATAL("renderer: %s", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    ROS_FATAL("renderer: %s", e.what());
+    return 1;
+  }
+  ros::spin();
+  return 0;
+}

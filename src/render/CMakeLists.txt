@@ -1,0 +1,32 @@
+# The OSMesa renderer core (ROS-free): pinhole cameras, one-pass RGB + depth + instance rendering,
+# sensor effects, visibility, COCO dataset writing. Does not depend on `scene`; the scene glue
+# (agri_fly_render_scene) is built only when the scene module is.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+
+agri_fly_add_module(render
+  SOURCES camera_model.cpp osmesa_renderer.cpp sensor_effects.cpp visibility.cpp dataset_writer.cpp camera_config.cpp
+          frame_schedule.cpp
+  DEPS agri_fly_common PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
+target_include_directories(agri_fly_render PRIVATE ${OpenCV_INCLUDE_DIRS})
+
+agri_fly_add_gtest(test_render
+  SOURCES ${PROJECT_SOURCE_DIR}/test/unit/render/test_renderer.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/render/test_sensor_effects.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/render/test_visibility_and_dataset.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/render/test_camera_config.cpp
+  DEPS agri_fly_render)
+
+agri_fly_has_modules(AGRI_FLY_RENDER_HAS_SCENE scene)
+set(AGRI_FLY_RENDER_BENCH_DEPS agri_fly_render)
+set(AGRI_FLY_RENDER_BENCH_DEFS)
+if(AGRI_FLY_RENDER_HAS_SCENE)
+  agri_fly_add_module(render_scene SOURCES scene_adapter.cpp DEPS agri_fly_render agri_fly_scene)
+  list(APPEND AGRI_FLY_RENDER_BENCH_DEPS agri_fly_render_scene)
+  list(APPEND AGRI_FLY_RENDER_BENCH_DEFS AGRI_FLY_RENDER_WITH_SCENE=1)
+endif()
+
+add_executable(render_bench bench_render.cpp)
+target_link_libraries(render_bench ${AGRI_FLY_RENDER_BENCH_DEPS})
+target_compile_definitions(render_bench PRIVATE AGRI_FLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${AGRI_FLY_RENDER_BENCH_DEFS})

@@ -1,0 +1,194 @@
+// Render benchmark: frames/s of the front depth+RGB camera flying a corridor under the canopy of
+// almond_orchard (or, without the scene module / species files, a synthetic orchard of the same
+// layout), of the side data cameras, and triangles drawn per frame with and without culling + LOD.
+// Usage: render_bench [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml]
+// The last line is "render: <fps> fps" (front camera, depth + RGB + instance, culling + LOD on).
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <memory>
+#include <string>
+
+#include "agri_fly/common/random.h"
+#include "agri_fly/common/yaml_reader.h"
+#include "agri_fly/render/camera_config.h"
+#include "agri_fly/render/osmesa_renderer.h"
+#ifdef AGRI_FLY_RENDER_WITH_SCENE
+#include "agri_fly/plants/plant_factory.h"
+#include "agri_fly/render/scene_adapter.h"
+#include "agri_fly/scene/scene.h"
+#endif
+
+namespace {
+
+using namespace agri_fly;
+
+// A stand-in tree: a trunk box and `leaves` random quads in an ellipsoidal crown, all one chunk,
+// with a coarse LOD of a fifth of the leaves (same ids).
+void addSyntheticTree(OsmesaRenderer* r, const Eigen::Vector3f& base, int leaves, PartId* next_id, Random* rng,
+                      std::vector<PartType>* types) {
+  std::vector<TriangleMesh> lods(2);
+  auto quad = [](TriangleMesh* m, const Eigen::Vector3f& c, const Eigen::Vector3f& a, const Eigen::Vector3f& b,
+                 PartId id, Rgb8 color) {
+    const int v0 = static_cast<int>(m->vertices_m.size());
+    const Eigen::Vector3f n = a.cross(b).normalized();
+    const Eigen::Vector3f corners[4] = {c - a - b, c + a - b, c + a + b, c - a + b};
+    for (const auto& p : corners) {
+      m->vertices_m.push_back(p);
+      m->normals.push_back(n);
+      m->colors.push_back(color);
+    }
+    m->triangles.emplace_back(v0, v0 + 1, v0 + 2);
+    m->triangles.emplace_back(v0, v0 + 2, v0 + 3);
+    m->triangle_part_ids.push_back(id);
+    m->triangle_part_ids.push_back(id);
+  };
+  const PartId trunk = (*next_id)++;
+  types->push_back(PartType::kTrunk);
+  for (auto& m : lods) {
+    for (int side = 0; side < 4; ++side) {
+      const float ang = side * 1.5707963f;
+      const Eigen::Vector3f out(std::cos(ang), std::sin(ang), 0);
+      quad(&m, base + 0.12f * out + Eigen::Vector3f(0, 0, 1.2f), Eigen::Vector3f(-out.y(), out.x(), 0) * 0.12f,
+           Eigen::Vector3f(0, 0, 1.2f), trunk, {110, 90, 70});
+    }
+  }
+  for (int i = 0; i < leaves; ++i) {
+    const PartId id = (*next_id)++;
+    const bool fruit = i % 25 == 0;
+    types->push_back(fruit ? PartType::kFruit : PartType::kLeaf);
+    Eigen::Vector3f p(rng->gaussian(1.0), rng->gaussian(1.0), rng->gaussian(0.6));
+    p = base + Eigen::Vector3f(2.2f * std::tanh(p.x()), 2.2f * std::tanh(p.y()), 3.2f + 1.3f * std::tanh(p.z()));
+    const Eigen::Vector3f a = rng->gaussian3(1.0).normalized().cast<float>() * 0.04f;
+    const Eigen::Vector3f b = a.cross(rng->gaussian3(1.0).cast<float>()).normalized() * 0.02f;
+    const Rgb8 color = fruit ? Rgb8{150, 120, 70} : Rgb8{60, 120, 50};
+    quad(&lods[0], p, a, b, id, color);
+    if (i % 5 == 0) quad(&lods[1], p, 2.2f * a, 2.2f * b, id, color);
+  }
+  Eigen::AlignedBox3f bounds = lods[0].bounds();
+  r->addChunk(bounds, lods, {25.0f, 1e9f});
+}
+
+struct Figures {
+  double fps = 0.0;
+  double triangles_per_frame = 0.0;
+  double chunks_per_frame = 0.0;
+};
+
+Figures fly(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isometry3d& base_T_optical,
+            const RenderRequest& request, int frames, double corridor_y, double x0, double x1) {
+  Figures f;
+  std::size_t triangles = 0, chunks = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (int i = 0; i < frames; ++i) {
+    Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
+    world_T_base.translation() = Eigen::Vector3d(x0 + (x1 - x0) * i / std::max(1, frames - 1), corridor_y, 2.0);
+    const RenderedFrame frame = r->render(cam, world_T_base * base_T_optical, request);
+    triangles += frame.stats.triangles_drawn;
+    chunks += frame.stats.chunks_drawn;
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  f.fps = frames / seconds;
+  f.triangles_per_frame = static_cast<double>(triangles) / frames;
+  f.chunks_per_frame = static_cast<double>(chunks) / frames;
+  return f;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string scene_name = "almond_orchard";
+  int frames = 150;
+  bool synthetic = false;
+  bool instance = true;
+  std::string config_path = std::string(AGRI_FLY_SOURCE_DIR) + "/config/cameras.yaml";
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--scene") && i + 1 < argc) {
+      scene_name = argv[++i];
+    } else if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) {
+      frames = std::max(2, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--synthetic")) {
+      synthetic = true;
+    } else if (!std::strcmp(argv[i], "--no-instance")) {
+      instance = false;
+    } else if (!std::strcmp(argv[i], "--config") && i + 1 < argc) {
+      config_path = argv[++i];
+    } else {
+      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml]\n", argv[0]);
+      return 2;
+    }
+  }
+  const std::string source_dir = AGRI_FLY_SOURCE_DIR;
+  RendererConfig cfg;
+  try {
+    cfg = loadRendererConfig(YamlReader::fromFile(config_path));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return 1;
+  }
+  auto make = [&](bool culling_and_lod) {
+    RendererParams p = cfg.renderer;
+    p.frustum_culling = culling_and_lod;
+    p.level_of_detail = culling_and_lod;
+    return std::make_unique<OsmesaRenderer>(p);
+  };
+  std::unique_ptr<OsmesaRenderer> fast = make(true), slow = make(false);
+  std::string what = "synthetic orchard (5 rows x 10 trees, 20k leaf quads each)";
+  double corridor_y = 6.7 / 2, x0 = -2.0, x1 = 50.0;
+#ifdef AGRI_FLY_RENDER_WITH_SCENE
+  if (!synthetic) {
+    try {
+      PlantFactory factory(source_dir + "/models");
+      Scene scene = Scene::load(scene_name, source_dir + "/scenes", factory);
+      const std::size_t tris = uploadScene(scene, fast.get());
+      uploadScene(scene, slow.get());
+      what = "scene " + scene_name + " (" + std::to_string(scene.plants().size()) + " plants, " +
+             std::to_string(tris) + " full-detail triangles, " + std::to_string(scene.chunks().size()) + " chunks)";
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "render_bench: cannot build scene '%s' (%s); using the synthetic orchard\n",
+                   scene_name.c_str(), e.what());
+      synthetic = true;
+    }
+  }
+#else
+  synthetic = true;
+#endif
+  if (synthetic) {
+    for (OsmesaRenderer* r : {fast.get(), slow.get()}) {
+      Random rng(3);
+      PartId next = 1;
+      std::vector<PartType> types{PartType::kGround};
+      for (int row = 0; row < 5; ++row)
+        for (int k = 0; k < 10; ++k)
+          addSyntheticTree(r, Eigen::Vector3f(5.5f * k, 6.7f * row, 0), 20000, &next, &rng, &types);
+      r->setPartTypes(types);
+    }
+  }
+  std::printf("machine: %s\n", fast->glDescription().c_str());
+  std::printf("scene: %s, corridor y=%.2f m, z=2 m, x %.0f..%.0f m\n", what.c_str(), corridor_y, x0, x1);
+  RenderRequest front_request;
+  front_request.instance = instance;
+  const CameraConfig* front = cfg.find("front");
+  const CameraConfig* left = cfg.find("left");
+  if (!front || !left) {
+    std::fprintf(stderr, "config/cameras.yaml needs cameras 'front' and 'left'\n");
+    return 1;
+  }
+  // Warm-up: shader JIT and framebuffer allocation happen on the first frames.
+  fly(fast.get(), front->intrinsics, front->baseToOptical(), front_request, 3, corridor_y, x0, x1);
+  fly(fast.get(), left->intrinsics, left->baseToOptical(), front_request, 2, corridor_y, x0, x1);
+  const Figures f = fly(fast.get(), front->intrinsics, front->baseToOptical(), front_request, frames, corridor_y, x0, x1);
+  const Figures f_slow =
+      fly(slow.get(), front->intrinsics, front->baseToOptical(), front_request, std::max(5, frames / 10), corridor_y, x0, x1);
+  const Figures s = fly(fast.get(), left->intrinsics, left->baseToOptical(), RenderRequest(), std::max(5, frames / 5),
+                        corridor_y, x0, x1);
+  std::printf("front %dx%d depth+rgb%s, culling+LOD: %.1f fps, %.0f triangles/frame, %.1f chunks/frame\n",
+              front->intrinsics.width_px, front->intrinsics.height_px, instance ? "+instance" : "", f.fps,
+              f.triangles_per_frame, f.chunks_per_frame);
+  std::printf("front without culling or LOD: %.1f fps, %.0f triangles/frame\n", f_slow.fps, f_slow.triangles_per_frame);
+  std::printf("side (left) %dx%d rgb+depth+instance, culling+LOD: %.1f fps, %.0f triangles/frame\n",
+              left->intrinsics.width_px, left->intrinsics.height_px, s.fps, s.triangles_per_frame);
+  std::printf("render: %.1f fps\n", f.fps);
+  return 0;
+}

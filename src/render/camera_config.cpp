@@ -1,0 +1,173 @@
+#include "agri_fly/render/camera_config.h"
+
+#include <cmath>
+#include <set>
+#include <sstream>
+
+#include "agri_fly/common/random.h"
+#include "agri_fly/common/yaml_reader.h"
+
+namespace agri_fly {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+std::string CameraConfig::validate() const {
+  std::string why = intrinsics.validate();
+  if (!why.empty()) return why;
+  if (!(std::isfinite(rate_hz) && rate_hz > 0.0)) return "rate_hz must be > 0";
+  if (!position_m.allFinite() || !rpy_rad.allFinite()) return "mount position and rpy must be finite";
+  if (!rgb && !depth && !instance) return "camera produces no output (rgb, depth and instance all false)";
+  why = effects.validate();
+  if (!why.empty()) return "effects: " + why;
+  return "";
+}
+
+const CameraConfig* RendererConfig::find(const std::string& name) const {
+  for (const auto& c : cameras) {
+    if (c.intrinsics.name == name) return &c;
+  }
+  return nullptr;
+}
+
+std::string RendererConfig::validate() const {
+  if (!(std::isfinite(tick_s) && tick_s > 0.0)) return "tick_s must be > 0";
+  std::string why = renderer.validate();
+  if (!why.empty()) return "renderer: " + why;
+  if (cameras.empty()) return "no cameras";
+  std::set<std::string> names;
+  for (const auto& c : cameras) {
+    why = c.validate();
+    if (!why.empty()) return "camera '" + c.intrinsics.name + "': " + why;
+    if (!names.insert(c.intrinsics.name).second) return "duplicate camera name '" + c.intrinsics.name + "'";
+    if (c.rate_hz * tick_s > 1.0) return "camera '" + c.intrinsics.name + "': rate_hz exceeds the tick rate";
+  }
+  return "";
+}
+
+namespace {
+
+SensorEffectsParams loadEffects(const YamlReader& y) {
+  SensorEffectsParams e;
+  e.depth_noise_sigma_const_m = y.getDouble("depth_noise_sigma_const_m", e.depth_noise_sigma_const_m);
+  e.depth_noise_sigma_at_1m_m = y.getDouble("depth_noise_sigma_at_1m_m", e.depth_noise_sigma_at_1m_m);
+  e.depth_edge_hole_probability = y.getDouble("depth_edge_hole_probability", e.depth_edge_hole_probability);
+  e.depth_edge_relative_step = y.getDouble("depth_edge_relative_step", e.depth_edge_relative_step);
+  e.depth_blur_sigma_px = y.getDouble("depth_blur_sigma_px", e.depth_blur_sigma_px);
+  e.rgb_noise_sigma = y.getDouble("rgb_noise_sigma", e.rgb_noise_sigma);
+  e.rgb_blur_sigma_px = y.getDouble("rgb_blur_sigma_px", e.rgb_blur_sigma_px);
+  throwIfInvalid(e.validate(), y.file(), y.prefix());
+  return e;
+}
+
+CameraConfig loadCamera(const YamlReader& y) {
+  CameraConfig c;
+  PinholeCameraParams& k = c.intrinsics;
+  k.name = y.getString("name");
+  if (k.name.empty()) y.fail("name", "must not be empty");
+  k.width_px = y.getInt("width_px");
+  k.height_px = y.getInt("height_px");
+  if (k.width_px <= 0) y.fail("width_px", "must be > 0 (got " + std::to_string(k.width_px) + ")");
+  if (k.height_px <= 0) y.fail("height_px", "must be > 0 (got " + std::to_string(k.height_px) + ")");
+  if (y.has("hfov_deg")) {
+    if (y.has("fx_px")) y.fail("fx_px", "give either hfov_deg or fx_px/fy_px/cx_px/cy_px, not both");
+    const double hfov = y.getDouble("hfov_deg");
+    if (!k.setHorizontalFov(hfov)) {
+      std::ostringstream s;
+      s << "must be in (0, 180) deg (got " << hfov << ")";
+      y.fail("hfov_deg", s.str());
+    }
+  } else {
+    k.fx_px = y.getDouble("fx_px");
+    k.fy_px = y.getDouble("fy_px", k.fx_px);
+    k.cx_px = y.getDouble("cx_px", 0.5 * k.width_px - 0.5);
+    k.cy_px = y.getDouble("cy_px", 0.5 * k.height_px - 0.5);
+    if (!(k.fx_px > 0.0)) y.fail("fx_px", "must be > 0");
+    if (!(k.fy_px > 0.0)) y.fail("fy_px", "must be > 0");
+  }
+  k.near_m = y.getDouble("near_m", k.near_m);
+  k.far_m = y.getDouble("far_m", k.far_m);
+  k.clip_near_m = y.getDouble("clip_near_m", std::min(k.clip_near_m, k.near_m));
+  k.view_distance_m = y.getDouble("view_distance_m", std::max(k.view_distance_m, k.far_m));
+  c.rate_hz = y.getDouble("rate_hz");
+  if (!(c.rate_hz > 0.0)) y.fail("rate_hz", "must be > 0");
+  c.position_m = y.getVector3("position_m", c.position_m);
+  if (y.has("rpy_deg")) {
+    c.rpy_rad = y.getVector3("rpy_deg") * (kPi / 180.0);
+  } else {
+    c.rpy_rad = y.getVector3("rpy_rad", c.rpy_rad);
+  }
+  c.frame_id = y.getString("frame_id", "");
+  c.rgb = y.getBool("rgb", c.rgb);
+  c.depth = y.getBool("depth", c.depth);
+  c.instance = y.getBool("instance", c.instance);
+  c.dataset = y.getBool("dataset", c.dataset);
+  c.full_detail = y.getBool("full_detail", c.dataset);
+  if (y.has("effects")) c.effects = loadEffects(y.child("effects"));
+  throwIfInvalid(c.validate(), y.file(), y.prefix());
+  return c;
+}
+
+}  // namespace
+
+RendererConfig loadRendererConfig(const YamlReader& y) {
+  RendererConfig cfg;
+  cfg.tick_s = y.getDouble("tick_s", cfg.tick_s);
+  if (!(cfg.tick_s > 0.0)) y.fail("tick_s", "must be > 0");
+  const int seed = y.getInt("seed", static_cast<int>(cfg.seed));
+  if (seed < 0) y.fail("seed", "must be >= 0");
+  cfg.seed = static_cast<std::uint64_t>(seed);
+  if (y.has("renderer")) {
+    const YamlReader r = y.child("renderer");
+    RendererParams& p = cfg.renderer;
+    p.sun_direction = r.getVector3("sun_direction", p.sun_direction.cast<double>()).cast<float>();
+    p.ambient = static_cast<float>(r.getDouble("ambient", p.ambient));
+    p.diffuse = static_cast<float>(r.getDouble("diffuse", p.diffuse));
+    if (r.has("sky_color")) {
+      const std::vector<double> sky = r.getDoubleList("sky_color");
+      if (sky.size() != 3) r.fail("sky_color", "must be [r, g, b] in 0..255");
+      for (double c : sky) {
+        if (!(c >= 0.0 && c <= 255.0)) r.fail("sky_color", "components must be in 0..255");
+      }
+      p.sky_color = Rgb8{static_cast<std::uint8_t>(sky[0]), static_cast<std::uint8_t>(sky[1]),
+                         static_cast<std::uint8_t>(sky[2])};
+    }
+    p.frustum_culling = r.getBool("frustum_culling", p.frustum_culling);
+    p.level_of_detail = r.getBool("level_of_detail", p.level_of_detail);
+    p.llvmpipe_threads = r.getInt("llvmpipe_threads", p.llvmpipe_threads);
+    p.lod_distance_scale = static_cast<float>(r.getDouble("lod_distance_scale", p.lod_distance_scale));
+    p.cull_cell_size_m = static_cast<float>(r.getDouble("cull_cell_size_m", p.cull_cell_size_m));
+    if (r.has("thinned_lods")) {
+      p.thinned_lods.clear();
+      for (const YamlReader& t : r.sequence("thinned_lods")) {
+        ThinnedLodParams level;
+        level.from_distance_m = static_cast<float>(t.getDouble("from_distance_m"));
+        level.leaf_keep_fraction = static_cast<float>(t.getDouble("leaf_keep_fraction"));
+        if (!(level.leaf_keep_fraction > 0.0f && level.leaf_keep_fraction <= 1.0f)) {
+          t.fail("leaf_keep_fraction", "must be in (0, 1]");
+        }
+        p.thinned_lods.push_back(level);
+      }
+    }
+    throwIfInvalid(p.validate(), y.file(), r.prefix());
+  }
+  const std::vector<YamlReader> cams = y.sequence("cameras");
+  if (cams.empty()) y.fail("cameras", "needs at least one camera");
+  for (const auto& c : cams) {
+    cfg.cameras.push_back(loadCamera(c));
+    for (std::size_t i = 0; i + 1 < cfg.cameras.size(); ++i) {
+      if (cfg.cameras[i].intrinsics.name == cfg.cameras.back().intrinsics.name) {
+        c.fail("name", "duplicate camera name '" + cfg.cameras.back().intrinsics.name + "'");
+      }
+    }
+  }
+  throwIfInvalid(cfg.validate(), y.file());
+  return cfg;
+}
+
+std::uint64_t frameNoiseSeed(std::uint64_t config_seed, std::size_t camera_index, std::int64_t tick) {
+  return Random::deriveSeed(Random::deriveSeed(config_seed, camera_index), static_cast<std::uint64_t>(tick));
+}
+
+}  // namespace agri_fly

@@ -1,0 +1,250 @@
+#include "agri_fly/render/dataset_writer.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <stdexcept>
+
+#include "agri_fly/render/camera_model.h"
+#include "agri_fly/render/osmesa_renderer.h"
+
+namespace agri_fly {
+
+namespace fs = std::filesystem;
+
+std::string DatasetWriterParams::validate() const {
+  if (min_visible_px < 1) return "min_visible_px must be >= 1";
+  if (flush_every_frames < 1) return "flush_every_frames must be >= 1";
+  for (const auto& c : categories) {
+    if (c.empty()) return "category names must not be empty";
+  }
+  return "";
+}
+
+void writeFileAtomically(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("dataset: cannot open " + tmp + ": " + std::strerror(errno));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("dataset: cannot write " + tmp);
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw std::runtime_error("dataset: cannot rename " + tmp + " to " + path + ": " + reason);
+  }
+}
+
+namespace {
+
+void writePngAtomically(const std::string& path, const cv::Mat& image) {
+  std::vector<unsigned char> png;
+  if (!cv::imencode(".png", image, png)) throw std::runtime_error("dataset: PNG encoding failed for " + path);
+  writeFileAtomically(path, std::string(png.begin(), png.end()));
+}
+
+struct PartPixels {
+  int count = 0;
+  int min_u = std::numeric_limits<int>::max(), min_v = std::numeric_limits<int>::max(), max_u = -1, max_v = -1;
+  std::vector<std::uint32_t> rle;  // alternating 0-run, 1-run, ... in column-major order
+  std::size_t end = 0;             // column-major index just past the last pixel of the part
+};
+
+}  // namespace
+
+struct DatasetWriter::Impl {
+  std::string dir;
+  CategoryResolver resolver;
+  DatasetWriterParams params;
+  std::vector<std::string> categories;
+  nlohmann::json images = nlohmann::json::array();
+  nlohmann::json annotations = nlohmann::json::array();
+  nlohmann::json poses = nlohmann::json::array();
+  std::size_t next_annotation_id = 1;
+  int frames_since_flush = 0;
+
+  int categoryId(const std::string& name) {
+    auto it = std::find(categories.begin(), categories.end(), name);
+    if (it == categories.end()) {
+      categories.push_back(name);
+      return static_cast<int>(categories.size());
+    }
+    return static_cast<int>(it - categories.begin()) + 1;
+  }
+
+  void flush() {
+    nlohmann::json cats = nlohmann::json::array();
+    for (std::size_t i = 0; i < categories.size(); ++i) {
+      const std::string& name = categories[i];
+      const bool plant_organ = (name == "leaf" || name == "branch" || name == "trunk");
+      cats.push_back({{"id", i + 1}, {"name", name}, {"supercategory", plant_organ ? "plant" : "fruit"}});
+    }
+    nlohmann::json coco = {{"info", {{"description", "agri_fly synthetic dataset"}, {"version", "1"}}},
+                           {"licenses", nlohmann::json::array()},
+                           {"images", images},
+                           {"annotations", annotations},
+                           {"categories", cats}};
+    writeFileAtomically(dir + "/annotations.json", coco.dump());
+    writeFileAtomically(dir + "/camera_poses.json", nlohmann::json({{"frames", poses}}).dump(1));
+    frames_since_flush = 0;
+  }
+};
+
+DatasetWriter::DatasetWriter(std::string dir, CategoryResolver resolver, const DatasetWriterParams& params)
+    : impl_(new Impl) {
+  const std::string why = params.validate();
+  if (!why.empty()) throw std::runtime_error("dataset: invalid DatasetWriterParams: " + why);
+  if (!resolver) throw std::runtime_error("dataset: a category resolver is required");
+  impl_->dir = dir;
+  impl_->resolver = std::move(resolver);
+  impl_->params = params;
+  impl_->categories = params.categories;
+  std::error_code ec;
+  for (const char* sub : {"", "/images", "/depth", "/instance"}) {
+    fs::create_directories(dir + sub, ec);
+    if (ec || !fs::is_directory(dir + sub)) {
+      throw std::runtime_error("dataset: cannot create directory " + dir + sub + ": " + ec.message());
+    }
+  }
+}
+
+DatasetWriter::~DatasetWriter() {
+  try {
+    if (impl_ && !impl_->images.empty()) impl_->flush();
+  } catch (...) {
+  }
+}
+
+std::size_t DatasetWriter::frameCount() const { return impl_->images.size(); }
+std::size_t DatasetWriter::annotationCount() const { return impl_->annotations.size(); }
+void DatasetWriter::flush() { impl_->flush(); }
+
+std::string DatasetWriter::addFrame(const std::string& camera_name, std::int64_t stamp_ns,
+                                    const PinholeCameraParams& camera, const Eigen::Isometry3d& world_T_optical,
+                                    const RenderedFrame& frame,
+                                    const std::unordered_map<PartId, double>& visible_fraction) {
+  const int w = frame.width_px, h = frame.height_px;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  if (frame.rgb.size() != n * 3 || frame.instance.size() != n) {
+    throw std::runtime_error("dataset: frame of camera '" + camera_name + "' needs rgb and instance images");
+  }
+  Impl& d = *impl_;
+  const std::string stem = camera_name + "_" + std::to_string(stamp_ns);
+  const std::string rgb_rel = "images/" + stem + ".png";
+
+  // Images first: if any fails, the JSON never references a missing file.
+  cv::Mat rgb(h, w, CV_8UC3, const_cast<std::uint8_t*>(frame.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  writePngAtomically(d.dir + "/" + rgb_rel, bgr);
+  const bool has_depth = d.params.write_depth && frame.depth_m.size() == n;
+  if (has_depth) {
+    cv::Mat depth_mm(h, w, CV_16UC1);
+    for (std::size_t i = 0; i < n; ++i) {
+      const float z = frame.depth_m[i];
+      const double mm = std::isfinite(z) ? std::round(z * 1000.0) : 0.0;
+      depth_mm.ptr<std::uint16_t>()[i] = static_cast<std::uint16_t>(std::min(mm, 65535.0));
+    }
+    writePngAtomically(d.dir + "/depth/" + stem + ".png", depth_mm);
+  }
+  if (d.params.write_instance) {
+    cv::Mat ids(h, w, CV_8UC3);  // OpenCV stores BGR: B = id >> 16, G = id >> 8, R = id
+    for (std::size_t i = 0; i < n; ++i) {
+      const PartId id = frame.instance[i];
+      std::uint8_t* px = ids.ptr<std::uint8_t>() + 3 * i;
+      px[0] = static_cast<std::uint8_t>((id >> 16) & 0xFF);
+      px[1] = static_cast<std::uint8_t>((id >> 8) & 0xFF);
+      px[2] = static_cast<std::uint8_t>(id & 0xFF);
+    }
+    writePngAtomically(d.dir + "/instance/" + stem + ".png", ids);
+  }
+
+  // One column-major sweep builds every part's bbox, area and RLE at once.
+  std::unordered_map<PartId, PartPixels> parts;
+  std::unordered_map<PartId, std::string> category_of;
+  for (int u = 0; u < w; ++u) {
+    for (int v = 0; v < h; ++v) {
+      const PartId id = frame.instance[frame.index(u, v)];
+      if (id == kNoPart) continue;
+      auto cat = category_of.find(id);
+      if (cat == category_of.end()) cat = category_of.emplace(id, d.resolver(id)).first;
+      if (cat->second.empty()) continue;
+      PartPixels& p = parts[id];
+      const std::size_t i = static_cast<std::size_t>(u) * h + v;
+      ++p.count;
+      p.min_u = std::min(p.min_u, u);
+      p.min_v = std::min(p.min_v, v);
+      p.max_u = std::max(p.max_u, u);
+      p.max_v = std::max(p.max_v, v);
+      if (d.params.write_segmentation) {
+        if (!p.rle.empty() && p.end == i) {
+          ++p.rle.back();
+        } else {
+          p.rle.push_back(static_cast<std::uint32_t>(i - p.end));
+          p.rle.push_back(1);
+        }
+      }
+      p.end = i + 1;
+    }
+  }
+  std::vector<PartId> ids;
+  for (const auto& kv : parts) {
+    if (kv.second.count >= d.params.min_visible_px) ids.push_back(kv.first);
+  }
+  std::sort(ids.begin(), ids.end());
+
+  const std::size_t image_id = d.images.size() + 1;
+  for (PartId id : ids) {
+    PartPixels& p = parts[id];
+    nlohmann::json a = {{"id", d.next_annotation_id++},
+                        {"image_id", image_id},
+                        {"category_id", d.categoryId(category_of[id])},
+                        {"bbox", {p.min_u, p.min_v, p.max_u - p.min_u + 1, p.max_v - p.min_v + 1}},
+                        {"area", p.count},
+                        {"iscrowd", 0}};
+    nlohmann::json attributes = {{"part_id", id}};
+    auto vis = visible_fraction.find(id);
+    if (vis != visible_fraction.end()) attributes["visibility"] = vis->second;
+    a["attributes"] = attributes;
+    if (d.params.write_segmentation) {
+      p.rle.push_back(static_cast<std::uint32_t>(n - p.end));
+      a["segmentation"] = {{"size", {h, w}}, {"counts", p.rle}};
+    }
+    d.annotations.push_back(std::move(a));
+  }
+
+  const Eigen::Quaterniond q(world_T_optical.linear());
+  const Eigen::Vector3d t = world_T_optical.translation();
+  nlohmann::json pose = {{"position_m", {t.x(), t.y(), t.z()}}, {"orientation_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
+  nlohmann::json intrinsics = {{"fx", camera.fx_px}, {"fy", camera.fy_px}, {"cx", camera.cx_px}, {"cy", camera.cy_px}};
+  nlohmann::json image = {{"id", image_id},   {"file_name", rgb_rel}, {"width", w},
+                          {"height", h},      {"camera", camera_name}, {"stamp_ns", stamp_ns}};
+  if (has_depth) image["depth_file"] = "depth/" + stem + ".png";
+  if (d.params.write_instance) image["instance_file"] = "instance/" + stem + ".png";
+  d.images.push_back(image);
+  d.poses.push_back({{"image_id", image_id},
+                     {"file_name", rgb_rel},
+                     {"camera", camera_name},
+                     {"stamp_ns", stamp_ns},
+                     {"frame", "world_T_optical (optical: z forward, x right, y down)"},
+                     {"pose", pose},
+                     {"intrinsics", intrinsics}});
+  if (++d.frames_since_flush >= d.params.flush_every_frames) d.flush();
+  return rgb_rel;
+}
+
+}  // namespace agri_fly

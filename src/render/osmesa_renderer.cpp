@@ -1,0 +1,682 @@
+#include "agri_fly/render/osmesa_renderer.h"
+
+#include "agri_fly/common/random.h"
+
+#define GL_GLEXT_PROTOTYPES
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+
+namespace agri_fly {
+
+namespace {
+
+// Interleaved vertex: 32 bytes. Vertices shared by triangles of different parts are split at
+// upload so that the flat part id attribute is exact for every triangle.
+struct GpuVertex {
+  float position[3];
+  float normal[3];
+  std::uint8_t color[4];
+  std::uint32_t part_id;
+};
+static_assert(sizeof(GpuVertex) == 32, "packed vertex");
+
+// Lighting is per vertex (Gouraud): llvmpipe is bound by vertex and setup work under a canopy of
+// small leaf triangles, and three varyings (colour, depth, part) cost less than five. The side of
+// a face the camera sees is lit (leaves are seen from both sides).
+const char* kVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+layout(location = 1) in vec3 a_normal;
+layout(location = 2) in vec4 a_color;
+layout(location = 3) in uint a_part;
+uniform mat4 u_world_to_optical;
+uniform mat4 u_projection;
+uniform vec3 u_sun_w;
+uniform vec3 u_camera_w;
+uniform float u_ambient;
+uniform float u_diffuse;
+out vec3 v_color;
+out float v_depth;
+flat out uint v_part;
+void main() {
+  vec4 p = u_world_to_optical * vec4(a_position, 1.0);
+  v_depth = p.z;
+  vec3 n = a_normal;
+  if (dot(n, u_camera_w - a_position) < 0.0) n = -n;
+  float light = u_ambient + u_diffuse * max(dot(n, u_sun_w), 0.0);
+  v_color = min(a_color.rgb * light, vec3(1.0));
+  v_part = a_part;
+  gl_Position = u_projection * p;
+}
+)";
+
+// MASKED is defined for the pass that draws only some part types (visibility without occluders);
+// the discard lives in a separate program so that the normal pass keeps early depth testing.
+const char* kFragmentShaderBody = R"(
+in vec3 v_color;
+in float v_depth;
+flat in uint v_part;
+#ifdef MASKED
+uniform usamplerBuffer u_part_types;
+uniform uint u_type_mask;
+uniform int u_part_type_count;
+#endif
+layout(location = 0) out vec4 o_color;
+layout(location = 1) out uint o_part;
+layout(location = 2) out float o_depth;
+void main() {
+#ifdef MASKED
+  uint type = 6u;
+  if (int(v_part) < u_part_type_count) type = texelFetch(u_part_types, int(v_part)).r;
+  if (((u_type_mask >> type) & 1u) == 0u) discard;
+#endif
+  o_color = vec4(v_color, 1.0);
+  o_part = v_part;
+  o_depth = v_depth;
+}
+)";
+
+GLuint compileShader(GLenum type, const std::string& source) {
+  GLuint shader = glCreateShader(type);
+  const char* text = source.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetShaderInfoLog(shader, sizeof(log) - 1, nullptr, log);
+    glDeleteShader(shader);
+    throw RenderError(std::string("render: shader compilation failed: ") + log);
+  }
+  return shader;
+}
+
+GLuint linkProgram(bool masked) {
+  GLuint vs = compileShader(GL_VERTEX_SHADER, kVertexShader);
+  GLuint fs = compileShader(GL_FRAGMENT_SHADER, std::string("#version 330 core\n") +
+                                                    (masked ? "#define MASKED 1\n" : "") + kFragmentShaderBody);
+  GLuint program = glCreateProgram();
+  glAttachShader(program, vs);
+  glAttachShader(program, fs);
+  glLinkProgram(program);
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  GLint ok = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    glGetProgramInfoLog(program, sizeof(log) - 1, nullptr, log);
+    glDeleteProgram(program);
+    throw RenderError(std::string("render: shader link failed: ") + log);
+  }
+  return program;
+}
+
+// A spatial cell of a mesh: a contiguous index range culled on its own, so a tree beside or
+// above the camera costs only its part in view.
+struct GpuCell {
+  Eigen::AlignedBox3f bounds;
+  GLsizei first_index = 0;
+  GLsizei index_count = 0;
+  GLuint first_vertex = 0, last_vertex = 0;  // the cell's vertex range (for glDrawRangeElements)
+};
+
+struct GpuMesh {
+  GLuint vao = 0, vbo = 0, ibo = 0;
+  GLsizei index_count = 0;
+  std::size_t triangle_count = 0;
+  std::vector<GpuCell> cells;
+  bool alias = false;  // a thinned level with no leaf to thin: draw the scene LOD instead
+};
+
+bool boxOutside(const std::vector<Eigen::Vector4d>& planes, const Eigen::AlignedBox3f& box) {
+  const Eigen::Vector3d lo = box.min().cast<double>(), hi = box.max().cast<double>();
+  for (const auto& p : planes) {
+    // The box corner farthest along the plane normal: if even it is outside, the box is.
+    const Eigen::Vector3d corner((p.x() >= 0) ? hi.x() : lo.x(), (p.y() >= 0) ? hi.y() : lo.y(),
+                                 (p.z() >= 0) ? hi.z() : lo.z());
+    if (p.head<3>().dot(corner) + p.w() < 0.0) return true;
+  }
+  return false;
+}
+
+struct GpuChunk {
+  Eigen::AlignedBox3f bounds;
+  std::vector<GpuMesh> lods;
+  std::vector<float> lod_max_distance_m;
+  std::vector<GpuMesh> thinned;  // one per RendererParams::thinned_lods entry (may be empty meshes)
+};
+
+struct Framebuffer {
+  GLuint fbo = 0, color = 0, part = 0, depth_linear = 0, depth_buffer = 0;
+};
+
+// The projection that maps the optical frame to clip space so that GL's window coordinates equal
+// image coordinates + 0.5 (fragment centres sit on ROS pixel centres) with row 0 at the top.
+Eigen::Matrix4f projectionMatrix(const PinholeCameraParams& c, double far_clip_m) {
+  const double w = c.width_px, h = c.height_px, n = c.clip_near_m, f = far_clip_m;
+  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
+  p(0, 0) = 2.0 * c.fx_px / w;
+  p(0, 2) = 2.0 * (c.cx_px + 0.5) / w - 1.0;
+  p(1, 1) = 2.0 * c.fy_px / h;
+  p(1, 2) = 2.0 * (c.cy_px + 0.5) / h - 1.0;
+  p(2, 2) = (f + n) / (f - n);
+  p(2, 3) = -2.0 * f * n / (f - n);
+  p(3, 2) = 1.0;
+  return p.cast<float>();
+}
+
+std::string glErrorText(GLenum e) {
+  std::ostringstream s;
+  s << "GL error 0x" << std::hex << e;
+  return s.str();
+}
+
+void checkGl(const char* where) {
+  const GLenum e = glGetError();
+  if (e != GL_NO_ERROR) throw RenderError(std::string("render: ") + where + ": " + glErrorText(e));
+}
+
+}  // namespace
+
+TriangleMesh thinLeaves(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id, float keep_fraction) {
+  auto isLeaf = [&](PartId id) { return id < type_by_part_id.size() && type_by_part_id[id] == PartType::kLeaf; };
+  auto kept = [&](PartId id) {
+    const double u = static_cast<double>(Random::deriveSeed(id, 0x1eaf) >> 11) * (1.0 / 9007199254740992.0);
+    return u < keep_fraction;
+  };
+  // Centroid of each kept leaf's vertices.
+  std::unordered_map<PartId, std::pair<Eigen::Vector3f, int>> centroid;
+  for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+    const PartId id = mesh.triangle_part_ids[t];
+    if (!isLeaf(id) || !kept(id)) continue;
+    auto& c = centroid.try_emplace(id, Eigen::Vector3f::Zero(), 0).first->second;
+    for (int k = 0; k < 3; ++k) c.first += mesh.vertices_m[mesh.triangles[t][k]];
+    c.second += 3;
+  }
+  const float scale = 1.0f / std::sqrt(keep_fraction);
+  TriangleMesh out;
+  out.vertices_m.reserve(mesh.vertexCount());
+  std::unordered_map<std::uint64_t, int> remap;  // (vertex, part) -> new index
+  for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+    const PartId id = mesh.triangle_part_ids[t];
+    const bool leaf = isLeaf(id);
+    if (leaf && !kept(id)) continue;
+    Eigen::Vector3i tri;
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.triangles[t][k];
+      const std::uint64_t key = (static_cast<std::uint64_t>(v) << 32) | id;
+      auto it = remap.find(key);
+      if (it == remap.end()) {
+        Eigen::Vector3f p = mesh.vertices_m[v];
+        if (leaf) {
+          const auto& c = centroid[id];
+          const Eigen::Vector3f center = c.first / static_cast<float>(c.second);
+          p = center + scale * (p - center);
+        }
+        out.vertices_m.push_back(p);
+        if (!mesh.normals.empty()) out.normals.push_back(mesh.normals[v]);
+        if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[v]);
+        it = remap.emplace(key, static_cast<int>(out.vertices_m.size()) - 1).first;
+      }
+      tri[k] = it->second;
+    }
+    out.triangles.push_back(tri);
+    out.triangle_part_ids.push_back(id);
+  }
+  return out;
+}
+
+std::string RendererParams::validate() const {
+  std::ostringstream why;
+  if (!sun_direction.allFinite() || sun_direction.norm() < 1e-6f) {
+    why << "sun_direction must be a finite non-zero vector";
+  } else if (!(std::isfinite(ambient) && ambient >= 0.0f && std::isfinite(diffuse) && diffuse >= 0.0f)) {
+    why << "ambient and diffuse must be >= 0";
+  } else if (gl_major_version * 10 + gl_minor_version < 33) {
+    why << "gl version " << gl_major_version << "." << gl_minor_version << " is below the 3.3 the shaders need";
+  } else if (!(std::isfinite(lod_distance_scale) && lod_distance_scale > 0.0f)) {
+    why << "lod_distance_scale must be > 0";
+  } else if (!(std::isfinite(cull_cell_size_m) && cull_cell_size_m >= 0.0f)) {
+    why << "cull_cell_size_m must be >= 0";
+  } else if (llvmpipe_threads < 0) {
+    why << "llvmpipe_threads must be >= 0";
+  }
+  for (std::size_t i = 0; i < thinned_lods.size() && why.str().empty(); ++i) {
+    const ThinnedLodParams& t = thinned_lods[i];
+    if (!(t.leaf_keep_fraction > 0.0f && t.leaf_keep_fraction <= 1.0f)) {
+      why << "thinned_lods[" << i << "].leaf_keep_fraction must be in (0, 1]";
+    } else if (!(t.from_distance_m >= 0.0f) || (i > 0 && t.from_distance_m < thinned_lods[i - 1].from_distance_m)) {
+      why << "thinned_lods[" << i << "].from_distance_m must be >= 0 and ascending";
+    }
+  }
+  return why.str();
+}
+
+struct OsmesaRenderer::Impl {
+  RendererParams params;
+  OSMesaContext context = nullptr;
+  std::vector<std::uint8_t> dummy_buffer = std::vector<std::uint8_t>(4 * 4 * 4);
+  GLuint program = 0, masked_program = 0;
+  GLuint part_type_buffer = 0, part_type_texture = 0;
+  GLsizei part_type_count = 0;
+  std::vector<GpuChunk> chunks;
+  std::map<std::pair<int, int>, Framebuffer> framebuffers;
+  std::vector<std::uint8_t> rgba_scratch;
+  std::vector<PartType> part_types;
+
+  void makeCurrent() {
+    if (!OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 4, 4)) {
+      throw RenderError("render: OSMesaMakeCurrent failed");
+    }
+  }
+
+  Framebuffer& framebuffer(int w, int h) {
+    auto it = framebuffers.find({w, h});
+    if (it != framebuffers.end()) return it->second;
+    Framebuffer fb;
+    glGenFramebuffers(1, &fb.fbo);
+    glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo);
+    auto makeTarget = [&](GLuint* rb, GLenum format, GLenum attachment) {
+      glGenRenderbuffers(1, rb);
+      glBindRenderbuffer(GL_RENDERBUFFER, *rb);
+      glRenderbufferStorage(GL_RENDERBUFFER, format, w, h);
+      glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, *rb);
+    };
+    makeTarget(&fb.color, GL_RGBA8, GL_COLOR_ATTACHMENT0);
+    makeTarget(&fb.part, GL_R32UI, GL_COLOR_ATTACHMENT1);
+    makeTarget(&fb.depth_linear, GL_R32F, GL_COLOR_ATTACHMENT2);
+    makeTarget(&fb.depth_buffer, GL_DEPTH_COMPONENT32F, GL_DEPTH_ATTACHMENT);
+    const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE) {
+      std::ostringstream s;
+      s << "render: framebuffer " << w << "x" << h << " incomplete (status 0x" << std::hex << status << ")";
+      throw RenderError(s.str());
+    }
+    checkGl("framebuffer creation");
+    return framebuffers.emplace(std::make_pair(w, h), fb).first->second;
+  }
+
+  GpuMesh upload(const TriangleMesh& mesh) {
+    // Vertices are emitted per (cell, original vertex, part): shared vertices are split across
+    // parts (the flat part id is exact per triangle) and across cells (each cell's vertices are
+    // one contiguous range, so a cell's draw makes llvmpipe shade only its own vertices).
+    std::vector<GpuVertex> vertices;
+    vertices.reserve(mesh.vertexCount());
+    std::unordered_map<std::uint64_t, std::uint32_t> in_cell;
+    std::vector<std::uint32_t> indices;
+    indices.reserve(mesh.triangleCount() * 3);
+    auto emit = [&](int v, PartId part) -> std::uint32_t {
+      const std::uint64_t key = (static_cast<std::uint64_t>(v) << 32) | part;
+      auto it = in_cell.find(key);
+      if (it != in_cell.end()) return it->second;
+      GpuVertex g;
+      for (int k = 0; k < 3; ++k) {
+        g.position[k] = mesh.vertices_m[v][k];
+        g.normal[k] = mesh.normals.empty() ? 0.0f : mesh.normals[v][k];
+      }
+      const Rgb8 c = mesh.colors.empty() ? Rgb8{200, 200, 200} : mesh.colors[v];
+      g.color[0] = c.r;
+      g.color[1] = c.g;
+      g.color[2] = c.b;
+      g.color[3] = 255;
+      g.part_id = part;
+      const auto index = static_cast<std::uint32_t>(vertices.size());
+      vertices.push_back(g);
+      in_cell.emplace(key, index);
+      return index;
+    };
+    // Triangles grouped by the cell of their centroid (stable order inside a cell).
+    const float cell = params.cull_cell_size_m;
+    std::map<std::array<int, 3>, std::vector<std::size_t>> by_cell;
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+      std::array<int, 3> key{0, 0, 0};
+      if (cell > 0.0f) {
+        const Eigen::Vector3f c = (mesh.vertices_m[mesh.triangles[t][0]] + mesh.vertices_m[mesh.triangles[t][1]] +
+                                   mesh.vertices_m[mesh.triangles[t][2]]) / 3.0f;
+        for (int k = 0; k < 3; ++k) key[k] = static_cast<int>(std::floor(c[k] / cell));
+      }
+      by_cell[key].push_back(t);
+    }
+    GpuMesh g;
+    for (const auto& kv : by_cell) {
+      GpuCell c;
+      in_cell.clear();
+      c.first_vertex = static_cast<GLuint>(vertices.size());
+      c.first_index = static_cast<GLsizei>(indices.size());
+      for (std::size_t t : kv.second) {
+        const PartId part = mesh.triangle_part_ids[t];
+        for (int k = 0; k < 3; ++k) {
+          indices.push_back(emit(mesh.triangles[t][k], part));
+          c.bounds.extend(mesh.vertices_m[mesh.triangles[t][k]]);
+        }
+      }
+      c.index_count = static_cast<GLsizei>(indices.size()) - c.first_index;
+      c.last_vertex = static_cast<GLuint>(vertices.size()) - 1;
+      g.cells.push_back(c);
+    }
+    g.index_count = static_cast<GLsizei>(indices.size());
+    g.triangle_count = mesh.triangleCount();
+    if (indices.empty()) return g;
+    glGenVertexArrays(1, &g.vao);
+    glBindVertexArray(g.vao);
+    glGenBuffers(1, &g.vbo);
+    glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
+    glBufferData(GL_ARRAY_BUFFER, vertices.size() * sizeof(GpuVertex), vertices.data(), GL_STATIC_DRAW);
+    glGenBuffers(1, &g.ibo);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, indices.size() * sizeof(std::uint32_t), indices.data(), GL_STATIC_DRAW);
+    const auto stride = static_cast<GLsizei>(sizeof(GpuVertex));
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(GpuVertex, position)));
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(offsetof(GpuVertex, normal)));
+    glEnableVertexAttribArray(2);
+    glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, reinterpret_cast<void*>(offsetof(GpuVertex, color)));
+    glEnableVertexAttribArray(3);
+    glVertexAttribIPointer(3, 1, GL_UNSIGNED_INT, stride, reinterpret_cast<void*>(offsetof(GpuVertex, part_id)));
+    glBindVertexArray(0);
+    checkGl("mesh upload");
+    return g;
+  }
+
+  ~Impl() {
+    if (!context) return;
+    OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 4, 4);
+    for (auto& c : chunks) {
+      for (auto* list : {&c.lods, &c.thinned}) {
+        for (auto& m : *list) {
+          glDeleteBuffers(1, &m.vbo);
+          glDeleteBuffers(1, &m.ibo);
+          glDeleteVertexArrays(1, &m.vao);
+        }
+      }
+    }
+    for (auto& kv : framebuffers) {
+      Framebuffer& fb = kv.second;
+      GLuint rbs[4] = {fb.color, fb.part, fb.depth_linear, fb.depth_buffer};
+      glDeleteRenderbuffers(4, rbs);
+      glDeleteFramebuffers(1, &fb.fbo);
+    }
+    if (part_type_texture) glDeleteTextures(1, &part_type_texture);
+    if (part_type_buffer) glDeleteBuffers(1, &part_type_buffer);
+    if (program) glDeleteProgram(program);
+    if (masked_program) glDeleteProgram(masked_program);
+    OSMesaDestroyContext(context);
+  }
+};
+
+OsmesaRenderer::OsmesaRenderer(const RendererParams& params) : impl_(new Impl) {
+  const std::string why = params.validate();
+  if (!why.empty()) throw RenderError("render: invalid RendererParams: " + why);
+  impl_->params = params;
+  if (params.llvmpipe_threads > 0) {
+    // Does not override a user's choice; must happen before the first context exists.
+    setenv("LP_NUM_THREADS", std::to_string(params.llvmpipe_threads).c_str(), 0);
+  }
+  const int attribs[] = {OSMESA_FORMAT, OSMESA_RGBA,
+                         OSMESA_DEPTH_BITS, 0,
+                         OSMESA_STENCIL_BITS, 0,
+                         OSMESA_ACCUM_BITS, 0,
+                         OSMESA_PROFILE, OSMESA_CORE_PROFILE,
+                         OSMESA_CONTEXT_MAJOR_VERSION, params.gl_major_version,
+                         OSMESA_CONTEXT_MINOR_VERSION, params.gl_minor_version,
+                         0};
+  impl_->context = OSMesaCreateContextAttribs(attribs, nullptr);
+  if (!impl_->context) {
+    std::ostringstream s;
+    s << "render: OSMesa could not create an OpenGL " << params.gl_major_version << "." << params.gl_minor_version
+      << " core-profile context (is Mesa's libOSMesa with llvmpipe installed? Debian: libosmesa6)";
+    throw RenderError(s.str());
+  }
+  impl_->makeCurrent();
+  impl_->program = linkProgram(false);
+  impl_->masked_program = linkProgram(true);
+  glGenBuffers(1, &impl_->part_type_buffer);
+  glGenTextures(1, &impl_->part_type_texture);
+  setPartTypes({});
+  checkGl("context setup");
+}
+
+OsmesaRenderer::~OsmesaRenderer() = default;
+
+std::size_t OsmesaRenderer::addChunk(const Eigen::AlignedBox3f& bounds, const std::vector<TriangleMesh>& lods,
+                                     const std::vector<float>& lod_max_distance_m) {
+  if (lods.empty()) throw RenderError("render: addChunk: a chunk needs at least one LOD mesh");
+  if (lod_max_distance_m.size() != lods.size()) {
+    throw RenderError("render: addChunk: " + std::to_string(lods.size()) + " LOD meshes but " +
+                      std::to_string(lod_max_distance_m.size()) + " switch distances");
+  }
+  for (std::size_t i = 0; i < lods.size(); ++i) {
+    const std::string why = lods[i].validate();
+    if (!why.empty()) throw RenderError("render: addChunk: LOD " + std::to_string(i) + ": " + why);
+    if (lods[i].triangle_part_ids.size() != lods[i].triangleCount()) {
+      throw RenderError("render: addChunk: LOD " + std::to_string(i) + ": every triangle needs a part id");
+    }
+    if (!(lod_max_distance_m[i] >= 0.0f) || (i > 0 && lod_max_distance_m[i] < lod_max_distance_m[i - 1])) {
+      throw RenderError("render: addChunk: lod_max_distance_m must be >= 0 and ascending");
+    }
+  }
+  impl_->makeCurrent();
+  GpuChunk chunk;
+  chunk.bounds = bounds;
+  for (const auto& m : lods) {
+    chunk.bounds.extend(m.bounds());  // an under-sized box would cull visible geometry
+    chunk.lods.push_back(impl_->upload(m));
+  }
+  chunk.lod_max_distance_m = lod_max_distance_m;
+  for (const ThinnedLodParams& t : impl_->params.thinned_lods) {
+    // Thin the scene's coarsest LOD: beyond the thinning distance, wood and fruit detail matter
+    // as little as leaf count (an almond's LOD0 is ~40 % branch triangles).
+    const std::size_t source = lods.size() - 1;
+    TriangleMesh thin = thinLeaves(lods[source], impl_->part_types, t.leaf_keep_fraction);
+    if (thin.triangleCount() == lods[source].triangleCount()) {
+      GpuMesh alias;
+      alias.alias = true;
+      chunk.thinned.push_back(alias);
+    } else {
+      chunk.thinned.push_back(impl_->upload(thin));
+    }
+  }
+  impl_->chunks.push_back(std::move(chunk));
+  return impl_->chunks.size() - 1;
+}
+
+std::size_t OsmesaRenderer::addMesh(const TriangleMesh& mesh) {
+  return addChunk(mesh.bounds(), {mesh}, {std::numeric_limits<float>::infinity()});
+}
+
+void OsmesaRenderer::setPartTypes(const std::vector<PartType>& type_by_part_id) {
+  impl_->makeCurrent();
+  std::vector<std::uint8_t> types(std::max<std::size_t>(type_by_part_id.size(), 1),
+                                  static_cast<std::uint8_t>(PartType::kStructure));
+  for (std::size_t i = 0; i < type_by_part_id.size(); ++i) types[i] = static_cast<std::uint8_t>(type_by_part_id[i]);
+  glBindBuffer(GL_TEXTURE_BUFFER, impl_->part_type_buffer);
+  glBufferData(GL_TEXTURE_BUFFER, types.size(), types.data(), GL_STATIC_DRAW);
+  glBindTexture(GL_TEXTURE_BUFFER, impl_->part_type_texture);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_R8UI, impl_->part_type_buffer);
+  impl_->part_type_count = static_cast<GLsizei>(type_by_part_id.size());
+  impl_->part_types = type_by_part_id;
+  checkGl("part type upload");
+}
+
+std::size_t OsmesaRenderer::chunkCount() const { return impl_->chunks.size(); }
+
+std::string OsmesaRenderer::glDescription() const {
+  impl_->makeCurrent();
+  return std::string(reinterpret_cast<const char*>(glGetString(GL_RENDERER))) + " | " +
+         reinterpret_cast<const char*>(glGetString(GL_VERSION));
+}
+
+RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Eigen::Isometry3d& world_T_optical,
+                                     const RenderRequest& request) {
+  const std::string why = camera.validate();
+  if (!why.empty()) throw RenderError("render: camera '" + camera.name + "': " + why);
+  if (!world_T_optical.matrix().allFinite()) throw RenderError("render: camera '" + camera.name + "': pose is not finite");
+  Impl& d = *impl_;
+  d.makeCurrent();
+  const int w = camera.width_px, h = camera.height_px;
+  Framebuffer& fb = d.framebuffer(w, h);
+  glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo);
+  const GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
+  glDrawBuffers(3, buffers);
+  glViewport(0, 0, w, h);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  glDisable(GL_CULL_FACE);  // leaves are single-sided quads seen from both sides
+  glDisable(GL_BLEND);
+  const float sky[4] = {d.params.sky_color.r / 255.0f, d.params.sky_color.g / 255.0f, d.params.sky_color.b / 255.0f, 1.0f};
+  const GLuint no_part[4] = {kNoPart, 0, 0, 0};
+  const float nan4[4] = {std::numeric_limits<float>::quiet_NaN(), 0, 0, 0};
+  const float far_depth = 1.0f;
+  glClearBufferfv(GL_COLOR, 0, sky);
+  glClearBufferuiv(GL_COLOR, 1, no_part);
+  glClearBufferfv(GL_COLOR, 2, nan4);
+  glClearBufferfv(GL_DEPTH, 0, &far_depth);
+
+  const bool masked = request.part_type_mask != 0xFFFFFFFFu;
+  const GLuint program = masked ? d.masked_program : d.program;
+  glUseProgram(program);
+  const Eigen::Isometry3d optical_T_world = world_T_optical.inverse();
+  const Eigen::Matrix4f view = optical_T_world.matrix().cast<float>();
+  const Eigen::Matrix4f projection = projectionMatrix(camera, camera.view_distance_m);
+  const Eigen::Vector3f sun = d.params.sun_direction.normalized();
+  const Eigen::Vector3f camera_w = world_T_optical.translation().cast<float>();
+  glUniformMatrix4fv(glGetUniformLocation(program, "u_world_to_optical"), 1, GL_FALSE, view.data());
+  glUniformMatrix4fv(glGetUniformLocation(program, "u_projection"), 1, GL_FALSE, projection.data());
+  glUniform3fv(glGetUniformLocation(program, "u_sun_w"), 1, sun.data());
+  glUniform3fv(glGetUniformLocation(program, "u_camera_w"), 1, camera_w.data());
+  glUniform1f(glGetUniformLocation(program, "u_ambient"), d.params.ambient);
+  glUniform1f(glGetUniformLocation(program, "u_diffuse"), d.params.diffuse);
+  if (masked) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_BUFFER, d.part_type_texture);
+    glUniform1i(glGetUniformLocation(program, "u_part_types"), 0);
+    glUniform1ui(glGetUniformLocation(program, "u_type_mask"), request.part_type_mask);
+    glUniform1i(glGetUniformLocation(program, "u_part_type_count"), d.part_type_count);
+  }
+
+  // Frustum planes in world (n . x + c >= 0 inside): the four sides through the pixel extents, near,
+  // and far at view_distance_m along the optical axis (the GL far clip), so culling never changes a pixel.
+  std::vector<Eigen::Vector4d> planes;
+  {
+    const double l = (-0.5 - camera.cx_px) / camera.fx_px, r = (w - 0.5 - camera.cx_px) / camera.fx_px;
+    const double t = (-0.5 - camera.cy_px) / camera.fy_px, b = (h - 0.5 - camera.cy_px) / camera.fy_px;
+    const Eigen::Vector3d corners[4] = {{l, t, 1}, {r, t, 1}, {r, b, 1}, {l, b, 1}};
+    const Eigen::Matrix3d rot = world_T_optical.linear();
+    const Eigen::Vector3d origin = world_T_optical.translation();
+    for (int i = 0; i < 4; ++i) {
+      const Eigen::Vector3d n = rot * corners[i].cross(corners[(i + 1) % 4]).normalized();
+      planes.emplace_back(n.x(), n.y(), n.z(), -n.dot(origin));
+    }
+    const Eigen::Vector3d z = rot.col(2);
+    planes.emplace_back(z.x(), z.y(), z.z(), -z.dot(origin) - camera.clip_near_m);
+    planes.emplace_back(-z.x(), -z.y(), -z.z(), z.dot(origin) + camera.view_distance_m);
+  }
+  RenderedFrame frame;
+  frame.width_px = w;
+  frame.height_px = h;
+  frame.stats.chunks_total = d.chunks.size();
+  struct Draw {
+    double distance;
+    const GpuMesh* mesh;
+    const GpuCell* cell;  // nullptr: the whole mesh
+  };
+  std::vector<Draw> draws;
+  for (const GpuChunk& chunk : d.chunks) {
+    const Eigen::Vector3d lo = chunk.bounds.min().cast<double>(), hi = chunk.bounds.max().cast<double>();
+    const Eigen::Vector3d nearest = camera_w.cast<double>().cwiseMax(lo).cwiseMin(hi);
+    const double distance = (nearest - camera_w.cast<double>()).norm();
+    if (d.params.frustum_culling && boxOutside(planes, chunk.bounds)) continue;
+    const GpuMesh* chosen = &chunk.lods[0];
+    if (d.params.level_of_detail && !request.full_detail) {
+      const double lod_distance = distance * d.params.lod_distance_scale;
+      std::size_t lod = 0;
+      while (lod + 1 < chunk.lods.size() && lod_distance > chunk.lod_max_distance_m[lod]) ++lod;
+      chosen = &chunk.lods[lod];
+      for (std::size_t t = 0; t < chunk.thinned.size(); ++t) {
+        if (lod_distance >= d.params.thinned_lods[t].from_distance_m && !chunk.thinned[t].alias) chosen = &chunk.thinned[t];
+      }
+    }
+    const GpuMesh& mesh = *chosen;
+    if (mesh.index_count == 0) continue;
+    ++frame.stats.chunks_drawn;
+    if (!d.params.frustum_culling) {
+      draws.push_back({distance, &mesh, nullptr});
+      continue;
+    }
+    for (const GpuCell& cell : mesh.cells) {
+      if (boxOutside(planes, cell.bounds)) continue;
+      const Eigen::Vector3f near_point = camera_w.cwiseMax(cell.bounds.min()).cwiseMin(cell.bounds.max());
+      draws.push_back({(near_point - camera_w).norm(), &mesh, &cell});
+    }
+  }
+  // Front to back, so that early depth testing rejects most of the canopy's overdraw.
+  std::stable_sort(draws.begin(), draws.end(), [](const Draw& a, const Draw& b) { return a.distance < b.distance; });
+  GLuint bound_vao = 0;
+  for (const Draw& draw : draws) {
+    if (draw.mesh->vao != bound_vao) {
+      glBindVertexArray(draw.mesh->vao);
+      bound_vao = draw.mesh->vao;
+    }
+    if (!draw.cell) {
+      glDrawElements(GL_TRIANGLES, draw.mesh->index_count, GL_UNSIGNED_INT, nullptr);
+      frame.stats.triangles_drawn += draw.mesh->triangle_count;
+    } else {
+      const GpuCell& cell = *draw.cell;
+      glDrawRangeElements(GL_TRIANGLES, cell.first_vertex, cell.last_vertex, cell.index_count, GL_UNSIGNED_INT,
+                          reinterpret_cast<void*>(static_cast<std::size_t>(cell.first_index) * sizeof(std::uint32_t)));
+      frame.stats.triangles_drawn += static_cast<std::size_t>(cell.index_count / 3);
+    }
+  }
+  glBindVertexArray(0);
+  checkGl("draw");
+
+  // GL row 0 is image row 0 because the projection flips y; no copy-flip needed. Each attachment
+  // is read in its storage format (llvmpipe's fast path); RGBA -> RGB is packed here.
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  if (request.rgb) {
+    d.rgba_scratch.resize(n * 4);
+    glReadBuffer(GL_COLOR_ATTACHMENT0);
+    glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, d.rgba_scratch.data());
+    frame.rgb.resize(n * 3);
+    const std::uint8_t* src = d.rgba_scratch.data();
+    std::uint8_t* dst = frame.rgb.data();
+    for (std::size_t i = 0; i < n; ++i, src += 4, dst += 3) {
+      dst[0] = src[0];
+      dst[1] = src[1];
+      dst[2] = src[2];
+    }
+  }
+  if (request.instance) {
+    frame.instance.resize(n);
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, frame.instance.data());
+  }
+  if (request.depth) {
+    frame.depth_m.resize(n);
+    glReadBuffer(GL_COLOR_ATTACHMENT2);
+    glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, frame.depth_m.data());
+    const float near_m = static_cast<float>(camera.near_m), far_m = static_cast<float>(camera.far_m);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (float& z : frame.depth_m) {
+      if (!(z >= near_m && z <= far_m)) z = nan;
+    }
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, 0);
+  checkGl("read back");
+  return frame;
+}
+
+}  // namespace agri_fly

@@ -1,0 +1,127 @@
+#include "agri_fly/render/scene_adapter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "agri_fly/common/yaml_reader.h"
+#include "agri_fly/render/camera_model.h"
+#include "agri_fly/render/osmesa_renderer.h"
+#include "agri_fly/scene/scene.h"
+
+namespace agri_fly {
+
+std::vector<PartType> partTypeTable(const Scene& scene) {
+  const auto& parts = scene.parts();
+  std::vector<PartType> types(parts.size() + 1, PartType::kGround);
+  for (const Part& p : parts) {
+    if (p.id < types.size()) types[p.id] = p.type;
+  }
+  return types;
+}
+
+std::size_t uploadScene(const Scene& scene, OsmesaRenderer* renderer) {
+  renderer->setPartTypes(partTypeTable(scene));  // first: thinned LODs need to know the leaves
+  std::size_t triangles = 0;
+  for (const SceneChunk& chunk : scene.chunks()) {
+    renderer->addChunk(chunk.bounds, chunk.lods, chunk.lod_max_distance_m);
+    triangles += chunk.lods.empty() ? 0 : chunk.lods[0].triangleCount();
+  }
+  return triangles;
+}
+
+DatasetWriter::CategoryResolver sceneCategoryResolver(const Scene& scene, const std::string& models_dir) {
+  std::map<std::uint32_t, std::string> fruit_type_by_plant;
+  std::map<std::string, std::string> fruit_type_by_species;
+  for (const PlacedPlant& plant : scene.plants()) {
+    auto it = fruit_type_by_species.find(plant.species);
+    if (it == fruit_type_by_species.end()) {
+      std::string type = plant.species;
+      const std::string path = models_dir + "/species/" + plant.species + ".yaml";
+      try {
+        const YamlReader y = YamlReader::fromFile(path);
+        type = y.getString("fruit.type", plant.species);
+      } catch (const ConfigError&) {
+        // Imported meshes have no species file: their fruit is named after the species.
+      }
+      if (type.empty() || type == "none") type = "fruit";
+      it = fruit_type_by_species.emplace(plant.species, type).first;
+    }
+    fruit_type_by_plant[plant.plant_id] = it->second;
+  }
+  std::vector<std::string> category(scene.parts().size() + 1);
+  for (const Part& p : scene.parts()) {
+    if (p.id >= category.size()) continue;
+    switch (p.type) {
+      case PartType::kFruit: {
+        auto f = fruit_type_by_plant.find(p.plant_id);
+        category[p.id] = f != fruit_type_by_plant.end() ? f->second : "fruit";
+        break;
+      }
+      case PartType::kLeaf: category[p.id] = "leaf"; break;
+      case PartType::kBranch: category[p.id] = "branch"; break;
+      case PartType::kTrunk: category[p.id] = "trunk"; break;
+      default: break;
+    }
+  }
+  return [category](PartId id) -> std::string { return id < category.size() ? category[id] : std::string(); };
+}
+
+std::vector<FruitInView> visibleFruits(OsmesaRenderer* renderer, const Scene& scene, const PinholeCameraParams& camera,
+                                       const Eigen::Isometry3d& world_T_optical, bool include_occluded,
+                                       int raycast_samples) {
+  PinholeCameraParams wide = camera;  // depth validity must not hide fruit
+  wide.near_m = camera.clip_near_m;
+  wide.far_m = camera.view_distance_m;
+  RenderRequest everything;
+  everything.rgb = false;
+  everything.full_detail = true;
+  RenderRequest alone = everything;
+  alone.part_type_mask = RenderRequest::maskOf(PartType::kFruit);
+  const RenderedFrame full = renderer->render(wide, world_T_optical, everything);
+  const RenderedFrame isolated = renderer->render(wide, world_T_optical, alone);
+  const auto vis = measureVisibility(full, isolated);
+
+  // For the ray-cast cross-check: each fruit's unoccluded pixels, in row-major order.
+  std::map<PartId, std::vector<std::pair<int, int>>> pixels;
+  if (raycast_samples > 0) {
+    for (int v = 0; v < isolated.height_px; ++v) {
+      for (int u = 0; u < isolated.width_px; ++u) {
+        const PartId id = isolated.instance[isolated.index(u, v)];
+        if (id != kNoPart) pixels[id].emplace_back(u, v);
+      }
+    }
+  }
+  const Eigen::Vector3d eye = world_T_optical.translation();
+  std::vector<FruitInView> out;
+  for (const PartVisibility& v : vis) {
+    if (!include_occluded && v.visible_px == 0) continue;
+    const Part& part = scene.part(v.part_id);
+    if (part.type != PartType::kFruit) continue;
+    FruitInView f;
+    f.visibility = v;
+    f.plant_id = part.plant_id;
+    f.position_m = part.position_m;
+    f.radius_m = 0.5 * part.size_m.maxCoeff();
+    f.distance_m = (part.position_m.cast<double>() - eye).norm();
+    if (raycast_samples > 0) {
+      // Rays through evenly spaced pixels of the fruit's unoccluded silhouette: the share whose
+      // first scene hit (BVH over full-detail triangles) is this fruit estimates visible_fraction
+      // independently of the rasteriser.
+      const auto& px = pixels[v.part_id];
+      const std::size_t n = std::min<std::size_t>(px.size(), static_cast<std::size_t>(raycast_samples));
+      int clear = 0;
+      for (std::size_t i = 0; i < n; ++i) {
+        const auto& uv = px[i * px.size() / n];
+        const Eigen::Vector3d dir = world_T_optical.linear() * camera.rayDirection(uv.first, uv.second);
+        const auto hit = scene.raycast(eye.cast<float>(), dir.cast<float>(), static_cast<float>(camera.view_distance_m * 2));
+        if (hit && hit->part_id == v.part_id) ++clear;
+      }
+      f.raycast_visible_fraction = n ? static_cast<double>(clear) / n : -1.0;
+    }
+    out.push_back(f);
+  }
+  return out;
+}
+
+}  // namespace agri_fly

@@ -1,0 +1,151 @@
+// config/cameras.yaml loading: the shipped file, and every bad input named by file and key.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "agri_fly/common/tick_clock.h"
+#include "agri_fly/common/yaml_reader.h"
+#include "agri_fly/render/camera_config.h"
+
+#include <map>
+
+namespace agri_fly {
+namespace {
+
+const char* kMinimal = R"(
+cameras:
+  - name: front
+    rate_hz: 30
+    width_px: 640
+    height_px: 480
+    hfov_deg: 87
+)";
+
+std::string errorOf(const std::string& yaml) {
+  try {
+    loadRendererConfig(YamlReader::fromString(yaml, "cams.yaml"));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replaced(const std::string& from, const std::string& to) {
+  std::string s = kMinimal;
+  s.replace(s.find(from), from.size(), to);
+  return s;
+}
+
+TEST(CameraConfig, ShippedFileLoadsWithTheD455LikeFrontCamera) {
+  const RendererConfig cfg = loadRendererConfig(YamlReader::fromFile(std::string(AGRI_FLY_SOURCE_DIR) + "/config/cameras.yaml"));
+  const CameraConfig* front = cfg.find("front");
+  ASSERT_NE(front, nullptr);
+  EXPECT_EQ(front->intrinsics.width_px, 640);
+  EXPECT_NEAR(front->intrinsics.horizontalFovDeg(), 87.0, 1e-9);
+  EXPECT_EQ(front->opticalFrame(), "front_optical");
+  EXPECT_FALSE(front->effects.any());
+  // 0.1 m ahead, optical z along base x.
+  const Eigen::Isometry3d t = front->baseToOptical();
+  EXPECT_TRUE(t.translation().isApprox(Eigen::Vector3d(0.1, 0, 0)));
+  EXPECT_TRUE((t.linear() * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitX()));
+  EXPECT_TRUE((t.linear() * Eigen::Vector3d::UnitX()).isApprox(-Eigen::Vector3d::UnitY()));
+  // The left camera looks along base +y; right along -y.
+  ASSERT_NE(cfg.find("left"), nullptr);
+  EXPECT_TRUE((cfg.find("left")->baseToOptical().linear() * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitY()));
+  EXPECT_TRUE((cfg.find("right")->baseToOptical().linear() * Eigen::Vector3d::UnitZ()).isApprox(-Eigen::Vector3d::UnitY()));
+  // 30 Hz on a 1 ms tick: exactly 30 frames in one second of ticks.
+  TickClock clock(cfg.tick_s);
+  int frames = 0;
+  for (std::int64_t tick = 0; tick < 1000; ++tick) frames += clock.fires(front->rate_hz, tick);
+  EXPECT_EQ(frames, 30);
+}
+
+TEST(CameraConfig, BadInputNamesTheFileAndKey) {
+  EXPECT_EQ(errorOf(kMinimal), "");
+  EXPECT_NE(errorOf(replaced("width_px: 640", "width_px: 0")).find("cams.yaml: cameras[0].width_px: must be > 0"),
+            std::string::npos);
+  EXPECT_NE(errorOf(replaced("hfov_deg: 87", "hfov_deg: 180")).find("cams.yaml: cameras[0].hfov_deg: must be in (0, 180)"),
+            std::string::npos);
+  EXPECT_NE(errorOf(replaced("rate_hz: 30", "rate_hz: -1")).find("cameras[0].rate_hz"), std::string::npos);
+  EXPECT_NE(errorOf(replaced("    rate_hz: 30\n", "")).find("cameras[0].rate_hz: missing"), std::string::npos);
+  EXPECT_NE(errorOf(replaced("hfov_deg: 87", "hfov_deg: 87\n    far_m: 0.1")).find("far_m"), std::string::npos);
+  EXPECT_NE(errorOf(replaced("hfov_deg: 87", "hfov_deg: 87\n    effects: {depth_edge_hole_probability: 2}"))
+                .find("cameras[0].effects: depth_edge_hole_probability"),
+            std::string::npos);
+  EXPECT_NE(errorOf(replaced("hfov_deg: 87", "hfov_deg: [87]")).find("cameras[0].hfov_deg: expected a number"),
+            std::string::npos);
+  const std::string twice = std::string(kMinimal) + R"(  - name: front
+    rate_hz: 3
+    width_px: 64
+    height_px: 48
+    hfov_deg: 60
+)";
+  EXPECT_NE(errorOf(twice).find("cameras[1].name: duplicate camera name 'front'"), std::string::npos) << errorOf(twice);
+  EXPECT_NE(errorOf("cameras: []").find("cameras: needs at least one camera"), std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "tick_s: .nan\n").find("tick_s"), std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "renderer: {sky_color: [1, 2]}\n").find("renderer.sky_color"),
+            std::string::npos);
+}
+
+TEST(CameraConfig, MalformedOrMissingFileIsAConfigError) {
+  EXPECT_THROW(YamlReader::fromFile("/nonexistent/cameras.yaml"), ConfigError);
+  EXPECT_THROW(loadRendererConfig(YamlReader::fromString("cameras: [", "broken.yaml")), ConfigError);
+}
+
+TEST(CameraConfig, FrameSeedsDifferAcrossCamerasAndTicksAndRepeat) {
+  EXPECT_EQ(frameNoiseSeed(1, 0, 33), frameNoiseSeed(1, 0, 33));
+  EXPECT_NE(frameNoiseSeed(1, 0, 33), frameNoiseSeed(1, 1, 33));
+  EXPECT_NE(frameNoiseSeed(1, 0, 33), frameNoiseSeed(1, 0, 66));
+  EXPECT_NE(frameNoiseSeed(1, 0, 33), frameNoiseSeed(2, 0, 33));
+}
+
+}  // namespace
+}  // namespace agri_fly
+
+#include "agri_fly/render/frame_schedule.h"
+
+namespace agri_fly {
+namespace {
+
+TEST(FrameSchedule, EveryFrameTickIsDueExactlyOnceWhenOdometryComesEvery2Ticks) {
+  const TickClock clock(0.001);
+  const std::vector<double> rates = {30.0, 10.0 / 3.0, 10.0};
+  std::map<std::size_t, std::vector<std::int64_t>> seen;
+  std::int64_t previous = -1;
+  std::int64_t last_frame = -1;
+  for (std::int64_t t = 0; t <= 3000; t += 2) {  // 500 Hz odometry
+    for (const DueFrame& f : framesDue(clock, rates, previous, t)) {
+      EXPECT_GT(f.tick, previous);
+      EXPECT_LE(f.tick, t);
+      EXPECT_GT(f.tick, last_frame);  // ascending, no repeats
+      last_frame = f.tick;
+      for (std::size_t c : f.cameras) seen[c].push_back(f.tick);
+    }
+    previous = t;
+  }
+  // Brute force: every tick the clock says fires, in [0, 3000].
+  for (std::size_t c = 0; c < rates.size(); ++c) {
+    std::vector<std::int64_t> expected;
+    for (std::int64_t t = 0; t <= 3000; ++t) {
+      if (clock.fires(rates[c], t)) expected.push_back(t);
+    }
+    EXPECT_EQ(seen[c], expected) << "camera " << c;
+  }
+  EXPECT_EQ(seen[0].size(), 91u);  // 30 Hz over 3 s, both ends
+  EXPECT_EQ(seen[0][1], 33);       // an odd tick: between two odometry messages
+}
+
+TEST(FrameSchedule, InterpolatedPoseIsExactForUniformMotion) {
+  Eigen::Isometry3d a = Eigen::Isometry3d::Identity(), b = Eigen::Isometry3d::Identity();
+  a.translation() = Eigen::Vector3d(1, 2, 3);
+  b.translation() = Eigen::Vector3d(1.2, 2, 2.9);
+  b.linear() = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Isometry3d m = interpolatePose(a, b, 0.5);
+  EXPECT_TRUE(m.translation().isApprox(Eigen::Vector3d(1.1, 2, 2.95)));
+  EXPECT_NEAR(Eigen::AngleAxisd(m.linear()).angle(), 0.15, 1e-12);
+  EXPECT_TRUE(interpolatePose(a, b, 0.0).isApprox(a));
+  EXPECT_TRUE(interpolatePose(a, b, 1.0).isApprox(b));
+}
+
+}  // namespace
+}  // namespace agri_fly
