@@ -18,6 +18,7 @@
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/control/cascaded_controller.h"
 #include "agri_fly/control/control_input_matcher.h"
+#include "lockstep_ready.h"
 #include "ros_conversions.h"
 
 namespace agri_fly {
@@ -43,7 +44,7 @@ class ControllerNode {
  public:
   /// Throws std::invalid_argument if the controller cannot be built for the airframe.
   ControllerNode(ros::NodeHandle nh, ros::NodeHandle pnh, const ControllerNodeConfig& config)
-      : controller_(config.controller, config.airframe) {
+      : ready_(nh, "controller"), controller_(config.controller, config.airframe) {
     pnh.param("exit_after_landing", exit_after_landing_, false);
     pnh.param<std::string>("body_frame", body_frame_, "base_link");
     const auto hints = ros::TransportHints().tcpNoDelay();
@@ -61,6 +62,8 @@ class ControllerNode {
   bool finished() const { return finished_; }
 
  private:
+  LockstepReadyAnnouncer ready_;  // until the simulator runs (its start gate waits for "controller")
+
   void onTrajectory(const agri_fly::Trajectory::ConstPtr& msg) {
     const PolynomialTrajectory trajectory = ros_conversions::fromTrajectoryMsg(*msg);
     // An empty trajectory is a lockstep answer that changes nothing (e.g. a planner without a goal).
@@ -84,11 +87,13 @@ class ControllerNode {
   }
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    ready_.stop();
     MatchedControlInput input;
     handle(matcher_.addState(msg->header.stamp.toNSec(), ros_conversions::fromOdometry(*msg), &input), input);
   }
 
   void onImu(const sensor_msgs::Imu::ConstPtr& msg) {
+    ready_.stop();
     MatchedControlInput input;
     handle(matcher_.addGyro(msg->header.stamp.toNSec(), ros_conversions::fromVector3(msg->angular_velocity), &input),
            input);

@@ -31,6 +31,7 @@
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/planning/depth_pyramid_planner.h"
 #include "agri_fly/planning/planner_config.h"
+#include "lockstep_ready.h"
 #include "ros_conversions.h"
 
 namespace agri_fly {
@@ -91,7 +92,7 @@ class DepthPlannerNode {
  public:
   DepthPlannerNode(ros::NodeHandle nh, const DepthPyramidPlannerParams& params, const NodeSettings& settings,
                    const Eigen::Isometry3d& base_from_camera)
-      : planner_(params), settings_(settings), base_from_camera_(base_from_camera) {
+      : ready_(nh, "depth_planner"), planner_(params), settings_(settings), base_from_camera_(base_from_camera) {
     const auto hints = ros::TransportHints().tcpNoDelay();
     trajectory_pub_ = nh.advertise<agri_fly::Trajectory>("trajectory", 10);
     diagnostics_pub_ = nh.advertise<agri_fly::PlannerDiagnostics>("planner/diagnostics", 10);
@@ -104,6 +105,7 @@ class DepthPlannerNode {
   }
 
  private:
+  LockstepReadyAnnouncer ready_;  // the simulator's start gate waits for "depth_planner"
   void onCameraInfo(const sensor_msgs::CameraInfo::ConstPtr& msg) {
     intrinsics_.fx = msg->K[0];
     intrinsics_.cx = msg->K[2];
@@ -142,6 +144,7 @@ class DepthPlannerNode {
   }
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    ready_.stop();
     const std::uint64_t stamp = msg->header.stamp.toNSec();
     odometry_[stamp] = msg;
     // Keep about two seconds of 500 Hz odometry; frames never wait longer than that.

@@ -25,6 +25,7 @@
 #include "agri_fly/mission/flight_log.h"
 #include "agri_fly/mission/mission_manager.h"
 #include "agri_fly/mission/mission_spec.h"
+#include "lockstep_ready.h"
 #include "ros_conversions.h"
 
 namespace agri_fly {
@@ -67,7 +68,8 @@ MissionNodeConfig loadConfig(const YamlReader& r) {
 class MissionManagerNode {
  public:
   MissionManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : spec_(loadMissionFile(ros_conversions::requiredParam(pnh, "mission"))),
+      : ready_(nh, "mission_manager"),
+        spec_(loadMissionFile(ros_conversions::requiredParam(pnh, "mission"))),
         config_(loadConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config")))),
         manager_(spec_, withAirframe(config_.manager, pnh)),
         run_dir_(ros_conversions::requiredParam(pnh, "run_dir")) {
@@ -94,6 +96,7 @@ class MissionManagerNode {
   }
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
+    ready_.stop();
     const double t = msg->header.stamp.toSec();
     if (!clock_.fires(config_.manager.tick_rate_hz, clock_.toTick(t))) return;
     estimates_[msg->header.stamp.toNSec()] = msg;
@@ -232,6 +235,7 @@ class MissionManagerNode {
     written_ = true;
   }
 
+  LockstepReadyAnnouncer ready_;  // the simulator's start gate waits for "mission_manager"
   MissionSpec spec_;
   MissionNodeConfig config_;
   MissionManager manager_;

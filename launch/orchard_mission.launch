@@ -1,0 +1,68 @@
+<!-- A mission under the canopy: the vehicle (sim, estimator, controller), the renderer of the scene,
+     a planner and the mission manager, in lockstep; ends by itself when the mission has written
+     its report into run_dir.
+       roslaunch agri_fly orchard_mission.launch [rviz:=true] [record:=true] [scene:=NAME|PATH]
+         [mission:=FILE] [seed:=N] [run_dir:=DIR] [planner:=depth_planner|straight_line] -->
+<launch>
+  <arg name="scene" default="almond_orchard" doc="a scene in scenes/ or a path to a scene file"/>
+  <arg name="mission" default="$(find agri_fly)/config/missions/almond_orchard.json"/>
+  <arg name="initial_position" default="[-4.0, 3.35, 0.0]" doc="where the vehicle starts (world)"/>
+  <arg name="initial_yaw" default="0.0"/>
+  <arg name="seed" default="1"/>
+  <arg name="rviz" default="false"/>
+  <arg name="record" default="false" doc="rosbag of the flight in run_dir (cameras: record_cameras)"/>
+  <arg name="record_cameras" default="false" doc="also record the camera streams"/>
+  <arg name="run_dir" default="$(env HOME)/.ros/agri_fly/runs/mission"/>
+  <arg name="planner" default="depth_planner" doc="runs launch/planners/NAME.launch"/>
+  <arg name="planner_launch" default="$(find agri_fly)/launch/planners/$(arg planner).launch"/>
+  <arg name="nodelets" default="false"/>
+  <arg name="airframe" default="large_quad"/>
+  <arg name="cameras_config" default="$(find agri_fly)/config/cameras.yaml"/>
+  <arg name="sensors_config" default="$(find agri_fly)/config/sensors.yaml"/>
+  <arg name="collect_data" default="true" doc="the side cameras write an annotated dataset into run_dir/dataset"/>
+
+  <!-- Lockstep: the simulator waits for every rendered frame, every planner answer (received by the
+       controller), every mission tick (goal received by the planner, trajectory by the controller). -->
+  <include file="$(find agri_fly)/launch/vehicle.launch">
+    <arg name="airframe" value="$(arg airframe)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="nodelets" value="$(arg nodelets)"/>
+    <arg name="sensors_config" value="$(arg sensors_config)"/>
+    <arg name="initial_position" value="$(arg initial_position)"/>
+    <arg name="initial_yaw" value="$(arg initial_yaw)"/>
+    <arg name="scene" value="$(arg scene)"/>
+    <arg name="start_gate" value="[controller, renderer, mission_manager, '$(arg planner)']"/>
+    <arg name="lockstep_requirements" value="[
+      {source: renderer, rate_hz: 30.0, latency_s: 0.002, schedule_tick_s: 0.002},
+      {source: 'controller/$(arg planner)', rate_hz: 30.0, latency_s: 0.02, schedule_tick_s: 0.002},
+      {source: controller/mission_manager, rate_hz: 10.0, latency_s: 0.02},
+      {source: '$(arg planner)/goal', rate_hz: 10.0, latency_s: 0.05}]"/>
+  </include>
+
+  <node pkg="agri_fly" type="renderer" name="renderer" output="screen">
+    <param name="config" value="$(arg cameras_config)"/>
+    <param name="scene" value="$(arg scene)"/>
+    <param name="dataset_dir" value="$(arg run_dir)/dataset" if="$(arg collect_data)"/>
+  </node>
+
+  <node pkg="agri_fly" type="scene_manager" name="scene_manager" output="screen">
+    <param name="scene" value="$(arg scene)"/>
+  </node>
+
+  <include file="$(arg planner_launch)">
+    <arg name="planner" value="$(arg planner)"/>
+    <arg name="seed" value="$(arg seed)"/>
+  </include>
+
+  <node pkg="agri_fly" type="mission_manager" name="mission_manager" output="screen" required="true">
+    <param name="mission" value="$(arg mission)"/>
+    <param name="config" value="$(find agri_fly)/config/mission_manager.yaml"/>
+    <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
+    <param name="run_dir" value="$(arg run_dir)"/>
+  </node>
+
+  <node if="$(arg record)" pkg="rosbag" type="record" name="record" output="log"
+        args="-O $(arg run_dir)/mission.bag ground_truth/odometry odometry imu gps/fix command/rotor_speeds trajectory
+              mission/goal mission/status planner/diagnostics estimator/status collisions scene/plants scene/parts tf tf_static"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find agri_fly)/rviz/mission.rviz"/>
+</launch>

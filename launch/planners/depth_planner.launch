@@ -1,0 +1,15 @@
+<!-- The default planner: depth-image pyramid planner (docs/planner.md) on the front depth camera.
+     A planner launch file gets: namespace-relative topics, the arg `planner` (its name, used as
+     the `source` of its trajectories and in lockstep acknowledgements) and `seed`. -->
+<launch>
+  <arg name="planner" default="depth_planner"/>
+  <arg name="seed" default="1"/>
+  <arg name="config" default="$(find agri_fly)/config/planner.yaml"/>
+  <node pkg="agri_fly" type="depth_planner" name="$(arg planner)" output="screen">
+    <param name="config" value="$(arg config)"/>
+    <param name="camera_frame" value="front_optical"/>
+    <param name="seed" value="$(arg seed)"/>
+    <remap from="camera/depth/image" to="front/depth/image"/>
+    <remap from="camera/depth/camera_info" to="front/depth/camera_info"/>
+  </node>
+</launch>
