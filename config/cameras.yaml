@@ -53,8 +53,8 @@ cameras:
     height_px: 960
     hfov_deg: 80
     near_m: 0.1
-    far_m: 20.0
-    view_distance_m: 40.0
+    far_m: 15.0                      # the neighbouring rows; farther trees are not annotated
+    view_distance_m: 15.0
     position_m: [0.0, 0.05, 0.0]
     rpy_deg: [0, 0, 90]
     rgb: true
@@ -68,8 +68,8 @@ cameras:
     height_px: 960
     hfov_deg: 80
     near_m: 0.1
-    far_m: 20.0
-    view_distance_m: 40.0
+    far_m: 15.0
+    view_distance_m: 15.0
     position_m: [0.0, -0.05, 0.0]
     rpy_deg: [0, 0, -90]
     rgb: true
@@ -79,7 +79,7 @@ cameras:
 
   # Chase camera for videos: behind and above, pitched down 15 deg; colour only.
   - name: chase
-    rate_hz: 10
+    rate_hz: 5
     width_px: 640
     height_px: 360
     hfov_deg: 75

@@ -31,6 +31,7 @@
     <arg name="initial_position" value="$(arg initial_position)"/>
     <arg name="initial_yaw" value="$(arg initial_yaw)"/>
     <arg name="scene" value="$(arg scene)"/>
+    <arg name="sim_required" value="true"/>
     <arg name="start_gate" value="[controller, renderer, mission_manager, '$(arg planner)']"/>
     <arg name="lockstep_requirements" value="[
       {source: renderer, rate_hz: 30.0, latency_s: 0.002, schedule_tick_s: 0.002},
@@ -39,7 +40,7 @@
       {source: '$(arg planner)/goal', rate_hz: 10.0, latency_s: 0.05}]"/>
   </include>
 
-  <node pkg="agri_fly" type="renderer" name="renderer" output="screen">
+  <node pkg="agri_fly" type="renderer" name="renderer" output="screen" required="true">
     <param name="config" value="$(arg cameras_config)"/>
     <param name="scene" value="$(arg scene)"/>
     <param name="dataset_dir" value="$(arg run_dir)/dataset" if="$(arg collect_data)"/>
