@@ -15,6 +15,7 @@
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <optional>
@@ -108,9 +109,12 @@ class RendererNode {
     for (const CameraConfig& c : s_.config.cameras) {
       const std::string& name = c.intrinsics.name;
       CameraTopics t;
-      if (c.rgb) t.rgb = it_.advertiseCamera(name + "/image", 5);
-      if (c.depth) t.depth = it_.advertiseCamera(name + "/depth/image", 5);
-      if (c.instance) t.instance = it_.advertise(name + "/instance", 5);
+      // Deep queues: in lockstep the simulator only waits for the planner, so a slower subscriber
+      // (a recorder, a test, rviz) would otherwise lose frames; two seconds of frames are kept.
+      const std::uint32_t queue = static_cast<std::uint32_t>(std::max(5.0, 2.0 * c.rate_hz));
+      if (c.rgb) t.rgb = it_.advertiseCamera(name + "/image", queue);
+      if (c.depth) t.depth = it_.advertiseCamera(name + "/depth/image", queue);
+      if (c.instance) t.instance = it_.advertise(name + "/instance", queue);
       topics_.push_back(t);
       rates_.push_back(c.rate_hz);
       ROS_INFO("renderer: camera '%s' %dx%d, %.1f deg HFOV, %.3f Hz, frame %s%s", name.c_str(), c.intrinsics.width_px,

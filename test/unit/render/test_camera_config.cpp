@@ -53,10 +53,11 @@ TEST(CameraConfig, ShippedFileLoadsWithTheD455LikeFrontCamera) {
   ASSERT_NE(cfg.find("left"), nullptr);
   EXPECT_TRUE((cfg.find("left")->baseToOptical().linear() * Eigen::Vector3d::UnitZ()).isApprox(Eigen::Vector3d::UnitY()));
   EXPECT_TRUE((cfg.find("right")->baseToOptical().linear() * Eigen::Vector3d::UnitZ()).isApprox(-Eigen::Vector3d::UnitY()));
-  // 30 Hz on a 1 ms tick: exactly 30 frames in one second of ticks.
+  // 30 Hz on the 2 ms control grid: exactly 30 frames in one second of ticks.
   TickClock clock(cfg.tick_s);
+  EXPECT_DOUBLE_EQ(cfg.tick_s, 0.002);
   int frames = 0;
-  for (std::int64_t tick = 0; tick < 1000; ++tick) frames += clock.fires(front->rate_hz, tick);
+  for (std::int64_t tick = 0; tick < clock.toTick(1.0); ++tick) frames += clock.fires(front->rate_hz, tick);
   EXPECT_EQ(frames, 30);
 }
 
