@@ -2,6 +2,7 @@
 // almond_orchard (or, without the scene module / species files, a synthetic orchard of the same
 // layout), of the side data cameras, and triangles drawn per frame with and without culling + LOD.
 // Usage: render_bench [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml]
+//        [--dump-depth FILE]   (front depth frames along the corridor for scripts/bench_planner)
 // The last line is "render: <fps> fps" (front camera, depth + RGB + instance, culling + LOD on).
 #include <chrono>
 #include <cstdio>
@@ -95,6 +96,30 @@ Figures fly(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isom
   return f;
 }
 
+// Writes the front camera's depth along the corridor for the planner benchmark: "AFDEPTH1", then
+// int32 width, height, count, float64 fx, fy, cx, cy, then count frames of width*height float32
+// metres (NaN = no return), row-major.
+bool dumpDepthFrames(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isometry3d& base_T_optical,
+                     int frames, double corridor_y, double x0, double x1, const std::string& path) {
+  std::FILE* f = std::fopen((path + ".tmp").c_str(), "wb");
+  if (!f) return false;
+  const std::int32_t header[3] = {cam.width_px, cam.height_px, frames};
+  const double k[4] = {cam.fx_px, cam.fy_px, cam.cx_px, cam.cy_px};
+  bool ok = std::fwrite("AFDEPTH1", 1, 8, f) == 8 && std::fwrite(header, sizeof(header), 1, f) == 1 &&
+            std::fwrite(k, sizeof(k), 1, f) == 1;
+  RenderRequest request;
+  request.rgb = false;
+  request.instance = false;
+  for (int i = 0; i < frames && ok; ++i) {
+    Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
+    world_T_base.translation() = Eigen::Vector3d(x0 + (x1 - x0) * i / std::max(1, frames - 1), corridor_y, 2.0);
+    const RenderedFrame frame = r->render(cam, world_T_base * base_T_optical, request);
+    ok = std::fwrite(frame.depth_m.data(), sizeof(float), frame.depth_m.size(), f) == frame.depth_m.size();
+  }
+  ok = std::fclose(f) == 0 && ok;
+  return ok && std::rename((path + ".tmp").c_str(), path.c_str()) == 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -103,6 +128,7 @@ int main(int argc, char** argv) {
   bool synthetic = false;
   bool instance = true;
   std::string config_path = std::string(AGRI_FLY_SOURCE_DIR) + "/config/cameras.yaml";
+  std::string dump_depth;  // --dump-depth: write front depth frames for scripts/bench_planner and exit
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--scene") && i + 1 < argc) {
       scene_name = argv[++i];
@@ -114,8 +140,10 @@ int main(int argc, char** argv) {
       instance = false;
     } else if (!std::strcmp(argv[i], "--config") && i + 1 < argc) {
       config_path = argv[++i];
+    } else if (!std::strcmp(argv[i], "--dump-depth") && i + 1 < argc) {
+      dump_depth = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE]\n", argv[0]);
       return 2;
     }
   }
@@ -174,6 +202,15 @@ int main(int argc, char** argv) {
   if (!front || !left) {
     std::fprintf(stderr, "config/cameras.yaml needs cameras 'front' and 'left'\n");
     return 1;
+  }
+  if (!dump_depth.empty()) {
+    // Only the depth frames for scripts/bench_planner: no timing.
+    if (!dumpDepthFrames(fast.get(), front->intrinsics, front->baseToOptical(), frames, corridor_y, x0, x1, dump_depth)) {
+      std::fprintf(stderr, "render_bench: cannot write %s\n", dump_depth.c_str());
+      return 1;
+    }
+    std::printf("render_bench: %d front depth frames of %s written to %s\n", frames, what.c_str(), dump_depth.c_str());
+    return 0;
   }
   // Warm-up: shader JIT and framebuffer allocation happen on the first frames.
   fly(fast.get(), front->intrinsics, front->baseToOptical(), front_request, 3, corridor_y, x0, x1);

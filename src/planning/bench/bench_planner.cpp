@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <cstdlib>
 #include <ctime>
 #include <limits>
@@ -113,8 +114,36 @@ struct CaseResult {
   double trajectories, pyramids, fallbacks, generated, collision_checked;
 };
 
+// Depth frames rendered by the renderer (render_bench --dump-depth): see src/render/bench_render.cpp.
+struct RenderedFrames {
+  CameraIntrinsics camera;
+  std::vector<std::vector<float>> frames;
+};
+
+bool loadRenderedFrames(const std::string& path, RenderedFrames* out) {
+  std::FILE* f = std::fopen(path.c_str(), "rb");
+  if (!f) return false;
+  char magic[8];
+  std::int32_t header[3];
+  double k[4];
+  bool ok = std::fread(magic, 1, 8, f) == 8 && std::memcmp(magic, "AFDEPTH1", 8) == 0 &&
+            std::fread(header, sizeof(header), 1, f) == 1 && std::fread(k, sizeof(k), 1, f) == 1 && header[0] > 0 &&
+            header[1] > 0 && header[2] > 0;
+  if (ok) {
+    out->camera = camera(header[0], header[1]);
+    out->camera.fx = k[0];
+    out->camera.fy = k[1];
+    out->camera.cx = k[2];
+    out->camera.cy = k[3];
+    out->frames.assign(header[2], std::vector<float>(static_cast<std::size_t>(header[0]) * header[1]));
+    for (auto& frame : out->frames) ok = ok && std::fread(frame.data(), sizeof(float), frame.size(), f) == frame.size();
+  }
+  std::fclose(f);
+  return ok;
+}
+
 CaseResult runCase(const CameraIntrinsics& k, double budget_ms, int scenes, std::uint64_t seed, bool orchard,
-                   bool prune) {
+                   bool prune, const RenderedFrames* rendered = nullptr) {
   DepthPyramidPlannerParams params;
   params.max_candidates = std::numeric_limits<int>::max();
   params.stop_check_interval = 16;
@@ -126,7 +155,8 @@ CaseResult runCase(const CameraIntrinsics& k, double budget_ms, int scenes, std:
   int fallbacks = 0;
   const Eigen::Vector3d gravity(0, 9.80665, 0), goal(0, 0, 100);  // level camera, goal far ahead
   for (int s = 0; s < scenes; ++s) {
-    if (orchard) orchardScene(rng, k, depth);
+    if (rendered) depth = rendered->frames[s % rendered->frames.size()];
+    else if (orchard) orchardScene(rng, k, depth);
     else syntheticScene(rng, k, depth);
     const PlannerStartState start = randomStart(rng);
     DepthImageView view{depth.data(), k.width, k.height, 0};
@@ -261,6 +291,22 @@ int main(int argc, char** argv) {
         }
       }
     }
+  }
+  // Rendered orchard depth (scripts/bench_planner renders it with render_bench when it can).
+  RenderedFrames rendered;
+  const char* rendered_path = std::getenv("BENCH_PLANNER_DEPTH_FRAMES");
+  if (rendered_path && loadRenderedFrames(rendered_path, &rendered)) {
+    for (const bool prune : {false, true})
+      for (double b : budgets) {
+        const CaseResult r = runCase(rendered.camera, b, scenes, seed, false, prune, &rendered);
+        std::printf("%s rendered-almond_orchard %dx%d %.1f ms: %.0f trajectories, %.0f pyramids per frame (median of %d "
+                    "frames; %.0f generated+feasibility-tested, %.0f collision-checked, %.0f %% fallback)\n",
+                    prune ? "pruned" : "full", rendered.camera.width, rendered.camera.height, b, r.trajectories,
+                    r.pyramids, scenes, r.generated, r.collision_checked, r.fallbacks);
+        std::fflush(stdout);
+      }
+  } else if (rendered_path) {
+    std::printf("rendered orchard depth: cannot read %s (skipped)\n", rendered_path);
   }
   for (const auto& res : {std::pair<int, int>{160, 120}, std::pair<int, int>{640, 480}}) {
     double pyr = 0;
