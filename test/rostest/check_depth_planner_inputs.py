@@ -10,7 +10,7 @@ import unittest
 
 import rospy
 import rostest
-from agri_fly.msg import PlannerDiagnostics, Trajectory
+from agri_fly.msg import LockstepAck, PlannerDiagnostics, Trajectory
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo, Image
@@ -26,6 +26,18 @@ class DepthPlannerInputs(unittest.TestCase):
         rospy.Subscriber("trajectory", Trajectory, trajs.append)
         rospy.Subscriber("planner/diagnostics", PlannerDiagnostics, diags.append)
         rospy.Subscriber("planner/markers", MarkerArray, markers.append)
+        goal_acks = []
+        rospy.Subscriber("lockstep/ack", LockstepAck,
+                         lambda m: goal_acks.append(m) if m.source == "depth_planner/goal" else None)
+
+        def answered(stamp, timeout=30.0):
+            """Waits for the trajectory and diagnostics answering the frame stamped `stamp`."""
+            deadline = time.time() + timeout
+            while time.time() < deadline:
+                if any(t.header.stamp == stamp for t in trajs) and any(d.header.stamp == stamp for d in diags):
+                    return
+                time.sleep(0.02)
+            raise AssertionError("no answer to the frame at %.3f s" % stamp.to_sec())
         img_pub = rospy.Publisher("camera/depth/image", Image, queue_size=10)
         info_pub = rospy.Publisher("camera/depth/camera_info", CameraInfo, queue_size=10, latch=True)
         odom_pub = rospy.Publisher("odometry", Odometry, queue_size=10)
@@ -60,26 +72,30 @@ class DepthPlannerInputs(unittest.TestCase):
         # 1) Frames before a goal: diagnostics only.
         t0 = rospy.Time(100.0)
         img_pub.publish(image(t0)); time.sleep(0.3)
-        odom_pub.publish(odom(t0, 0.0)); time.sleep(0.5)
+        odom_pub.publish(odom(t0, 0.0)); answered(t0)
         assert len(trajs) == 1 and not trajs[0].segments, "before a goal: one empty trajectory (lockstep answer)"
         assert len(diags) == 1 and not diags[0].has_goal, "expected one empty diagnostics"
         # 2) Missing camera_info -> fallback.
         g = PoseStamped(); g.header.frame_id = "world"; g.pose.position.x = 20.0; g.pose.position.z = 1.5
-        goal_pub.publish(g); time.sleep(0.5)
+        goal_pub.publish(g)
+        deadline = time.time() + 30
+        while not goal_acks and time.time() < deadline:  # the planner acknowledges every goal
+            time.sleep(0.02)
+        assert goal_acks, "the goal was not acknowledged"
         t1 = rospy.Time(100.1)
-        img_pub.publish(image(t1)); odom_pub.publish(odom(t1, 0.0)); time.sleep(0.5)
+        img_pub.publish(image(t1)); odom_pub.publish(odom(t1, 0.0)); answered(t1)
         assert len(trajs) == 2 and trajs[-1].is_fallback and trajs[-1].header.stamp == t1, "missing camera_info should give a fallback"
         assert "camera_info" in diags[-1].fallback_reason, diags[-1].fallback_reason
         # 3) Normal frames, odometry arriving before the image for one of them.
         ci = CameraInfo(); ci.width, ci.height = W, H; ci.K = [fx, 0, W / 2 - 0.5, 0, fx, H / 2 - 0.5, 0, 0, 1]
-        info_pub.publish(ci); time.sleep(0.5)
+        info_pub.publish(ci); time.sleep(2.0)  # no acknowledgement for camera_info: give it time
         for i, enc in enumerate(["32FC1", "16UC1", "32FC1"]):
             t = rospy.Time(100.2 + 0.0333 * i)
             if i == 1:
                 odom_pub.publish(odom(t, 0.0)); time.sleep(0.1); img_pub.publish(image(t, enc))
             else:
                 img_pub.publish(image(t, enc)); time.sleep(0.1); odom_pub.publish(odom(t, 0.0))
-            time.sleep(0.5)
+            answered(t)
             assert trajs[-1].header.stamp == t, "trajectory stamp must be the frame's"
             assert not trajs[-1].is_fallback, "frame %d (%s) fell back: %s" % (i, enc, diags[-1].fallback_reason)
             assert abs((trajs[-1].start_time - t).to_sec() - 0.02) < 1e-6
@@ -94,7 +110,7 @@ class DepthPlannerInputs(unittest.TestCase):
         print("normal: %d candidates, %d pyramids, cost %.3f, %.2f ms" % (diags[-1].candidates, diags[-1].pyramids, diags[-1].chosen_cost, 1e3 * diags[-1].compute_time_s))
         # 4) Wrong encoding and all-NaN -> fallback with a reason.
         for k, (img, word) in enumerate([(image(rospy.Time(101.0), "rgb8"), "encoding"), (image(rospy.Time(101.1), nan=True), "no valid pixel")]):
-            img_pub.publish(img); odom_pub.publish(odom(img.header.stamp, 0.0)); time.sleep(0.5)
+            img_pub.publish(img); odom_pub.publish(odom(img.header.stamp, 0.0)); answered(img.header.stamp)
             assert trajs[-1].header.stamp == img.header.stamp and trajs[-1].is_fallback, word
             assert word in diags[-1].fallback_reason, diags[-1].fallback_reason
         print("OK: %d trajectories, %d diagnostics, %d marker arrays" % (len(trajs), len(diags), len(markers)))
