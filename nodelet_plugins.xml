@@ -8,4 +8,7 @@
   <class name="agri_fly/StateEstimator" type="agri_fly::StateEstimatorNodelet" base_class_type="nodelet::Nodelet">
     <description>state_estimator as a nodelet (same topics and parameters)</description>
   </class>
+  <class name="agri_fly/Vehicle" type="agri_fly::VehicleNodelet" base_class_type="nodelet::Nodelet">
+    <description>quadcopter_sim + state_estimator + controller in one thread (fastest lockstep)</description>
+  </class>
 </library>

@@ -20,6 +20,9 @@
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="nodelets" value="$(arg nodelets)"/>
+    <arg name="start_gate" value="[controller, figure8_mission]"/>
+    <!-- The recorder may lag at most 1 s of simulated time: nothing it records is ever dropped. -->
+    <arg name="lockstep_requirements" value="[{source: figure8_mission/recorded, rate_hz: 10.0, latency_s: 1.0}]"/>
   </include>
 
   <node pkg="agri_fly" type="figure8_mission" name="figure8_mission" output="screen" required="true">

@@ -18,47 +18,62 @@
   <arg name="scene" default="" doc="scene for collision checks (empty: ground only)"/>
   <arg name="start_gate" default="[controller]" doc="sources that must acknowledge something before the first step"/>
 
-  <arg name="nodelets" default="false" doc="load sim and controller as nodelets into one manager (faster lockstep)"/>
+  <arg name="nodelets" default="false" doc="sim, estimator and controller in one nodelet and one thread (fastest lockstep)"/>
   <arg name="manager" default="vehicle_manager"/>
 
   <param name="use_sim_time" value="true"/>
-  <node if="$(arg nodelets)" pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
   <param name="robot_description" textfile="$(find agri_fly)/models/$(arg airframe).urdf"/>
 
-  <!-- The same node as a process or as a nodelet: only pkg/type/args differ. -->
-  <node pkg="$(eval 'nodelet' if arg('nodelets') else 'agri_fly')"
-        type="$(eval 'nodelet' if arg('nodelets') else 'quadcopter_sim')"
-        args="$(eval 'load agri_fly/QuadcopterSim ' + arg('manager') if arg('nodelets') else '')"
-        name="quadcopter_sim" output="screen" required="$(arg sim_required)">
-    <param name="config" value="$(arg sim_config)"/>
-    <param name="sensors_config" value="$(arg sensors_config)"/>
-    <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
-    <param name="seed" value="$(arg seed)"/>
-    <rosparam param="initial_position_m" subst_value="true">$(arg initial_position)</rosparam>
-    <param name="initial_yaw_rad" value="$(arg initial_yaw)"/>
-    <rosparam param="lockstep_enabled" subst_value="true">$(arg lockstep)</rosparam>
-    <param name="real_time_factor" value="$(arg real_time_factor)"/>
-    <rosparam param="lockstep_requirements" subst_value="true">$(arg lockstep_requirements)</rosparam>
-    <rosparam param="start_gate" subst_value="true">$(arg start_gate)</rosparam>
-    <param unless="$(arg estimator)" name="ground_truth_as_frame" value="base_link"/>
-    <param name="scene" value="$(arg scene)"/>
-  </node>
+  <!-- Separate processes (default) -->
+  <group unless="$(arg nodelets)">
+    <node pkg="agri_fly" type="quadcopter_sim" name="quadcopter_sim" output="screen" required="$(arg sim_required)">
+      <param name="config" value="$(arg sim_config)"/>
+      <param name="sensors_config" value="$(arg sensors_config)"/>
+      <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
+      <param name="seed" value="$(arg seed)"/>
+      <rosparam param="initial_position_m" subst_value="true">$(arg initial_position)</rosparam>
+      <param name="initial_yaw_rad" value="$(arg initial_yaw)"/>
+      <rosparam param="lockstep_enabled" subst_value="true">$(arg lockstep)</rosparam>
+      <param name="real_time_factor" value="$(arg real_time_factor)"/>
+      <rosparam param="lockstep_requirements" subst_value="true">$(arg lockstep_requirements)</rosparam>
+      <rosparam param="start_gate" subst_value="true">$(arg start_gate)</rosparam>
+      <param unless="$(arg estimator)" name="ground_truth_as_frame" value="base_link"/>
+      <param name="scene" value="$(arg scene)"/>
+    </node>
+    <node pkg="agri_fly" type="controller" name="controller" output="screen">
+      <param name="config" value="$(arg controller_config)"/>
+      <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
+      <param unless="$(arg estimator)" name="odometry_topic" value="ground_truth/odometry"/>
+    </node>
+    <node if="$(arg estimator)" pkg="agri_fly" type="state_estimator" name="state_estimator" output="screen">
+      <param name="config" value="$(arg estimator_config)"/>
+    </node>
+  </group>
 
-  <node pkg="$(eval 'nodelet' if arg('nodelets') else 'agri_fly')"
-        type="$(eval 'nodelet' if arg('nodelets') else 'controller')"
-        args="$(eval 'load agri_fly/Controller ' + arg('manager') if arg('nodelets') else '')"
-        name="controller" output="screen">
-    <param name="config" value="$(arg controller_config)"/>
-    <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
-    <remap from="odometry" to="ground_truth/odometry" unless="$(arg estimator)"/>
-  </node>
-
-  <node if="$(arg estimator)" pkg="$(eval 'nodelet' if arg('nodelets') else 'agri_fly')"
-        type="$(eval 'nodelet' if arg('nodelets') else 'state_estimator')"
-        args="$(eval 'load agri_fly/StateEstimator ' + arg('manager') if arg('nodelets') else '')"
-        name="state_estimator" output="screen">
-    <param name="config" value="$(arg estimator_config)"/>
-  </node>
+  <!-- One nodelet, one thread: the same nodes, topics and parameters (under vehicle/<node>/). -->
+  <group if="$(arg nodelets)">
+    <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="$(arg sim_required)"/>
+    <node pkg="nodelet" type="nodelet" name="vehicle" args="load agri_fly/Vehicle $(arg manager)" output="screen"
+          required="$(arg sim_required)">
+      <param name="estimator" value="$(arg estimator)"/>
+      <param name="quadcopter_sim/config" value="$(arg sim_config)"/>
+      <param name="quadcopter_sim/sensors_config" value="$(arg sensors_config)"/>
+      <param name="quadcopter_sim/airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
+      <param name="quadcopter_sim/seed" value="$(arg seed)"/>
+      <rosparam param="quadcopter_sim/initial_position_m" subst_value="true">$(arg initial_position)</rosparam>
+      <param name="quadcopter_sim/initial_yaw_rad" value="$(arg initial_yaw)"/>
+      <rosparam param="quadcopter_sim/lockstep_enabled" subst_value="true">$(arg lockstep)</rosparam>
+      <param name="quadcopter_sim/real_time_factor" value="$(arg real_time_factor)"/>
+      <rosparam param="quadcopter_sim/lockstep_requirements" subst_value="true">$(arg lockstep_requirements)</rosparam>
+      <rosparam param="quadcopter_sim/start_gate" subst_value="true">$(arg start_gate)</rosparam>
+      <param unless="$(arg estimator)" name="quadcopter_sim/ground_truth_as_frame" value="base_link"/>
+      <param name="quadcopter_sim/scene" value="$(arg scene)"/>
+      <param name="controller/config" value="$(arg controller_config)"/>
+      <param name="controller/airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
+      <param unless="$(arg estimator)" name="controller/odometry_topic" value="ground_truth/odometry"/>
+      <param name="state_estimator/config" value="$(arg estimator_config)"/>
+    </node>
+  </group>
 
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
 </launch>

@@ -52,7 +52,9 @@ class ControllerNode {
     command_pub_ = nh.advertise<agri_fly::RotorSpeeds>("command/rotor_speeds", 100);
     ack_pub_ = nh.advertise<agri_fly::LockstepAck>("lockstep/ack", 100);
     trajectory_sub_ = nh.subscribe("trajectory", 100, &ControllerNode::onTrajectory, this, hints);
-    odometry_sub_ = nh.subscribe("odometry", 100, &ControllerNode::onOdometry, this, hints);
+    std::string odometry_topic;
+    pnh.param<std::string>("odometry_topic", odometry_topic, "odometry");  // ground_truth/odometry without an estimator
+    odometry_sub_ = nh.subscribe(odometry_topic, 100, &ControllerNode::onOdometry, this, hints);
     imu_sub_ = nh.subscribe("imu", 100, &ControllerNode::onImu, this, hints);
     ROS_INFO("controller: %s, %zu rotors, position wn %.2f rad/s", config.airframe.name.c_str(),
              config.airframe.rotors.size(), config.controller.position_natural_frequency_radps);

@@ -1,18 +1,22 @@
 // figure8_mission: the figure-8 demo. Publishes the whole flight as one trajectory, records the
 // ground truth, and when the vehicle has landed writes the run's report and ground-truth CSV and
 // exits (a required node, so the launch ends with it).
+#include <agri_fly/LockstepAck.h>
 #include <agri_fly/Trajectory.h>
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
 
+#include <memory>
 #include <nlohmann/json.hpp>
 
+#include "agri_fly/common/tick_clock.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/dynamics/airframe.h"
 #include "agri_fly/mission/figure8.h"
 #include "agri_fly/mission/flight_log.h"
+#include "lockstep_ready.h"
 #include "ros_conversions.h"
 
 namespace agri_fly {
@@ -66,6 +70,10 @@ class Figure8Mission {
     odom_sub_ = nh.subscribe("ground_truth/odometry", 0,  // unbounded: a lagging recorder must not drop samples
                              &Figure8Mission::onOdometry, this,
                              ros::TransportHints().tcpNoDelay());
+    // Part of the simulator's start gate: ready once the ground truth is connected, so no sample is lost.
+    ack_pub_ = nh.advertise<agri_fly::LockstepAck>("lockstep/ack", 100);
+    ready_ = std::make_unique<LockstepReadyAnnouncer>(nh, "figure8_mission",
+                                                      [this] { return odom_sub_.getNumPublishers() > 0; });
     ROS_INFO("figure8_mission: %zu segments, %.1f s; run folder %s", trajectory_.segments().size(),
              trajectory_.duration(), run_dir_.c_str());
   }
@@ -76,11 +84,22 @@ class Figure8Mission {
  private:
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
     if (done_) return;
-    if (samples_.empty()) first_wall_ = ros::WallTime::now();
+    if (samples_.empty()) {
+      first_wall_ = ros::WallTime::now();
+      ready_->stop();
+    }
     FlightSample s;
     s.stamp_s = msg->header.stamp.toSec();
     s.state = ros_conversions::fromOdometry(*msg);
     samples_.push_back(s);
+    // Tell the simulator how far the recording has got (10 Hz), so a lockstep requirement can keep
+    // it from running more than a bounded time ahead of this recorder: no sample is ever dropped.
+    if (recorder_clock_.fires(10.0, recorder_clock_.toTick(s.stamp_s))) {
+      agri_fly::LockstepAck ack;
+      ack.header.stamp = msg->header.stamp;
+      ack.source = "figure8_mission/recorded";
+      ack_pub_.publish(ack);
+    }
     const bool after_end = s.stamp_s > trajectory_.endTime() + 0.5;
     const bool resting = s.state.position_m.z() < params_.start_m.z() + 0.02 && s.state.velocity_mps.norm() < 0.05;
     if (after_end && resting) finish(true, "landed");
@@ -121,6 +140,9 @@ class Figure8Mission {
   ros::Subscriber odom_sub_;
   std::vector<FlightSample> samples_;
   ros::WallTime first_wall_;
+  std::unique_ptr<LockstepReadyAnnouncer> ready_;
+  ros::Publisher ack_pub_;
+  TickClock recorder_clock_{0.002};
   bool done_ = false;
   int exit_code_ = 0;
 };

@@ -5,13 +5,17 @@
 #include <agri_fly/LockstepAck.h>
 #include <ros/ros.h>
 
+#include <functional>
 #include <string>
 
 namespace agri_fly {
 
 class LockstepReadyAnnouncer {
  public:
-  LockstepReadyAnnouncer(ros::NodeHandle nh, std::string source) : source_(std::move(source)) {
+  /// `connected`, if given, must hold before announcing (e.g. "my subscriber has found its publisher"),
+  /// so the simulator cannot start before this node receives its first message.
+  LockstepReadyAnnouncer(ros::NodeHandle nh, std::string source, std::function<bool()> connected = {})
+      : source_(std::move(source)), connected_(std::move(connected)) {
     pub_ = nh.advertise<agri_fly::LockstepAck>("lockstep/ack", 10);
     timer_ = nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) { announce(); });
   }
@@ -22,11 +26,13 @@ class LockstepReadyAnnouncer {
 
  private:
   void announce() {
+    if (connected_ && !connected_()) return;
     agri_fly::LockstepAck ack;
     ack.source = source_;  // stamp 0: "ready", never a frame acknowledgement of another source
     pub_.publish(ack);
   }
   std::string source_;
+  std::function<bool()> connected_;
   ros::Publisher pub_;
   ros::WallTimer timer_;
 };

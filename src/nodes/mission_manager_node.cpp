@@ -68,7 +68,7 @@ MissionNodeConfig loadConfig(const YamlReader& r) {
 class MissionManagerNode {
  public:
   MissionManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : ready_(nh, "mission_manager"),
+      : ready_(nh, "mission_manager", [this] { return odometry_sub_.getNumPublishers() > 0; }),
         spec_(loadMissionFile(ros_conversions::requiredParam(pnh, "mission"))),
         config_(loadConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config")))),
         manager_(spec_, withAirframe(config_.manager, pnh)),

@@ -68,8 +68,50 @@ class StateEstimatorNodelet : public nodelet::Nodelet {
   std::unique_ptr<estimator_node::StateEstimatorRos> node_;
 };
 
+// The simulator, the estimator (optional) and the controller in one nodelet and one thread: their
+// callbacks share the simulator's queue, so a lockstep tick (IMU -> estimate -> command) passes
+// pointers without waking another thread. Parameters: ~quadcopter_sim/*, ~state_estimator/*,
+// ~controller/*, and ~estimator (bool, default true). Topics as for the separate nodes.
+class VehicleNodelet : public nodelet::Nodelet {
+ public:
+  ~VehicleNodelet() override {
+    if (sim_) sim_->requestStop();
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void onInit() override {
+    try {
+      ros::NodeHandle nh = getNodeHandle();
+      ros::NodeHandle pnh = getPrivateNodeHandle();
+      ros::NodeHandle sim_pnh(pnh, "quadcopter_sim");
+      sim_ = std::make_unique<sim_node::QuadcopterSimNode>(nh, sim_pnh, sim_node::loadConfig(sim_pnh));
+      ros::NodeHandle shared(nh), estimator_pnh(pnh, "state_estimator"), controller_pnh(pnh, "controller");
+      for (ros::NodeHandle* h : {&shared, &estimator_pnh, &controller_pnh}) h->setCallbackQueue(sim_->inputQueue());
+      bool with_estimator = true;
+      pnh.param("estimator", with_estimator, true);
+      if (with_estimator) estimator_ = std::make_unique<estimator_node::StateEstimatorRos>(shared, estimator_pnh);
+      controller_ = std::make_unique<controller_node::ControllerNode>(shared, controller_pnh,
+                                                                      controller_node::loadConfig(controller_pnh));
+    } catch (const std::exception& e) {
+      NODELET_FATAL("vehicle: %s", e.what());
+      ros::shutdown();
+      return;
+    }
+    thread_ = std::thread([this] {
+      if (sim_->run() != 0) ros::shutdown();
+    });
+  }
+
+  std::unique_ptr<sim_node::QuadcopterSimNode> sim_;
+  std::unique_ptr<estimator_node::StateEstimatorRos> estimator_;
+  std::unique_ptr<controller_node::ControllerNode> controller_;
+  std::thread thread_;
+};
+
 }  // namespace agri_fly
 
 PLUGINLIB_EXPORT_CLASS(agri_fly::QuadcopterSimNodelet, nodelet::Nodelet)
+PLUGINLIB_EXPORT_CLASS(agri_fly::VehicleNodelet, nodelet::Nodelet)
 PLUGINLIB_EXPORT_CLASS(agri_fly::ControllerNodelet, nodelet::Nodelet)
 PLUGINLIB_EXPORT_CLASS(agri_fly::StateEstimatorNodelet, nodelet::Nodelet)

@@ -145,8 +145,11 @@ class QuadcopterSimNode {
     // Flying on ground truth (no estimator), the truth is also the vehicle's own frame for rviz.
     pnh.param<std::string>("ground_truth_as_frame", ground_truth_as_frame_, "");
     clock_pub_ = nh_.advertise<rosgraph_msgs::Clock>("/clock", 10);
-    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("ground_truth/odometry", 100);
-    imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu", 100);
+    // Deep outgoing queues: in one thread the simulator runs at 50x real time and more, faster than
+    // a separate recorder process (figure8_mission, rosbag) drains a socket; 20 s of 500 Hz data
+    // are kept per subscriber rather than dropped.
+    odom_pub_ = nh_.advertise<nav_msgs::Odometry>("ground_truth/odometry", 10000);
+    imu_pub_ = nh_.advertise<sensor_msgs::Imu>("imu", 10000);
     gps_pub_ = nh_.advertise<sensor_msgs::NavSatFix>("gps/fix", 10);
     gps_velocity_pub_ = nh_.advertise<geometry_msgs::TwistWithCovarianceStamped>("gps/velocity", 10);
     collision_pub_ = nh_.advertise<agri_fly::Collision>("collisions", 10, true);
@@ -159,6 +162,11 @@ class QuadcopterSimNode {
     for (const auto& r : config_.airframe.rotors) joint_names_.push_back(r.name);
     loadSceneForCollisions(pnh);
   }
+
+  /// The queue run() services while it waits. Nodes whose callbacks are put on it (the vehicle
+  /// nodelet's controller and estimator) run in the simulator's thread: a lockstep tick then needs
+  /// no thread hand-off at all.
+  ros::CallbackQueue* inputQueue() { return &inputs_; }
 
   /// Makes run() return at the next tick (nodelet unload).
   void requestStop() { stop_requested_ = true; }

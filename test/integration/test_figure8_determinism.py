@@ -4,8 +4,8 @@ import json
 from conftest import roslaunch
 
 
-def fly(env, run_dir, seed):
-    result = roslaunch(env, "fly_figure8.launch", f"run_dir:={run_dir}", f"seed:={seed}")
+def fly(env, run_dir, seed, *args):
+    result = roslaunch(env, "fly_figure8.launch", f"run_dir:={run_dir}", f"seed:={seed}", *args)
     report = json.loads((run_dir / "report.json").read_text())
     assert report["success"], result.stdout[-3000:]
     return (run_dir / "ground_truth.csv").read_bytes(), report
@@ -19,3 +19,11 @@ def test_same_seed_same_flight(ros_env, tmp_path):
     assert first == second
     assert first != other  # the seed reaches the sensor noise the controller sees
     assert report["figure8_rmse_m"] < 0.20  # flown on the IMU/GPS estimate (issue 5: < 20 cm)
+
+
+def test_nodelets_fly_the_same_flight(ros_env, tmp_path):
+    """The one-thread vehicle nodelet is only faster: the flight is the processes' bit for bit."""
+    processes, _ = fly(ros_env, tmp_path / "p", 3)
+    nodelets, report = fly(ros_env, tmp_path / "n", 3, "nodelets:=true")
+    assert processes == nodelets
+    assert report["real_time_factor"] > 0  # measured by the recorder; the benchmark reports it
