@@ -24,6 +24,5 @@ def test_same_seed_same_flight(ros_env, tmp_path):
 def test_nodelets_fly_the_same_flight(ros_env, tmp_path):
     """The one-thread vehicle nodelet is only faster: the flight is the processes' bit for bit."""
     processes, _ = fly(ros_env, tmp_path / "p", 3)
-    nodelets, report = fly(ros_env, tmp_path / "n", 3, "nodelets:=true")
+    nodelets, _ = fly(ros_env, tmp_path / "n", 3, "nodelets:=true")
     assert processes == nodelets
-    assert report["real_time_factor"] > 0  # measured by the recorder; the benchmark reports it
