@@ -81,12 +81,6 @@ PartId addLeaf(PartTableBuilder* table, TriangleMesh* mesh, const MeshPolicy& po
   return id;
 }
 
-std::string checkDetail(const PlantDetailParams& d) {
-  if (d.trunk_facets < 3 || d.branch_facets < 3) return "detail facets must be >= 3";
-  if (d.fruit_subdivisions < 0 || d.fruit_subdivisions > 5) return "detail fruit_subdivisions must be in [0, 5]";
-  return "";
-}
-
 void requireValid(const std::string& reason, const char* what) {
   if (!reason.empty()) throw std::invalid_argument(std::string(what) + ": " + reason);
 }
@@ -175,7 +169,7 @@ VspGrapevineParams loadVspGrapevineParams(const YamlReader& f) {
 
 PlantGeometry generateVspGrapevine(const VspGrapevineParams& p, std::uint64_t seed, const PlantDetailParams& detail) {
   requireValid(p.validate(), "VspGrapevineParams");
-  requireValid(checkDetail(detail), "PlantDetailParams");
+  requireValid(detail.validate(), "PlantDetailParams");
   PlantGeometry g;
   g.species = p.species;
   PartTableBuilder table(&g);
@@ -390,7 +384,7 @@ StrawberryParams loadStrawberryParams(const YamlReader& f) {
 
 PlantGeometry generateStrawberry(const StrawberryParams& p, std::uint64_t seed, const PlantDetailParams& detail) {
   requireValid(p.validate(), "StrawberryParams");
-  requireValid(checkDetail(detail), "PlantDetailParams");
+  requireValid(detail.validate(), "PlantDetailParams");
   PlantGeometry g;
   g.species = p.species;
   PartTableBuilder table(&g);
@@ -569,7 +563,7 @@ TomatoParams loadTomatoParams(const YamlReader& f) {
 
 PlantGeometry generateTomato(const TomatoParams& p, std::uint64_t seed, const PlantDetailParams& detail) {
   requireValid(p.validate(), "TomatoParams");
-  requireValid(checkDetail(detail), "PlantDetailParams");
+  requireValid(detail.validate(), "PlantDetailParams");
   PlantGeometry g;
   g.species = p.species;
   PartTableBuilder table(&g);
@@ -716,7 +710,7 @@ LettuceParams loadLettuceParams(const YamlReader& f) {
 
 PlantGeometry generateLettuce(const LettuceParams& p, std::uint64_t seed, const PlantDetailParams& detail) {
   requireValid(p.validate(), "LettuceParams");
-  requireValid(checkDetail(detail), "PlantDetailParams");
+  requireValid(detail.validate(), "PlantDetailParams");
   PlantGeometry g;
   g.species = p.species;
   PartTableBuilder table(&g);

@@ -750,9 +750,8 @@ PlantGeometry generateWeberPennTree(const WeberPennParams& params, std::uint64_t
                                     const PlantDetailParams& detail, WeberPennStats* stats) {
   const std::string reason = params.validate();
   if (!reason.empty()) throw std::invalid_argument("WeberPennParams: " + reason);
-  if (detail.trunk_facets < 3 || detail.branch_facets < 3 || detail.fruit_subdivisions < 0 ||
-      detail.fruit_subdivisions > 5)
-    throw std::invalid_argument("PlantDetailParams: facets must be >= 3 and fruit_subdivisions in 0..5");
+  const std::string detail_reason = detail.validate();
+  if (!detail_reason.empty()) throw std::invalid_argument("PlantDetailParams: " + detail_reason);
   WeberPennStats local_stats;
   if (!stats) stats = &local_stats;
   *stats = WeberPennStats{};
