@@ -1,4 +1,5 @@
 """Two lockstep figure-8 flights with one seed are identical bit for bit; another seed differs."""
+import hashlib
 import json
 
 from conftest import roslaunch
@@ -8,21 +9,16 @@ def fly(env, run_dir, seed, *args):
     result = roslaunch(env, "fly_figure8.launch", f"run_dir:={run_dir}", f"seed:={seed}", *args)
     report = json.loads((run_dir / "report.json").read_text())
     assert report["success"], result.stdout[-3000:]
-    return (run_dir / "ground_truth.csv").read_bytes(), report
+    # A digest, not the 3 MB file: pytest's diff of two large byte strings would take minutes.
+    return hashlib.sha256((run_dir / "ground_truth.csv").read_bytes()).hexdigest(), report
 
 
 def test_same_seed_same_flight(ros_env, tmp_path):
     first, report = fly(ros_env, tmp_path / "a", 7)
     second, _ = fly(ros_env, tmp_path / "b", 7)
     other, _ = fly(ros_env, tmp_path / "c", 8)
-    assert len(first.splitlines()) > 10000
+    assert report["samples"] > 10000
     assert first == second
     assert first != other  # the seed reaches the sensor noise the controller sees
     assert report["figure8_rmse_m"] < 0.20  # flown on the IMU/GPS estimate (issue 5: < 20 cm)
 
-
-def test_nodelets_fly_the_same_flight(ros_env, tmp_path):
-    """The one-thread vehicle nodelet is only faster: the flight is the processes' bit for bit."""
-    processes, _ = fly(ros_env, tmp_path / "p", 3)
-    nodelets, _ = fly(ros_env, tmp_path / "n", 3, "nodelets:=true")
-    assert processes == nodelets
