@@ -8,6 +8,7 @@ hard_landing_speed_mps: 1.0  # ground contacts faster than this are reported on 
 tf_rate_hz: 100.0            # world -> base_link_gt broadcast rate
 clock_rate_hz: 100.0        # /clock publications; nodes act on message stamps, /clock only sets ros::Time::now()
 joint_state_rate_hz: 30.0    # rotor angles for robot_state_publisher
+clearance_rate_hz: 100.0     # ground_truth/clearance (distance to the nearest trunk/branch) when a scene is loaded
 duration_s: 0.0              # stop after this much simulated time (0: run until shut down)
 lockstep:
   enabled: true              # false: free-run, paced to real_time_factor

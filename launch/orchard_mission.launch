@@ -20,6 +20,7 @@
   <arg name="cameras_config" default="$(find agri_fly)/config/cameras.yaml"/>
   <arg name="sensors_config" default="$(find agri_fly)/config/sensors.yaml"/>
   <arg name="collect_data" default="true" doc="the side cameras write an annotated dataset into run_dir/dataset"/>
+  <arg name="cameras" default="[front, left, right, chase]" doc="cameras of cameras_config the renderer serves ([front]: navigation only, fastest)"/>
 
   <!-- Lockstep: the simulator waits for every rendered frame, every planner answer (received by the
        controller), every mission tick (goal received by the planner, trajectory by the controller). -->
@@ -44,6 +45,7 @@
     <param name="config" value="$(arg cameras_config)"/>
     <param name="scene" value="$(arg scene)"/>
     <param name="dataset_dir" value="$(arg run_dir)/dataset" if="$(arg collect_data)"/>
+    <rosparam param="cameras" subst_value="true">$(arg cameras)</rosparam>
   </node>
 
   <node pkg="agri_fly" type="scene_manager" name="scene_manager" output="screen">
@@ -60,10 +62,12 @@
     <param name="config" value="$(find agri_fly)/config/mission_manager.yaml"/>
     <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
     <param name="run_dir" value="$(arg run_dir)"/>
+    <param name="scene" value="$(arg scene)"/>
   </node>
 
-  <node if="$(arg record)" pkg="rosbag" type="record" name="record" output="log"
+  <node if="$(arg record)" pkg="agri_fly" type="record_bag" name="record" output="log"
         args="-O $(arg run_dir)/mission.bag ground_truth/odometry odometry imu gps/fix command/rotor_speeds trajectory
-              mission/goal mission/status planner/diagnostics estimator/status collisions scene/plants scene/parts tf tf_static"/>
+              mission/goal mission/status planner/diagnostics estimator/status collisions ground_truth/clearance
+              dataset/fruits_imaged scene/plants scene/parts tf tf_static"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find agri_fly)/rviz/mission.rviz"/>
 </launch>

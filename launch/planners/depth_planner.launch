@@ -5,10 +5,12 @@
   <arg name="planner" default="depth_planner"/>
   <arg name="seed" default="1"/>
   <arg name="config" default="$(find agri_fly)/config/planner.yaml"/>
+  <arg name="vehicle_radius" default="0.375" doc="planning sphere [m]: the airframe's collision radius with a margin"/>
   <node pkg="agri_fly" type="depth_planner" name="$(arg planner)" output="screen">
     <param name="config" value="$(arg config)"/>
     <param name="camera_frame" value="front_optical"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="vehicle_radius_m" value="$(arg vehicle_radius)"/>
     <remap from="camera/depth/image" to="front/depth/image"/>
     <remap from="camera/depth/camera_info" to="front/depth/camera_info"/>
   </node>

@@ -1,6 +1,7 @@
 #include "agri_fly/mission/mission_manager.h"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace agri_fly {
@@ -62,12 +63,16 @@ PolynomialTrajectory MissionManager::landingTrajectory(const RigidBodyState& fro
   return PolynomialTrajectory(start_s, std::move(segments));
 }
 
+// Landing takes two ticks. This one withdraws the planner's goal; the planner may still answer
+// frames taken before it learns that, and a plan it sends after our landing trajectory would
+// replace it (the newest plan wins). The next tick sends the landing trajectory: by then every
+// plan for the old goal has reached the controller (the lockstep contract: frames are answered
+// within 20 ms, goals take effect within 50 ms, ticks are 100 ms apart).
 MissionCommand MissionManager::landFrom(const MissionInputs& in, const std::string& why) {
+  (void)in;
   MissionCommand c;
-  const double start = in.stamp_s + params_.plan_latency_s;
-  PolynomialTrajectory land = landingTrajectory(in.estimate, start);
-  landing_end_s_ = land.endTime();
-  c.trajectory = std::move(land);
+  landing_planned_ = false;
+  landing_end_s_ = std::numeric_limits<double>::infinity();
   phase_ = MissionPhase::kLanding;
   c.status = why;
   return c;
@@ -167,6 +172,14 @@ MissionCommand MissionManager::tick(const MissionInputs& in) {
       break;
     }
     case MissionPhase::kLanding: {
+      if (!landing_planned_) {
+        PolynomialTrajectory land = landingTrajectory(in.estimate, in.stamp_s + params_.plan_latency_s);
+        landing_end_s_ = land.endTime();
+        c.trajectory = std::move(land);
+        landing_planned_ = true;
+        c.status = landing_after_abort_ ? "aborting: landing" : "landing";
+        break;
+      }
       const bool low = in.estimate.position_m.z() < params_.ground_height_m + params_.landing_gear_height_m + 0.1;
       if (in.stamp_s > landing_end_s_ - 0.5 && low && in.estimate.velocity_mps.norm() < params_.landed_speed_mps) {
         phase_ = landing_after_abort_ ? MissionPhase::kAborted : MissionPhase::kLanded;

@@ -474,6 +474,11 @@ int main(int argc, char** argv) {
   pnh.param("base_frame", settings.base_frame, settings.base_frame);
   pnh.param("camera_frame", settings.camera_frame, settings.camera_frame);
   pnh.param("plan_latency_s", settings.plan_latency_s, settings.plan_latency_s);
+  // The mission launches size the planning sphere to the airframe they fly (collision radius x margin).
+  if (pnh.getParam("vehicle_radius_m", params.vehicle_radius_m) && !(params.vehicle_radius_m > 0.0)) {
+    ROS_FATAL("depth_planner: ~vehicle_radius_m: must be positive, got %g", params.vehicle_radius_m);
+    return 1;
+  }
   std::vector<double> extrinsic;
   if (pnh.getParam("camera_extrinsic", extrinsic)) {
     if (extrinsic.size() != 7) {

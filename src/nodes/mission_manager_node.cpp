@@ -3,6 +3,7 @@
 // planner diagnostics of the frames before it), publishes the planner goal and, for take-off and
 // landing, the trajectory, and at the end writes report.json / report.md into the run folder and
 // exits (a required node: the launch ends with it).
+#include <agri_fly/Clearance.h>
 #include <agri_fly/Collision.h>
 #include <agri_fly/MissionStatus.h>
 #include <agri_fly/PlannerDiagnostics.h>
@@ -11,7 +12,9 @@
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/callback_queue.h>
+#include <ros/package.h>
 #include <ros/ros.h>
+#include <std_msgs/UInt32.h>
 
 #include <cmath>
 #include <limits>
@@ -24,7 +27,10 @@
 #include "agri_fly/dynamics/airframe.h"
 #include "agri_fly/mission/flight_log.h"
 #include "agri_fly/mission/mission_manager.h"
+#include "agri_fly/mission/mission_scene_check.h"
 #include "agri_fly/mission/mission_spec.h"
+#include "agri_fly/plants/plant_factory.h"
+#include "agri_fly/scene/scene.h"
 #include "lockstep_ready.h"
 #include "ros_conversions.h"
 
@@ -35,6 +41,7 @@ struct MissionNodeConfig {
   MissionManagerParams manager;
   double ok_stddev_m = 1.5, diverged_stddev_m = 10.0, planner_rate_hz = 30.0;
   double frame_tick_s = 0.002;  ///< base tick of the depth-frame schedule (the control period)
+  MissionSceneCheckParams scene_check;
 };
 
 MissionNodeConfig loadConfig(const YamlReader& r) {
@@ -53,6 +60,8 @@ MissionNodeConfig loadConfig(const YamlReader& r) {
   c.diverged_stddev_m = r.getDouble("estimator_diverged_position_stddev_m", c.diverged_stddev_m);
   c.planner_rate_hz = r.getDouble("planner_rate_hz", c.planner_rate_hz);
   c.frame_tick_s = r.getDouble("frame_tick_s", c.frame_tick_s);
+  c.scene_check.min_waypoint_clearance_m = r.getDouble("min_waypoint_clearance_m", c.scene_check.min_waypoint_clearance_m);
+  if (!(c.scene_check.min_waypoint_clearance_m >= 0.0)) r.fail("min_waypoint_clearance_m", "must be >= 0");
   if (!(c.frame_tick_s > 0.0)) r.fail("frame_tick_s", "must be positive");
   const std::string reason = p.validate();
   if (!reason.empty()) {
@@ -73,6 +82,7 @@ class MissionManagerNode {
         config_(loadConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config")))),
         manager_(spec_, withAirframe(config_.manager, pnh)),
         run_dir_(ros_conversions::requiredParam(pnh, "run_dir")) {
+    checkAgainstScene(pnh);
     const auto hints = ros::TransportHints().tcpNoDelay();
     goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("mission/goal", 10);
     trajectory_pub_ = nh.advertise<agri_fly::Trajectory>("trajectory", 10);
@@ -82,6 +92,8 @@ class MissionManagerNode {
     truth_sub_ = nh.subscribe("ground_truth/odometry", 0, &MissionManagerNode::onTruth, this, hints);
     diagnostics_sub_ = nh.subscribe("planner/diagnostics", 0, &MissionManagerNode::onDiagnostics, this, hints);
     collision_sub_ = nh.subscribe("collisions", 100, &MissionManagerNode::onCollision, this, hints);
+    clearance_sub_ = nh.subscribe("ground_truth/clearance", 1000, &MissionManagerNode::onClearance, this, hints);
+    fruits_sub_ = nh.subscribe("dataset/fruits_imaged", 10, &MissionManagerNode::onFruitsImaged, this);
     ROS_INFO("mission_manager: '%s', %zu waypoints, time limit %.0f s; run folder %s", spec_.name.c_str(),
              spec_.waypoints.size(), spec_.time_limit_s, run_dir_.c_str());
   }
@@ -94,6 +106,32 @@ class MissionManagerNode {
     p.landing_gear_height_m = loadAirframeUrdf(ros_conversions::requiredParam(pnh, "airframe_urdf")).landing_gear_height_m;
     return p;
   }
+
+  // With a `scene` parameter, waypoints off the ground or in the wood stop the mission before it
+  // starts (ConfigError naming the mission file and the waypoint).
+  void checkAgainstScene(const ros::NodeHandle& pnh) {
+    std::string scene_name;
+    if (!pnh.getParam("scene", scene_name) || scene_name.empty()) return;
+    const std::string package = ros::package::getPath("agri_fly");
+    std::string scenes_dir = package + "/scenes", models_dir = package + "/models";
+    pnh.getParam("scenes_dir", scenes_dir);
+    pnh.getParam("models_dir", models_dir);
+    const Scene scene = Scene::load(scene_name, scenes_dir, PlantFactory(models_dir));
+    const std::string problem = checkMissionInScene(spec_, scene, config_.scene_check);
+    if (!problem.empty()) {
+      const auto colon = problem.find(": ");
+      throw ConfigError(ros_conversions::requiredParam(pnh, "mission"), problem.substr(0, colon), problem.substr(colon + 2));
+    }
+  }
+
+  void onClearance(const agri_fly::Clearance::ConstPtr& msg) {
+    if (!std::isfinite(msg->clearance_m) || msg->clearance_m >= min_clearance_m_) return;
+    min_clearance_m_ = msg->clearance_m;
+    min_clearance_stamp_s_ = msg->header.stamp.toSec();
+    min_clearance_part_ = msg->part_id;
+  }
+
+  void onFruitsImaged(const std_msgs::UInt32::ConstPtr& msg) { fruits_imaged_ = std::max(fruits_imaged_, msg->data); }
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
     ready_.stop();
@@ -218,6 +256,11 @@ class MissionManagerNode {
         {"waypoints_total", spec_.waypoints.size()},
         {"duration_s", duration},
         {"path_length_m", pathLength_m(truth_)},
+        // null when no clearance was published (no scene) or nothing woody is near
+        {"min_clearance_m", std::isfinite(min_clearance_m_) ? nlohmann::json(min_clearance_m_) : nlohmann::json()},
+        {"min_clearance_time_s", min_clearance_stamp_s_ >= 0.0 ? nlohmann::json(min_clearance_stamp_s_) : nlohmann::json()},
+        {"min_clearance_part_id", min_clearance_part_},
+        {"fruits_imaged", fruits_imaged_},
     };
     writeFlightCsv(run_dir_ + "/ground_truth.csv", truth_);
     writeFileAtomically(run_dir_ + "/report.json", report.dump(2) + "\n");
@@ -228,7 +271,15 @@ class MissionManagerNode {
        << "| waypoints | " << manager_.waypointsReached() << " of " << spec_.waypoints.size() << " |\n"
        << "| collisions | " << collisions_ << " |\n"
        << "| duration | " << duration << " s |\n"
-       << "| path length | " << pathLength_m(truth_) << " m |\n";
+       << "| path length | " << pathLength_m(truth_) << " m |\n"
+       << "| min clearance | ";
+    if (std::isfinite(min_clearance_m_)) {
+      md << min_clearance_m_ << " m at " << min_clearance_stamp_s_ << " s (part " << min_clearance_part_ << ")";
+    } else {
+      md << "n/a";
+    }
+    md << " |\n"
+       << "| fruits imaged | " << fruits_imaged_ << " |\n";
     writeFileAtomically(run_dir_ + "/report.md", md.str());
     ROS_INFO("mission_manager: %s; report %s/report.json", manager_.succeeded() ? "success" : "FAILED",
              run_dir_.c_str());
@@ -243,11 +294,15 @@ class MissionManagerNode {
   TickClock clock_{0.001};
   ros::Publisher goal_pub_, trajectory_pub_, status_pub_, path_pub_;
   nav_msgs::Path flown_path_;
-  ros::Subscriber odometry_sub_, truth_sub_, diagnostics_sub_, collision_sub_;
+  ros::Subscriber odometry_sub_, truth_sub_, diagnostics_sub_, collision_sub_, clearance_sub_, fruits_sub_;
   std::map<std::uint64_t, nav_msgs::Odometry::ConstPtr> estimates_;
   std::map<std::uint64_t, bool> diagnostics_;  // frame stamp -> was a fallback
   std::vector<FlightSample> truth_;
   int collisions_ = 0;
+  double min_clearance_m_ = std::numeric_limits<double>::infinity();
+  double min_clearance_stamp_s_ = -1.0;
+  std::uint32_t min_clearance_part_ = 0;
+  std::uint32_t fruits_imaged_ = 0;  // distinct fruits annotated in the dataset (renderer)
   std::string last_collision_;
   int consecutive_fallbacks_ = 0;
   bool seen_ok_ = false;

@@ -3,6 +3,7 @@
 // tick's outputs, waits for the inputs due at that tick (the rotor command, acknowledgements of
 // frames and plans), then steps; so the flight is identical however fast the machine is.
 // Used by the node (quadcopter_sim_node.cpp) and the nodelet (nodelets.cpp).
+#include <agri_fly/Clearance.h>
 #include <agri_fly/Collision.h>
 #include <agri_fly/LockstepAck.h>
 #include <agri_fly/RotorSpeeds.h>
@@ -50,6 +51,7 @@ struct SimNodeConfig {
   double tf_rate_hz = 100.0;
   double clock_rate_hz = 500.0;
   double joint_state_rate_hz = 30.0;
+  double clearance_rate_hz = 100.0;  ///< ground_truth/clearance publications (with a scene)
   double duration_s = 0.0;
   std::vector<std::string> start_gate;
   std::vector<LockstepRequirement> requirements;
@@ -67,6 +69,8 @@ inline SimNodeConfig loadConfig(const ros::NodeHandle& pnh) {
   c.tf_rate_hz = sim.getDouble("tf_rate_hz", c.tf_rate_hz);
   c.clock_rate_hz = sim.getDouble("clock_rate_hz", c.simulator.control_rate_hz);
   c.joint_state_rate_hz = sim.getDouble("joint_state_rate_hz", c.joint_state_rate_hz);
+  c.clearance_rate_hz = sim.getDouble("clearance_rate_hz", c.clearance_rate_hz);
+  if (!(c.clearance_rate_hz >= 0.0)) sim.fail("clearance_rate_hz", "must be >= 0");
   c.duration_s = sim.getDouble("duration_s", 0.0);
   const YamlReader lock = sim.child("lockstep");
   c.lockstep = lock.getBool("enabled");
@@ -154,6 +158,7 @@ class QuadcopterSimNode {
     gps_velocity_pub_ = nh_.advertise<geometry_msgs::TwistWithCovarianceStamped>("gps/velocity", 10);
     collision_pub_ = nh_.advertise<agri_fly::Collision>("collisions", 10, true);
     joint_pub_ = nh_.advertise<sensor_msgs::JointState>("joint_states", 10);
+    clearance_pub_ = nh_.advertise<agri_fly::Clearance>("ground_truth/clearance", 1000);
     ros::NodeHandle input_nh(nh_);
     input_nh.setCallbackQueue(&inputs_);
     const auto hints = ros::TransportHints().tcpNoDelay();
@@ -368,6 +373,10 @@ class QuadcopterSimNode {
         tf_.sendTransform(t);
       }
     }
+    if (scene_ && out.control_tick && config_.clearance_rate_hz > 0.0 &&
+        sim_.clock().fires(config_.clearance_rate_hz, out.tick)) {
+      publishClearance(s, stamp);
+    }
     if (out.control_tick && sim_.clock().fires(config_.joint_state_rate_hz, out.tick)) {
       sensor_msgs::JointState js;
       js.header.stamp = stamp;
@@ -378,6 +387,20 @@ class QuadcopterSimNode {
       js.velocity.assign(speeds.data(), speeds.data() + speeds.size());
       joint_pub_.publish(js);
     }
+  }
+
+  // What the vehicle could hit: the woody parts the collision check uses (leaves and fruit yield).
+  void publishClearance(const RigidBodyState& s, const ros::Time& stamp) {
+    PartId nearest = kNoPart;
+    const double distance = scene_->distanceToWoody(s.position_m.cast<float>(), &nearest);
+    agri_fly::Clearance c;
+    c.header.stamp = stamp;
+    c.header.frame_id = world_frame_;
+    c.distance_m = distance;
+    c.clearance_m = distance - config_.airframe.collision_radius_m;
+    c.part_id = nearest;
+    c.position = ros_conversions::toPoint(s.position_m);
+    clearance_pub_.publish(c);
   }
 
   void publishGps(const TickOutputs& out, const ros::Time& stamp) {
@@ -423,7 +446,7 @@ class QuadcopterSimNode {
   LockstepGate gate_;
   std::string world_frame_, body_frame_, imu_frame_, ground_truth_as_frame_;
   ros::CallbackQueue inputs_;
-  ros::Publisher clock_pub_, odom_pub_, imu_pub_, gps_pub_, gps_velocity_pub_, collision_pub_, joint_pub_;
+  ros::Publisher clock_pub_, odom_pub_, imu_pub_, gps_pub_, gps_velocity_pub_, collision_pub_, joint_pub_, clearance_pub_;
   ros::Subscriber command_sub_, ack_sub_;
   tf2_ros::TransformBroadcaster tf_;
   std::map<std::int64_t, Eigen::VectorXd> commands_;

@@ -46,6 +46,8 @@ struct NodeSettings {
   int scene_seed = -1;     // < 0: the scene file's seed
   std::string world_frame = "world";
   std::string dataset_dir; // "" = no dataset
+  std::vector<std::size_t> config_index;  // of each served camera in the config file (noise streams)
+  std::vector<std::string> on_demand;     // rendered only while subscribed (video cameras)
 };
 
 std::string dirName(const std::string& path) {
@@ -64,6 +66,26 @@ NodeSettings loadSettings(const ros::NodeHandle& pnh) {
   pnh.param("scene_seed", s.scene_seed, -1);
   pnh.param<std::string>("world_frame", s.world_frame, "world");
   pnh.param<std::string>("dataset_dir", s.dataset_dir, "");
+  pnh.param("on_demand_cameras", s.on_demand, std::vector<std::string>{"chase"});
+  // ~cameras: serve only these (e.g. [front] for navigation-only missions); default all.
+  std::vector<std::string> only;
+  pnh.getParam("cameras", only);
+  std::vector<CameraConfig> served;
+  for (std::size_t i = 0; i < s.config.cameras.size(); ++i) {
+    const std::string& name = s.config.cameras[i].intrinsics.name;
+    if (!only.empty() && std::find(only.begin(), only.end(), name) == only.end()) continue;
+    served.push_back(s.config.cameras[i]);
+    s.config_index.push_back(i);
+  }
+  for (const std::string& name : only) {
+    if (!s.config.find(name)) {
+      std::string names;
+      for (const auto& cam : s.config.cameras) names += (names.empty() ? "" : ", ") + cam.intrinsics.name;
+      throw ConfigError("ROS parameter server", pnh.resolveName("cameras"),
+                        "unknown camera '" + name + "' (" + s.config_path + " has: " + names + ")");
+    }
+  }
+  s.config.cameras = std::move(served);
   return s;
 }
 
@@ -176,6 +198,7 @@ class RendererNode {
     const ros::Time stamp = tickToStamp(due.tick, tick_ns_);
     for (std::size_t index : due.cameras) {
       const CameraConfig& c = s_.config.cameras[index];
+      if (!needed(index)) continue;
       const Eigen::Isometry3d world_T_optical = world_T_base * c.baseToOptical();
       RenderRequest request;
       request.rgb = c.rgb || (c.dataset && dataset_);
@@ -185,7 +208,7 @@ class RendererNode {
       RenderedFrame frame;
       try {
         frame = renderer_.render(c.intrinsics, world_T_optical, request);
-        applySensorEffects(c.effects, c.intrinsics, frameNoiseSeed(s_.config.seed, index, due.tick), &frame);
+        applySensorEffects(c.effects, c.intrinsics, frameNoiseSeed(s_.config.seed, s_.config_index[index], due.tick), &frame);
       } catch (const std::exception& e) {
         ROS_FATAL("renderer: camera '%s' at %.3f s: %s", c.intrinsics.name.c_str(), stamp.toSec(), e.what());
         ros::shutdown();
@@ -216,6 +239,17 @@ class RendererNode {
     ack_pub_.publish(ack);
     latest_world_T_base_ = world_T_base;
     latest_stamp_ = stamp;
+  }
+
+  // Every camera is rendered at each of its ticks (the lockstep contract), except on-demand ones
+  // (the chase camera) with nobody watching: they feed no node, so skipping them changes no flight.
+  bool needed(std::size_t index) const {
+    const CameraConfig& c = s_.config.cameras[index];
+    if (c.dataset && dataset_) return true;
+    if (std::find(s_.on_demand.begin(), s_.on_demand.end(), c.intrinsics.name) == s_.on_demand.end()) return true;
+    const CameraTopics& t = topics_[index];
+    return (c.rgb && t.rgb.getNumSubscribers() > 0) || (c.depth && t.depth.getNumSubscribers() > 0) ||
+           (c.instance && t.instance.getNumSubscribers() > 0);
   }
 
   void writeDataset(const CameraConfig& c, const ros::Time& stamp, const Eigen::Isometry3d& world_T_optical,

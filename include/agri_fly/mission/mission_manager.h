@@ -81,6 +81,7 @@ class MissionManager {
   double start_s_ = -1.0;
   double takeoff_done_s_ = 0.0;
   double landing_end_s_ = 0.0;
+  bool landing_planned_ = false;  ///< the landing trajectory has been sent (one tick after the goal went)
   double hold_until_s_ = -1.0;
   int current_ = 0;
   int waypoints_reached_ = 0;

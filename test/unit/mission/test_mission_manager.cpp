@@ -134,3 +134,37 @@ TEST(MissionManager, TimeoutAndDivergence) {
   });
   EXPECT_EQ(diverged.abortReason(), "estimator diverged");
 }
+
+// The planner may answer frames taken before it learns the goal is gone, and its newest plan
+// replaces older ones: so the landing trajectory comes one tick after the goal is withdrawn.
+TEST(MissionManager, LandingWithdrawsTheGoalOneTickBeforeItsTrajectory) {
+  MissionSpec one;
+  one.waypoints = {{Eigen::Vector3d(3, 0, 2), {}, 0, 0, false}};
+  MissionManager mission(one, params());
+  MissionInputs in;
+  in.health = EstimatorHealth::kOk;
+  in.estimate.position_m = Eigen::Vector3d(0, 0, 0.06);
+  std::optional<MissionCommand> withdrawn, landing;
+  double withdrawn_s = -1.0;
+  for (int k = 0; k < 400 && !landing; ++k) {
+    in.stamp_s = 0.1 * k;
+    if (mission.phase() == MissionPhase::kFlying) in.estimate.position_m = Eigen::Vector3d(3, 0, 2);
+    const MissionCommand c = mission.tick(in);
+    if (c.phase == MissionPhase::kLanding && !withdrawn) {
+      withdrawn = c;
+      withdrawn_s = in.stamp_s;
+    } else if (withdrawn && c.trajectory) {
+      landing = c;
+      EXPECT_NEAR(in.stamp_s, withdrawn_s + 0.1, 1e-9);  // the very next tick
+      EXPECT_NEAR(c.trajectory->startTime(), in.stamp_s + 0.02, 1e-12);
+    }
+  }
+  ASSERT_TRUE(withdrawn && landing);
+  EXPECT_FALSE(withdrawn->goal_m);
+  EXPECT_FALSE(withdrawn->trajectory);
+  EXPECT_FALSE(landing->goal_m);
+  // It ends on the ground below the waypoint.
+  const TrajectoryPoint end = landing->trajectory->evaluate(landing->trajectory->endTime());
+  EXPECT_NEAR((end.position_m.head<2>() - Eigen::Vector2d(3, 0)).norm(), 0.0, 1e-9);
+  EXPECT_LT(end.position_m.z(), 0.06);
+}

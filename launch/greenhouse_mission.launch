@@ -1,0 +1,24 @@
+<!-- A greenhouse aisle: between the strawberry tables and the tomato rows at 1.5 m (config/missions/greenhouse_aisle.json).
+     Takes the common arguments of orchard_mission.launch:
+       roslaunch agri_fly greenhouse_mission.launch [rviz:=true] [record:=true] [seed:=N] [run_dir:=DIR] [planner:=NAME] -->
+<launch>
+  <arg name="seed" default="1"/>
+  <arg name="rviz" default="false"/>
+  <arg name="record" default="false"/>
+  <arg name="run_dir" default="$(env HOME)/.ros/agri_fly/runs/greenhouse_aisle"/>
+  <arg name="planner" default="depth_planner"/>
+  <arg name="collect_data" default="true"/>
+  <arg name="cameras" default="[front, left, right, chase]"/>
+  <include file="$(find agri_fly)/launch/orchard_mission.launch">
+    <arg name="scene" value="greenhouse"/>
+    <arg name="mission" value="$(find agri_fly)/config/missions/greenhouse_aisle.json"/>
+    <arg name="initial_position" value="[-1.0,5.75,0.0]"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="run_dir" value="$(arg run_dir)"/>
+    <arg name="planner" value="$(arg planner)"/>
+    <arg name="collect_data" value="$(arg collect_data)"/>
+    <arg name="cameras" value="$(arg cameras)"/>
+  </include>
+</launch>

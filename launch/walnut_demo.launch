@@ -1,0 +1,24 @@
+<!-- The paper's walnut demo (its Figs. 13-14): between two walnut rows at 2 m while the left and right cameras collect annotated images into run_dir/dataset (config/missions/walnut_demo.json).
+     Takes the common arguments of orchard_mission.launch:
+       roslaunch agri_fly walnut_demo.launch [rviz:=true] [record:=true] [seed:=N] [run_dir:=DIR] [planner:=NAME] -->
+<launch>
+  <arg name="seed" default="1"/>
+  <arg name="rviz" default="false"/>
+  <arg name="record" default="false"/>
+  <arg name="run_dir" default="$(env HOME)/.ros/agri_fly/runs/walnut_demo"/>
+  <arg name="planner" default="depth_planner"/>
+  <arg name="collect_data" default="true"/>
+  <arg name="cameras" default="[front, left, right, chase]"/>
+  <include file="$(find agri_fly)/launch/orchard_mission.launch">
+    <arg name="scene" value="walnut_orchard"/>
+    <arg name="mission" value="$(find agri_fly)/config/missions/walnut_demo.json"/>
+    <arg name="initial_position" value="[-4.0,4.5,0.0]"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="record" value="$(arg record)"/>
+    <arg name="run_dir" value="$(arg run_dir)"/>
+    <arg name="planner" value="$(arg planner)"/>
+    <arg name="collect_data" value="$(arg collect_data)"/>
+    <arg name="cameras" value="$(arg cameras)"/>
+  </include>
+</launch>
