@@ -4,6 +4,8 @@
        roslaunch agri_fly orchard_mission.launch [rviz:=true] [record:=true] [scene:=NAME|PATH]
          [mission:=FILE] [seed:=N] [run_dir:=DIR] [planner:=depth_planner|straight_line] -->
 <launch>
+  <!-- Progress lines reach a piped terminal (scripts/run) as they happen. -->
+  <env name="ROSCONSOLE_STDOUT_LINE_BUFFERED" value="1"/>
   <arg name="scene" default="almond_orchard" doc="a scene in scenes/ or a path to a scene file"/>
   <arg name="mission" default="$(find agri_fly)/config/missions/almond_orchard.json"/>
   <arg name="initial_position" default="[-4.0, 3.35, 0.0]" doc="where the vehicle starts (world)"/>

@@ -16,6 +16,7 @@
 #include <ros/ros.h>
 #include <std_msgs/UInt32.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -135,6 +136,10 @@ class MissionManagerNode {
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
     ready_.stop();
+    if (first_stamp_s_ < 0.0) {
+      first_stamp_s_ = msg->header.stamp.toSec();
+      first_wall_ = std::chrono::steady_clock::now();
+    }
     const double t = msg->header.stamp.toSec();
     if (!clock_.fires(config_.manager.tick_rate_hz, clock_.toTick(t))) return;
     estimates_[msg->header.stamp.toNSec()] = msg;
@@ -247,6 +252,9 @@ class MissionManagerNode {
 
   void writeReport(double t) {
     const double duration = manager_.startTime() >= 0.0 ? t - manager_.startTime() : 0.0;
+    // Simulated over wall time from the first estimate to now: how fast the whole system ran.
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - first_wall_).count();
+    const double simulated_s = first_stamp_s_ >= 0.0 ? t - first_stamp_s_ : 0.0;
     nlohmann::json report = {
         {"mission", spec_.name},
         {"success", manager_.succeeded()},
@@ -261,6 +269,9 @@ class MissionManagerNode {
         {"min_clearance_time_s", min_clearance_stamp_s_ >= 0.0 ? nlohmann::json(min_clearance_stamp_s_) : nlohmann::json()},
         {"min_clearance_part_id", min_clearance_part_},
         {"fruits_imaged", fruits_imaged_},
+        {"simulated_s", simulated_s},
+        {"wall_s", wall_s},
+        {"real_time_factor", wall_s > 0.0 ? simulated_s / wall_s : 0.0},
     };
     writeFlightCsv(run_dir_ + "/ground_truth.csv", truth_);
     writeFileAtomically(run_dir_ + "/report.json", report.dump(2) + "\n");
@@ -302,7 +313,9 @@ class MissionManagerNode {
   double min_clearance_m_ = std::numeric_limits<double>::infinity();
   double min_clearance_stamp_s_ = -1.0;
   std::uint32_t min_clearance_part_ = 0;
-  std::uint32_t fruits_imaged_ = 0;  // distinct fruits annotated in the dataset (renderer)
+  std::uint32_t fruits_imaged_ = 0;
+  double first_stamp_s_ = -1.0;
+  std::chrono::steady_clock::time_point first_wall_;  // distinct fruits annotated in the dataset (renderer)
   std::string last_collision_;
   int consecutive_fallbacks_ = 0;
   bool seen_ok_ = false;

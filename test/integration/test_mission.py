@@ -1,0 +1,141 @@
+"""The orchard mission end to end (issue 7): it completes without collision, its bag is closed and
+analyses; one seed gives one flight; another planner can be swapped in; a GPS dropout ends well;
+bad input stops everything with the file and key named."""
+import hashlib
+import json
+import pathlib
+import subprocess
+
+import yaml
+
+from conftest import REPO, roslaunch
+
+SHORT = REPO / "test/fixtures/missions/almond_short.json"
+# Navigation only (no data or chase cameras): the planner's depth camera is all a flight needs.
+NAV = ("cameras:=[front]", "collect_data:=false")
+
+
+def mission(env, run_dir, *args, launch="orchard_mission.launch", timeout=900):
+    result = roslaunch(env, launch, f"run_dir:={run_dir}", *args, timeout=timeout)
+    report_path = run_dir / "report.json"
+    report = json.loads(report_path.read_text()) if report_path.exists() else None
+    return result, report
+
+
+def digest(path):
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def leftovers(tmp_path):
+    """Processes of this test still running (their command lines carry its ROS_HOME)."""
+    ps = subprocess.run(["pgrep", "-af", str(tmp_path)], capture_output=True, text=True)
+    return [l for l in ps.stdout.splitlines() if "pgrep" not in l]
+
+
+def test_orchard_mission_completes_and_its_bag_analyses(ros_env, tmp_path):
+    run = tmp_path / "almond"
+    result, report = mission(ros_env, run, *NAV, "record:=true")
+    assert report, result.stdout[-4000:] + result.stderr[-2000:]
+    spec = json.loads((REPO / "config/missions/almond_orchard.json").read_text())
+    assert report["success"], report
+    assert report["collisions"] == 0
+    assert report["waypoints_reached"] == report["waypoints_total"] == len(spec["waypoints"])
+    assert report["duration_s"] < spec["time_limit_s"]
+    assert report["min_clearance_m"] > 0.0
+    # Flew the corridor: at least the straight-line distance start -> waypoints (1.5 m up and down).
+    assert report["path_length_m"] > (55.0 - -4.0) + 2 * 1.5
+
+    bag = run / "mission.bag"
+    info = subprocess.run(["rosbag", "info", "--yaml", str(bag)], capture_output=True, text=True, env=ros_env)
+    assert info.returncode == 0, info.stderr  # closed and indexed (an unclosed bag needs reindexing)
+    topics = {t["topic"].lstrip("/") for t in yaml.safe_load(info.stdout)["topics"]}
+    for needed in ("ground_truth/odometry", "odometry", "command/rotor_speeds", "trajectory", "mission/status",
+                   "ground_truth/clearance", "scene/plants", "scene/parts"):
+        assert needed in topics
+
+    out = tmp_path / "analysis"
+    analysis = subprocess.run([str(REPO / "scripts/analyze_bag"), str(bag), "--out", str(out), "--mission",
+                               str(REPO / "config/missions/almond_orchard.json")],
+                              capture_output=True, text=True, env=ros_env, timeout=300)
+    assert analysis.returncode == 0, analysis.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    # Two independent accounts of one flight: the mission manager's (live) and the bag's (offline).
+    assert abs(summary["path_length_m"] - report["path_length_m"]) < 0.02 * report["path_length_m"]
+    assert abs(summary["min_clearance_m"] - report["min_clearance_m"]) < 1e-6
+    assert summary["collisions"] == 0
+    for png in ("map.png", "tracking.png", "estimation.png", "clearance.png", "speed.png"):
+        assert (out / png).stat().st_size > 1000
+
+
+def test_same_seed_same_mission_other_seed_differs(ros_env, tmp_path):
+    digests = []
+    for name, seed in (("a", 3), ("b", 3), ("c", 4)):
+        result, report = mission(ros_env, tmp_path / name, *NAV, f"mission:={SHORT}", f"seed:={seed}")
+        assert report and report["success"], result.stdout[-4000:]
+        digests.append(digest(tmp_path / name / "ground_truth.csv"))
+    assert digests[0] == digests[1]
+    assert digests[0] != digests[2]
+
+
+def test_planner_swap(ros_env, tmp_path):
+    result, report = mission(ros_env, tmp_path / "swap", *NAV, f"mission:={SHORT}", "planner:=straight_line")
+    assert report and report["success"], result.stdout[-4000:]
+    assert "straight_line_planner" in result.stdout  # the example planner ran ...
+    assert "type=depth_planner" not in result.stdout and "depth_planner (agri_fly/depth_planner)" not in result.stdout
+
+
+def test_gps_dropout_ends_in_success_or_a_safe_abort(ros_env, tmp_path):
+    sensors = yaml.safe_load((REPO / "config/sensors.yaml").read_text())
+    sensors["gps"]["dropouts"] = [{"start_s": 12.0, "end_s": 15.0}]  # 3 s while flying to the waypoint
+    config = tmp_path / "sensors_dropout.yaml"
+    config.write_text(yaml.safe_dump(sensors))
+    result, report = mission(ros_env, tmp_path / "dropout", *NAV, f"mission:={SHORT}", f"sensors_config:={config}")
+    assert report, result.stdout[-4000:]
+    assert report["collisions"] == 0
+    if not report["success"]:  # a safe abort: a reason, and the vehicle came down under control
+        assert report["reason"] and report["reason"] != "landed", report
+        last = (tmp_path / "dropout/ground_truth.csv").read_text().splitlines()[-1].split(",")
+        assert float(last[3]) < 0.2 and abs(float(last[10])) < 0.3, last
+
+
+def bad_mission(ros_env, tmp_path, text):
+    path = tmp_path / "bad.json"
+    path.write_text(text)
+    run = tmp_path / "run"
+    result, report = mission(ros_env, run, *NAV, f"mission:={path}", "record:=true", timeout=300)
+    assert report is None  # nothing reported as flown
+    assert not leftovers(tmp_path)
+    bag = run / "mission.bag"
+    if bag.exists():  # if the recorder got going, its bag was closed properly
+        assert subprocess.run(["rosbag", "info", str(bag)], capture_output=True, env=ros_env).returncode == 0
+    assert not list(run.glob("*.active")) if run.exists() else True
+    return path, result.stdout + result.stderr
+
+
+def test_malformed_mission_json(ros_env, tmp_path):
+    path, out = bad_mission(ros_env, tmp_path, '{"name": "x", "waypoints": [[1, 2, 3],]}')
+    assert f"mission_manager: {path}:" in out and "JSON" in out
+
+
+def test_waypoint_inside_a_trunk(ros_env, tmp_path):
+    spec = json.loads(SHORT.read_text())
+    spec["waypoints"] = [{"position": [9.0, 3.35, 1.5]}, {"position": [5.5, 0.0, 1.0]}]  # a tree of row 0
+    path, out = bad_mission(ros_env, tmp_path, json.dumps(spec))
+    assert f"{path}: waypoints[1].position:" in out and "trunk" in out
+
+
+def test_waypoint_outside_the_scene(ros_env, tmp_path):
+    spec = json.loads(SHORT.read_text())
+    spec["waypoints"] = [{"position": [300.0, 3.35, 1.5]}]
+    path, out = bad_mission(ros_env, tmp_path, json.dumps(spec))
+    assert f"{path}: waypoints[0].position:" in out and "outside the scene" in out
+
+
+def test_unknown_scene_and_missing_mission_file(ros_env, tmp_path):
+    result, report = mission(ros_env, tmp_path / "unknown", "scene:=moon_orchard", timeout=300)
+    assert report is None and "moon_orchard" in result.stdout + result.stderr
+    assert "almond_orchard" in result.stdout + result.stderr  # the known scenes are listed
+    missing = tmp_path / "nope.json"
+    result, report = mission(ros_env, tmp_path / "missing", *NAV, f"mission:={missing}", timeout=300)
+    assert report is None and f"{missing}: cannot open file" in result.stdout + result.stderr
+    assert not leftovers(tmp_path)
