@@ -1,4 +1,5 @@
 // controller node: see controller_node.h.
+#include "startup_failure.h"
 #include "controller_node.h"
 
 int main(int argc, char** argv) {
@@ -9,7 +10,7 @@ int main(int argc, char** argv) {
     config = agri_fly::controller_node::loadConfig(pnh);
   } catch (const agri_fly::ConfigError& e) {
     ROS_FATAL("controller: %s", e.what());
-    return 1;
+    return agri_fly::startupFailure();
   }
   try {
     agri_fly::controller_node::ControllerNode node(nh, pnh, config);
@@ -21,7 +22,7 @@ int main(int argc, char** argv) {
     }
   } catch (const std::exception& e) {
     ROS_FATAL("controller: %s", e.what());
-    return 1;
+    return agri_fly::startupFailure();
   }
   return 0;
 }

@@ -25,6 +25,7 @@
 #include <optional>
 #include <memory>
 
+#include "startup_failure.h"
 #include "agri_fly/common/polynomial_trajectory.h"
 #include "agri_fly/common/random.h"
 #include "agri_fly/common/rigid_body_state.h"
@@ -456,7 +457,7 @@ int main(int argc, char** argv) {
   std::string config;
   if (!pnh.getParam("config", config)) {
     ROS_FATAL("depth_planner: private parameter ~config (path to config/planner.yaml) is not set");
-    return 1;
+    return agri_fly::startupFailure();
   }
   agri_fly::DepthPyramidPlannerParams params;
   agri_fly::NodeSettings settings;
@@ -466,7 +467,7 @@ int main(int argc, char** argv) {
     if (file.has("node")) settings = agri_fly::loadSettings(file.child("node"));
   } catch (const agri_fly::ConfigError& e) {
     ROS_FATAL("depth_planner: %s", e.what());
-    return 1;
+    return agri_fly::startupFailure();
   }
   // Per-launch overrides of the seed and frames, so a mission file can set them.
   int seed = static_cast<int>(settings.seed);
@@ -477,13 +478,13 @@ int main(int argc, char** argv) {
   // The mission launches size the planning sphere to the airframe they fly (collision radius x margin).
   if (pnh.getParam("vehicle_radius_m", params.vehicle_radius_m) && !(params.vehicle_radius_m > 0.0)) {
     ROS_FATAL("depth_planner: ~vehicle_radius_m: must be positive, got %g", params.vehicle_radius_m);
-    return 1;
+    return agri_fly::startupFailure();
   }
   std::vector<double> extrinsic;
   if (pnh.getParam("camera_extrinsic", extrinsic)) {
     if (extrinsic.size() != 7) {
       ROS_FATAL("depth_planner: ~camera_extrinsic: expected [x, y, z, qw, qx, qy, qz], got %zu values", extrinsic.size());
-      return 1;
+      return agri_fly::startupFailure();
     }
     settings.camera_extrinsic = extrinsic;
   }

@@ -11,6 +11,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "startup_failure.h"
 #include "agri_fly/common/tick_clock.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/dynamics/airframe.h"
@@ -159,6 +160,6 @@ int main(int argc, char** argv) {
     return mission.exitCode();
   } catch (const std::exception& e) {
     ROS_FATAL("figure8_mission: %s", e.what());
-    return 1;
+    return agri_fly::startupFailure();
   }
 }

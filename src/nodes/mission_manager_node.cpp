@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "startup_failure.h"
 #include "agri_fly/common/tick_clock.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/dynamics/airframe.h"
@@ -335,6 +336,6 @@ int main(int argc, char** argv) {
     return node.exitCode();
   } catch (const std::exception& e) {
     ROS_FATAL("mission_manager: %s", e.what());
-    return 1;
+    return agri_fly::startupFailure();
   }
 }

@@ -1,4 +1,5 @@
 // quadcopter_sim as a stand-alone process (see quadcopter_sim.h).
+#include "startup_failure.h"
 #include "quadcopter_sim.h"
 
 int main(int argc, char** argv) {
@@ -10,5 +11,5 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     ROS_FATAL("quadcopter_sim: %s", e.what());
   }
-  return 1;
+  return agri_fly::startupFailure();
 }

@@ -20,6 +20,7 @@
 #include <memory>
 #include <optional>
 
+#include "startup_failure.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/render/camera_config.h"
@@ -361,10 +362,10 @@ int main(int argc, char** argv) {
     node = std::make_unique<agri_fly::RendererNode>(nh, std::move(settings), std::move(scene));
   } catch (const agri_fly::ConfigError& e) {
     ROS_FATAL("renderer: %s", e.what());
-    return 1;
+    return agri_fly::startupFailure();
   } catch (const std::exception& e) {
     ROS_FATAL("renderer: %s", e.what());
-    return 1;
+    return agri_fly::startupFailure();
   }
   ros::spin();
   return 0;

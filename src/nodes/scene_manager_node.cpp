@@ -15,6 +15,7 @@
 #include <chrono>
 #include <memory>
 
+#include "startup_failure.h"
 #include "agri_fly/common/config_error.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/plant_factory.h"
@@ -307,10 +308,10 @@ int main(int argc, char** argv) {
     manager = std::make_unique<SceneManager>(nh, pnh, params, std::move(scene));
   } catch (const ConfigError& e) {
     ROS_FATAL("scene_manager: %s", e.what());
-    return 1;
+    return agri_fly::startupFailure();
   } catch (const std::exception& e) {
     ROS_FATAL("scene_manager: %s", e.what());
-    return 1;
+    return agri_fly::startupFailure();
   }
   ros::spin();
   return 0;

@@ -1,4 +1,5 @@
 // state_estimator node: see state_estimator_node.h and docs/estimator.md.
+#include "startup_failure.h"
 #include "state_estimator_node.h"
 
 #include <memory>
@@ -11,7 +12,7 @@ int main(int argc, char** argv) {
     node = std::make_unique<agri_fly::estimator_node::StateEstimatorRos>(nh, pnh);
   } catch (const agri_fly::ConfigError& e) {
     ROS_FATAL("state_estimator: %s", e.what());
-    return 1;
+    return agri_fly::startupFailure();
   }
   // One thread: IMU and GPS callbacks never interleave, and the core orders them by stamp.
   ros::spin();
