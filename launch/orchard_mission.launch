@@ -48,6 +48,7 @@
     <param name="scene" value="$(arg scene)"/>
     <param name="dataset_dir" value="$(arg run_dir)/dataset" if="$(arg collect_data)"/>
     <rosparam param="cameras" subst_value="true">$(arg cameras)</rosparam>
+    <param name="capture_from_mission" value="true"/>  <!-- dataset frames while the mission captures -->
   </node>
 
   <node pkg="agri_fly" type="scene_manager" name="scene_manager" output="screen">

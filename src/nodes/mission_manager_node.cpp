@@ -229,13 +229,6 @@ class MissionManagerNode {
     goal.pose.position = c.goal_m ? ros_conversions::toPoint(*c.goal_m) : ros_conversions::toPoint({nan, nan, nan});
     goal.pose.orientation.w = 1.0;
     goal_pub_.publish(goal);
-    // Every tick answers with a trajectory message (empty: no change), so lockstep can wait for it.
-    agri_fly::Trajectory traj = c.trajectory ? ros_conversions::toTrajectoryMsg(*c.trajectory, stamp, "world", "mission_manager")
-                                             : agri_fly::Trajectory();
-    traj.header.stamp = stamp;
-    traj.header.frame_id = "world";
-    traj.source = "mission_manager";
-    trajectory_pub_.publish(traj);
     agri_fly::MissionStatus status;
     status.header.stamp = stamp;
     status.phase = missionPhaseName(c.phase);
@@ -243,12 +236,22 @@ class MissionManagerNode {
     status.waypoints_reached = manager_.waypointsReached();
     status.waypoints_total = static_cast<int>(spec_.waypoints.size());
     status.capture = c.capture;
+    if (c.capture) status.capture_cameras = spec_.record_cameras;
     status.text = c.status;
     if (status.text != last_status_text_) {
       ROS_INFO("mission_manager: %.1f s: %s", stamp.toSec(), status.text.c_str());
       last_status_text_ = status.text;
     }
     status_pub_.publish(status);
+    // The trajectory last: once the controller has acknowledged it (the simulator waits for that),
+    // the status of this tick has been sent too, so the renderer may wait for it (capture).
+    // Every tick answers with a trajectory message (empty: no change), so lockstep can wait for it.
+    agri_fly::Trajectory traj = c.trajectory ? ros_conversions::toTrajectoryMsg(*c.trajectory, stamp, "world", "mission_manager")
+                                             : agri_fly::Trajectory();
+    traj.header.stamp = stamp;
+    traj.header.frame_id = "world";
+    traj.source = "mission_manager";
+    trajectory_pub_.publish(traj);
   }
 
   void writeReport(double t) {

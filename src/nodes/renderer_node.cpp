@@ -7,15 +7,21 @@
 // COCO-annotated images of the cameras marked `dataset: true`.
 #include <agri_fly/FruitVisibility.h>
 #include <agri_fly/LockstepAck.h>
+#include <agri_fly/MissionStatus.h>
 #include <agri_fly/VisibleFruit.h>
 #include <image_transport/image_transport.h>
 #include <nav_msgs/Odometry.h>
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/image_encodings.h>
+#include <std_msgs/UInt32.h>
 
 #include <algorithm>
+#include <chrono>
+#include <map>
+#include <unordered_set>
 #include <cstring>
 #include <memory>
 #include <optional>
@@ -49,6 +55,7 @@ struct NodeSettings {
   std::string dataset_dir; // "" = no dataset
   std::vector<std::size_t> config_index;  // of each served camera in the config file (noise streams)
   std::vector<std::string> on_demand;     // rendered only while subscribed (video cameras)
+  bool capture_from_mission = false;      // dataset frames only while mission/status says capture
 };
 
 std::string dirName(const std::string& path) {
@@ -68,6 +75,7 @@ NodeSettings loadSettings(const ros::NodeHandle& pnh) {
   pnh.param<std::string>("world_frame", s.world_frame, "world");
   pnh.param<std::string>("dataset_dir", s.dataset_dir, "");
   pnh.param("on_demand_cameras", s.on_demand, std::vector<std::string>{"chase"});
+  pnh.param("capture_from_mission", s.capture_from_mission, false);
   // ~cameras: serve only these (e.g. [front] for navigation-only missions); default all.
   std::vector<std::string> only;
   pnh.getParam("cameras", only);
@@ -149,6 +157,12 @@ class RendererNode {
       ROS_INFO("renderer: writing a COCO dataset to %s", s_.dataset_dir.c_str());
     }
     ack_pub_ = nh_.advertise<agri_fly::LockstepAck>("lockstep/ack", 100);
+    fruits_pub_ = nh_.advertise<std_msgs::UInt32>("dataset/fruits_imaged", 1, /*latch=*/true);
+    if (s_.capture_from_mission) {
+      ros::NodeHandle status_nh(nh_);
+      status_nh.setCallbackQueue(&status_queue_);
+      status_sub_ = status_nh.subscribe("mission/status", 1000, &RendererNode::onMissionStatus, this);
+    }
     odom_sub_ = nh_.subscribe("ground_truth/odometry", 1000, &RendererNode::onOdometry, this,
                               ros::TransportHints().tcpNoDelay());
     visibility_srv_ = nh_.advertiseService("fruit_visibility", &RendererNode::onVisibility, this);
@@ -199,7 +213,8 @@ class RendererNode {
     const ros::Time stamp = tickToStamp(due.tick, tick_ns_);
     for (std::size_t index : due.cameras) {
       const CameraConfig& c = s_.config.cameras[index];
-      if (!needed(index)) continue;
+      const bool capture = c.dataset && dataset_ && capturing(c.intrinsics.name, due.tick);
+      if (!needed(index, capture)) continue;
       const Eigen::Isometry3d world_T_optical = world_T_base * c.baseToOptical();
       RenderRequest request;
       request.rgb = c.rgb || (c.dataset && dataset_);
@@ -231,7 +246,7 @@ class RendererNode {
         topics_[index].instance.publish(
             image(frame.instance, w, h, 1, sensor_msgs::image_encodings::TYPE_32SC1, stamp, frame_id));
       }
-      if (c.dataset && dataset_) writeDataset(c, stamp, world_T_optical, frame);
+      if (capture) writeDataset(c, stamp, world_T_optical, frame);
     }
     agri_fly::LockstepAck ack;
     ack.header.stamp = stamp;
@@ -243,14 +258,46 @@ class RendererNode {
   }
 
   // Every camera is rendered at each of its ticks (the lockstep contract), except on-demand ones
-  // (the chase camera) with nobody watching: they feed no node, so skipping them changes no flight.
-  bool needed(std::size_t index) const {
+  // (the chase camera) and dataset cameras between captures, with nobody watching: they feed no
+  // node, so skipping them changes no flight.
+  bool needed(std::size_t index, bool capture) const {
     const CameraConfig& c = s_.config.cameras[index];
-    if (c.dataset && dataset_) return true;
-    if (std::find(s_.on_demand.begin(), s_.on_demand.end(), c.intrinsics.name) == s_.on_demand.end()) return true;
+    if (capture) return true;
+    const bool idle_dataset_camera = c.dataset && dataset_ && s_.capture_from_mission;
+    const bool on_demand = std::find(s_.on_demand.begin(), s_.on_demand.end(), c.intrinsics.name) != s_.on_demand.end();
+    if (!idle_dataset_camera && !on_demand) return true;
     const CameraTopics& t = topics_[index];
     return (c.rgb && t.rgb.getNumSubscribers() > 0) || (c.depth && t.depth.getNumSubscribers() > 0) ||
            (c.instance && t.instance.getNumSubscribers() > 0);
+  }
+
+  void onMissionStatus(const agri_fly::MissionStatus::ConstPtr& msg) {
+    statuses_[msg->header.stamp.toNSec()] = msg;
+    mission_over_ = msg->phase == "landed" || msg->phase == "aborted";
+  }
+
+  // Does the mission want `camera` to record at `tick`? Its decision of the last mission tick at
+  // least 100 ms before the frame: the simulator has passed that tick + 20 ms only after the
+  // controller acknowledged the tick's trajectory, which the mission manager sends after the
+  // status, so the status is on its way and waiting for it keeps the dataset deterministic.
+  bool capturing(const std::string& camera, std::int64_t tick) {
+    if (!s_.capture_from_mission) return true;
+    const std::uint64_t frame_ns = static_cast<std::uint64_t>(tick * tick_ns_);
+    const std::uint64_t decided_ns = frame_ns >= 100000000u ? frame_ns - 100000000u : 0u;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
+    // A status newer than decided - 100 ms settles which one is the last at or before `decided`.
+    auto settled = [&] { return mission_over_ || (!statuses_.empty() && statuses_.rbegin()->first + 100000000u > decided_ns); };
+    while (!settled() && ros::ok() && std::chrono::steady_clock::now() < deadline)
+      status_queue_.callAvailable(ros::WallDuration(0.01));
+    if (!settled() && status_sub_.getNumPublishers() > 0)
+      ROS_WARN_THROTTLE(5.0, "renderer: no mission/status near %.3f s; not capturing", decided_ns * 1e-9);
+    auto it = statuses_.upper_bound(decided_ns);
+    if (it == statuses_.begin()) return false;
+    const agri_fly::MissionStatus& status = *std::prev(it)->second;
+    // Older statuses can no longer decide anything.
+    statuses_.erase(statuses_.begin(), std::prev(it));
+    return status.capture && std::find(status.capture_cameras.begin(), status.capture_cameras.end(), camera) !=
+                                 status.capture_cameras.end();
   }
 
   void writeDataset(const CameraConfig& c, const ros::Time& stamp, const Eigen::Isometry3d& world_T_optical,
@@ -262,6 +309,17 @@ class RendererNode {
       }
       dataset_->addFrame(c.intrinsics.name, static_cast<std::int64_t>(stamp.toNSec()), c.intrinsics, world_T_optical, frame,
                          fractions);
+      // Fruits annotated: what the writer annotates, fruit parts with enough pixels in the frame.
+      std::unordered_map<PartId, int> fruit_px;
+      for (const PartId id : frame.instance) {
+        if (id != kNoPart && scene_->part(id).type == PartType::kFruit) ++fruit_px[id];
+      }
+      for (const auto& [id, px] : fruit_px) {
+        if (px >= DatasetWriterParams().min_visible_px) fruits_imaged_.insert(id);
+      }
+      std_msgs::UInt32 count;
+      count.data = static_cast<std::uint32_t>(fruits_imaged_.size());
+      fruits_pub_.publish(count);
     } catch (const std::exception& e) {
       ROS_ERROR_THROTTLE(5.0, "renderer: dataset: %s", e.what());
     }
@@ -336,7 +394,12 @@ class RendererNode {
   std::vector<CameraTopics> topics_;
   std::vector<double> rates_;
   std::unique_ptr<DatasetWriter> dataset_;
-  ros::Publisher ack_pub_;
+  ros::Publisher ack_pub_, fruits_pub_;
+  ros::CallbackQueue status_queue_;
+  ros::Subscriber status_sub_;
+  std::map<std::uint64_t, agri_fly::MissionStatus::ConstPtr> statuses_;  // stamp [ns] ->
+  bool mission_over_ = false;
+  std::unordered_set<PartId> fruits_imaged_;  // distinct fruits annotated so far
   ros::Subscriber odom_sub_;
   ros::ServiceServer visibility_srv_;
   ros::WallTimer ready_timer_;

@@ -139,3 +139,32 @@ def test_unknown_scene_and_missing_mission_file(ros_env, tmp_path):
     result, report = mission(ros_env, tmp_path / "missing", *NAV, f"mission:={missing}", timeout=300)
     assert report is None and f"{missing}: cannot open file" in result.stdout + result.stderr
     assert not leftovers(tmp_path)
+
+
+def test_walnut_demo_writes_annotated_images(ros_env, tmp_path):
+    run = tmp_path / "walnut"
+    mission_file = REPO / "test/fixtures/missions/walnut_short.json"
+    result, report = mission(ros_env, run, f"mission:={mission_file}", "cameras:=[front, left, right]",
+                             launch="walnut_demo.launch")
+    assert report and report["success"], result.stdout[-4000:]
+    dataset = run / "dataset"
+    coco = json.loads((dataset / "annotations.json").read_text())
+    images = {image["id"]: image for image in coco["images"]}
+    assert images, "the side cameras saved no frame"
+    for image in images.values():  # every listed image exists and has its stated size
+        png = dataset / image["file_name"]
+        assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        assert (image["width"], image["height"]) == (1280, 960)
+    fruit_ids = {c["id"] for c in coco["categories"] if c["supercategory"] == "fruit"}
+    fruits = [a for a in coco["annotations"] if a["category_id"] in fruit_ids]
+    assert fruits, "no walnut annotated"
+    for a in fruits:  # boxes inside their image, area no larger than the box
+        x, y, w, h = a["bbox"]
+        image = images[a["image_id"]]
+        assert 0 <= x and 0 <= y and x + w <= image["width"] and y + h <= image["height"]
+        assert 0 < a["area"] <= w * h
+    # The report counts distinct fruits annotated; the dataset has at least that many distinct part ids.
+    assert report["fruits_imaged"] == len({a["attributes"]["part_id"] for a in fruits})
+    # Frames only while the mission captured (flying to the capture waypoint), from both cameras.
+    cameras = {image.get("camera") for image in images.values()}
+    assert cameras == {"left", "right"}, cameras
