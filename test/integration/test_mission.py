@@ -143,9 +143,7 @@ def test_unknown_scene_and_missing_mission_file(ros_env, tmp_path):
 
 def test_walnut_demo_writes_annotated_images(ros_env, tmp_path):
     run = tmp_path / "walnut"
-    mission_file = REPO / "test/fixtures/missions/walnut_short.json"
-    result, report = mission(ros_env, run, f"mission:={mission_file}", "cameras:=[front, left, right]",
-                             launch="walnut_demo.launch")
+    result, report = mission(ros_env, run, "cameras:=[front, left, right]", launch="walnut_demo.launch")
     assert report and report["success"], result.stdout[-4000:]
     dataset = run / "dataset"
     coco = json.loads((dataset / "annotations.json").read_text())
@@ -165,6 +163,8 @@ def test_walnut_demo_writes_annotated_images(ros_env, tmp_path):
         assert 0 < a["area"] <= w * h
     # The report counts distinct fruits annotated; the dataset has at least that many distinct part ids.
     assert report["fruits_imaged"] == len({a["attributes"]["part_id"] for a in fruits})
-    # Frames only while the mission captured (flying to the capture waypoint), from both cameras.
+    # Both side cameras, and only while the mission captured (flying to waypoints 1 and 2).
     cameras = {image.get("camera") for image in images.values()}
     assert cameras == {"left", "right"}, cameras
+    stamps = sorted(image["stamp_ns"] * 1e-9 for image in images.values())
+    assert stamps[-1] - stamps[0] < report["duration_s"] - 5.0  # not during take-off, the last leg, landing
