@@ -14,6 +14,7 @@ namespace agri_fly {
 namespace {
 
 constexpr int kMaxSubdivision = 5;  // Bernstein subdivisions before a containment test gives up
+constexpr double kCrossingToleranceM = 0.005;  // how close to the near-field depth a split lands [m]
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
@@ -93,36 +94,71 @@ int signChangeRoots(const double* c, int degree, double lo, double hi, double to
   return n;
 }
 
-// Control points (Bernstein, per axis) of the primitive on [t1, t2].
+using detail::PyramidPlanes;
+using detail::Quintics;
+
+void quintics(const MinJerkPrimitive& p, Quintics& q) {
+  for (int axis = 0; axis < 3; ++axis) p.positionCoefficients(axis, q.c[axis]);
+  q.duration = p.duration();
+}
+
+inline double horner5(const double* c, double t) {
+  return c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))));
+}
+
+// Control points (Bernstein, per axis) of the primitive on [t1, t2]; points 0 and 5 are the
+// section's end points.
 struct SectionHull {
   double b[3][6];
 };
 
-void sectionHull(const MinJerkPrimitive& p, double t1, double t2, SectionHull& h) {
-  for (int axis = 0; axis < 3; ++axis) {
-    double c[6];
-    p.positionCoefficients(axis, c);
-    quinticToBernstein(c, t1, t2, h.b[axis]);
-  }
+void sectionHull(const Quintics& q, double t1, double t2, SectionHull& h) {
+  for (int axis = 0; axis < 3; ++axis) quinticToBernstein(q.c[axis], t1, t2, h.b[axis]);
 }
 
-// Proves, for all s in [0, 1], normal_i . p(s) >= lateral_offset for the four lateral faces and
-// p(s).z <= base, by the convex hull property of the Bernstein control points, subdividing where
-// the hull is undecided. False when it cannot be proven.
-bool hullInsidePyramid(const SectionHull& h, const Eigen::Vector3d* normals, double lateral_offset, double base,
-                       int depth) {
-  // End points (control points 0 and 5 lie on the curve) decide "outside" at once.
-  if (h.b[2][0] > base || h.b[2][5] > base) return false;
-  bool undecided = false;
-  for (int k = 1; k < 5; ++k) undecided = undecided || h.b[2][k] > base;
-  for (int i = 0; i < 4; ++i) {
-    const double nx = normals[i].x(), ny = normals[i].y(), nz = normals[i].z();
-    double d[6];
-    for (int k = 0; k < 6; ++k) d[k] = nx * h.b[0][k] + ny * h.b[1][k] + nz * h.b[2][k] - lateral_offset;
-    if (d[0] < 0 || d[5] < 0) return false;
-    for (int k = 1; k < 5; ++k) undecided = undecided || d[k] < 0;
+PyramidPlanes pyramidPlanes(const Eigen::Vector3d normals[4], double offset, double base) {
+  PyramidPlanes p;
+  for (int i = 0; i < 2; ++i) {
+    p.lr_x[i] = normals[i].x();
+    p.lr_z[i] = normals[i].z();
+    p.tb_y[i] = normals[2 + i].y();
+    p.tb_z[i] = normals[2 + i].z();
   }
-  if (!undecided) return true;
+  p.offset = offset;
+  p.base = base;
+  return p;
+}
+
+// Cheapest definite rejection: a section end point outside the pyramid (end points lie on the
+// curve, so this proves nothing can be gained from the hull).
+inline bool endPointsInside(const SectionHull& h, const PyramidPlanes& P) {
+  const double* x = h.b[0];
+  const double* y = h.b[1];
+  const double* z = h.b[2];
+  if (z[0] > P.base || z[5] > P.base) return false;
+  for (int i = 0; i < 2; ++i) {
+    if (P.lr_x[i] * x[0] + P.lr_z[i] * z[0] < P.offset || P.lr_x[i] * x[5] + P.lr_z[i] * z[5] < P.offset) return false;
+    if (P.tb_y[i] * y[0] + P.tb_z[i] * z[0] < P.offset || P.tb_y[i] * y[5] + P.tb_z[i] * z[5] < P.offset) return false;
+  }
+  return true;
+}
+
+// Proves, for all s in [0, 1], that the curve is inside the pyramid, by the convex hull property
+// of the Bernstein control points, subdividing where the hull is undecided (up to `depth`
+// times). False when it cannot be proven. The end points must already have passed
+// endPointsInside (interior subdivision points are checked here).
+bool hullInside(const SectionHull& h, const PyramidPlanes& P, int depth) {
+  const double* x = h.b[0];
+  const double* y = h.b[1];
+  const double* z = h.b[2];
+  double worst = P.base - z[1];
+  for (int k = 2; k < 5; ++k) worst = std::min(worst, P.base - z[k]);
+  for (int i = 0; i < 2; ++i)
+    for (int k = 1; k < 5; ++k) {
+      worst = std::min(worst, P.lr_x[i] * x[k] + P.lr_z[i] * z[k] - P.offset);
+      worst = std::min(worst, P.tb_y[i] * y[k] + P.tb_z[i] * z[k] - P.offset);
+    }
+  if (worst >= 0) return true;
   if (depth == 0) return false;
   SectionHull left, right;
   for (int axis = 0; axis < 3; ++axis) {
@@ -134,8 +170,105 @@ bool hullInsidePyramid(const SectionHull& h, const Eigen::Vector3d* normals, dou
       for (int k = 0; k < 5 - r; ++k) w[k] = 0.5 * (w[k] + w[k + 1]);
     }
   }
-  return hullInsidePyramid(left, normals, lateral_offset, base, depth - 1) &&
-         hullInsidePyramid(right, normals, lateral_offset, base, depth - 1);
+  // The midpoint is a curve point: it decides "outside" before any deeper subdivision.
+  return endPointsInside(right, P) && hullInside(left, P, depth - 1) && hullInside(right, P, depth - 1);
+}
+
+inline bool sectionInside(const SectionHull& h, const PyramidPlanes& P) {
+  return endPointsInside(h, P) && hullInside(h, P, kMaxSubdivision);
+}
+
+// Times in (0, T) where the depth velocity dz/dt (a quartic) changes sign, ascending, at most 4.
+// A primitive that ends at rest (the planner's candidates) has a double root of dz/dt at T:
+// deflated exactly, what remains is a quadratic solved in closed form. Other primitives go
+// through the general isolator. The roots only choose section ends and every section is then
+// checked in full, so their precision affects tightness, never safety.
+int depthTurningPoints(const double* c, double T, double* out) {
+  const double d[5] = {c[1], 2 * c[2], 3 * c[3], 4 * c[4], 5 * c[5]};
+  double scale = 0, Tk = 1;
+  for (int k = 0; k < 5; ++k, Tk *= T) scale = std::max(scale, std::abs(d[k]) * Tk);
+  if (scale == 0) return 0;
+  // dz/dt = (t - T)^2 (q0 + q1 t + q2 t^2) + rem2 (t - T) + rem1 (two synthetic divisions).
+  const double c3 = d[4], c2 = d[3] + T * c3, c1 = d[2] + T * c2, c0 = d[1] + T * c1, rem1 = d[0] + T * c0;
+  const double q2 = c3, q1 = c2 + T * q2, q0 = c1 + T * q1, rem2 = c0 + T * q0;
+  if (std::abs(rem1) <= 1e-9 * scale && std::abs(rem2) * T <= 1e-9 * scale) {
+    // (t - T)^2 >= 0 changes no sign: only the quadratic's simple roots do.
+    const double qscale = std::max({std::abs(q0), std::abs(q1) * T, std::abs(q2) * T * T});
+    if (qscale == 0) return 0;
+    int n = 0;
+    if (std::abs(q2) * T * T <= 1e-12 * qscale) {
+      if (std::abs(q1) * T <= 1e-12 * qscale) return 0;
+      const double r = -q0 / q1;
+      if (r > 0 && r < T) out[n++] = r;
+      return n;
+    }
+    const double disc = q1 * q1 - 4 * q2 * q0;
+    if (!(disc > 0)) return 0;
+    const double s = -0.5 * (q1 + std::copysign(std::sqrt(disc), q1));  // numerically stable pair
+    double r1 = s / q2, r2 = s != 0 ? q0 / s : r1;
+    if (r1 > r2) std::swap(r1, r2);
+    if (r1 > 0 && r1 < T) out[n++] = r1;
+    if (r2 > 0 && r2 < T && r2 > r1) out[n++] = r2;
+    return n;
+  }
+  // General primitive: when the Bernstein hull of dz/dt keeps one sign the depth is monotone.
+  const double dz5[6] = {d[0], d[1], d[2], d[3], d[4], 0.0};
+  double bz[6];
+  quinticToBernstein(dz5, 0.0, T, bz);
+  const double bz_min = *std::min_element(bz, bz + 6), bz_max = *std::max_element(bz, bz + 6);
+  if (!(bz_min < 0 && bz_max > 0)) return 0;
+  return signChangeRoots(d, 4, 0.0, T, 1e-4 * T, out);
+}
+
+// Where the depth-monotone z(t) on [t1, t2] crosses `level` (z1 = z(t1), z2 = z(t2) on opposite
+// sides): a time where level - tol_z <= z <= level (or, failing that, on the shallow side within
+// 1e-3 of the section in time). Newton aimed at level - tol_z / 2, safeguarded by the bracket:
+// two or three evaluations. Any such time is a safe split (both parts are then checked in full);
+// closeness only keeps the split tight.
+double nearSideCrossing(const double* c, double t1, double t2, double z1, double z2, double level, double tol_z) {
+  const double target = level - 0.5 * tol_z;
+  double tn = z1 < z2 ? t1 : t2, tf = z1 < z2 ? t2 : t1;  // bracket: h(tn) < 0 < h(tf)
+  double hn = std::min(z1, z2) - target, hf = std::max(z1, z2) - target;
+  if (hn >= 0) return tn;  // the shallow end itself is within tol_z of the level
+  const double tol_t = 1e-3 * std::abs(t2 - t1);
+  double t = tn - hn * (tf - tn) / (hf - hn);
+  for (int it = 0; it < 30; ++it) {
+    double h = c[5], dh = 0;
+    for (int k = 4; k >= 0; --k) {
+      dh = dh * t + h;
+      h = h * t + c[k];
+    }
+    h -= target;
+    if (std::abs(h) <= 0.5 * tol_z) return t;
+    if (h < 0) {
+      tn = t;
+      hn = h;
+    } else {
+      tf = t;
+      hf = h;
+    }
+    if (std::abs(tf - tn) <= tol_t) break;
+    double next = t - h / dh;
+    if (!(next > std::min(tn, tf) && next < std::max(tn, tf))) next = tn - hn * (tf - tn) / (hf - hn);
+    if (!(next > std::min(tn, tf) && next < std::max(tn, tf))) next = 0.5 * (tn + tf);
+    t = next;
+  }
+  return tn;
+}
+
+// Folds one depth row into `acc` (acc[u] = min(acc[u], depth)), a no-return pixel (NaN, inf,
+// <= 0) counting as `far` and deeper ones clamped to it; returns the number of valid pixels.
+// Branch-free (bitwise &, no short-circuit) so that it vectorises: it touches every pixel.
+int foldRow(const float* __restrict row, float* __restrict acc, int width, float far) {
+  int valid = 0;
+  for (int u = 0; u < width; ++u) {
+    const float d = row[u];
+    const bool ok = (d > 0.0f) & (d <= std::numeric_limits<float>::max());  // false for NaN and inf
+    const float clean = ok ? (d < far ? d : far) : far;
+    acc[u] = clean < acc[u] ? clean : acc[u];
+    valid += ok;
+  }
+  return valid;
 }
 
 // Inward unit normals of the planes through the camera centre and the pixel edges u = u_edge
@@ -209,11 +342,14 @@ DepthPyramidPlanner::DepthPyramidPlanner(const DepthPyramidPlannerParams& params
   const std::string why = params.validate();
   if (!why.empty()) throw std::invalid_argument("DepthPyramidPlannerParams: " + why);
   pyramids_.reserve(params.max_pyramids);
+  planes_.reserve(params.max_pyramids);
   recorded_.reserve(params.recorded_candidates);
 }
 
 std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const CameraIntrinsics& k) {
   pyramids_.clear();
+  planes_.clear();
+  last_hit_ = 0;
   valid_pixels_ = 0;
   near_field_depth_m_ = -std::numeric_limits<double>::infinity();
   std::string why = k.validate();
@@ -233,23 +369,28 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   grid_w_ = (k.width + stride_ - 1) / stride_;
   grid_h_ = (k.height + stride_ - 1) / stride_;
   const float far = static_cast<float>(params_.no_return_depth_m);
-  depth_.assign(static_cast<std::size_t>(grid_w_) * grid_h_, far);
-  float min_depth = far;
+  depth_.resize(static_cast<std::size_t>(grid_w_) * grid_h_);
+  mask_words_ = (params_.max_pyramids + 63) / 64;
+  column_mask_.assign(static_cast<std::size_t>(grid_w_) * mask_words_, 0);
+  row_mask_.assign(static_cast<std::size_t>(grid_h_) * mask_words_, 0);
   // Each grid cell keeps the nearest depth of its stride x stride block, so a rectangle of cells
   // is free wherever the full-resolution rectangle it covers is (conservative by construction).
-  for (int v = 0; v < k.height; ++v) {
-    const float* row = depth.data + static_cast<std::size_t>(v) * stride;
-    float* out = depth_.data() + static_cast<std::size_t>(v / stride_) * grid_w_;
-    for (int u = 0; u < k.width; ++u) {
-      const float d = row[u];
-      if (std::isfinite(d) && d > 0.0f) {
-        ++valid_pixels_;
-        min_depth = std::min(min_depth, d);
-        float& cell = out[u / stride_];
-        cell = std::min(cell, d);
+  // Rows are folded into a full-width accumulator first (vectorised), then each block's
+  // columns once per grid row.
+  row_.resize(k.width);
+  for (int cv = 0; cv < grid_h_; ++cv) {
+    float* out = depth_.data() + static_cast<std::size_t>(cv) * grid_w_;
+    float* acc = stride_ == 1 ? out : row_.data();  // at stride 1 the grid row is the accumulator
+    std::fill(acc, acc + k.width, far);
+    for (int v = cv * stride_; v < std::min((cv + 1) * stride_, k.height); ++v)
+      valid_pixels_ += foldRow(depth.data + static_cast<std::size_t>(v) * stride, acc, k.width, far);
+    if (stride_ > 1)
+      for (int cu = 0; cu < grid_w_; ++cu) {
+        const int u0 = cu * stride_, u1 = std::min(u0 + stride_, k.width);
+        out[cu] = *std::min_element(acc + u0, acc + u1);
       }
-    }
   }
+  const float min_depth = *std::min_element(depth_.begin(), depth_.end());
   if (valid_pixels_ == 0) return "depth image has no valid pixel (all NaN, zero or inf)";
   if (valid_pixels_ < params_.min_valid_pixel_fraction * k.width * k.height) {
     std::ostringstream s;
@@ -262,6 +403,7 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   // them all; this is what lets a trajectory leave the pyramids' apex region.
   near_field_depth_m_ = min_depth_m_ - params_.vehicle_radius_m;
   faceNormals(k, -0.5, k.width - 0.5, -0.5, k.height - 0.5, fov_normals_);
+  fov_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, near_field_depth_m_);
   return "";
 }
 
@@ -336,54 +478,72 @@ bool DepthPyramidPlanner::buildPyramid(const Eigen::Vector3d& seed, DepthPyramid
   return true;
 }
 
-bool DepthPyramidPlanner::sectionFree(const MinJerkPrimitive& p, double t1, double t2) {
-  const double r = params_.vehicle_radius_m;
+bool DepthPyramidPlanner::cellOf(double x, double y, double z, int& cu, int& cv) const {
+  if (!(z > 0)) return false;
+  const CameraIntrinsics& k = intrinsics_;
+  const double inv_z = 1.0 / z;
+  // Pixel i covers [i - 0.5, i + 0.5): i = floor(u + 0.5), a truncation once it is known >= 0.
+  const double u = k.fx * x * inv_z + k.cx + 0.5, v = k.fy * y * inv_z + k.cy + 0.5;
+  if (!(u >= 0 && u < k.width && v >= 0 && v < k.height)) return false;
+  cu = static_cast<int>(u) / stride_;
+  cv = static_cast<int>(v) / stride_;
+  return true;
+}
+
+bool DepthPyramidPlanner::sectionFree(const Quintics& q, double t1, double t2) {
   SectionHull hull;
+  const double* zc = q.c[2];
+  const double z1 = horner5(zc, t1), z2 = horner5(zc, t2);
+  const double nf = near_field_depth_m_;
   // Near field: shallower than every observed point minus the radius, and inside the field of
   // view widened by near_field_margin_m (the start sits just behind the camera).
-  auto nearFree = [&](double a, double b) {
-    sectionHull(p, a, b, hull);
-    return hullInsidePyramid(hull, fov_normals_, -params_.near_field_margin_m, near_field_depth_m_, kMaxSubdivision);
-  };
-  const double z1 = p.position(t1).z(), z2 = p.position(t2).z();
-  const double nf = near_field_depth_m_;
-  if (std::max(z1, z2) <= nf) return nearFree(t1, t2);
+  if (std::max(z1, z2) <= nf) {
+    sectionHull(q, t1, t2, hull);
+    return sectionInside(hull, fov_planes_);
+  }
   double ta = t1, tb = t2;
   if (std::min(z1, z2) < nf) {
-    // The section is depth-monotone: one crossing of the near-field depth. Any split time is
-    // safe (both parts are checked); bisection to 1e-3 of the section only keeps it tight.
-    double zc[6];
-    p.positionCoefficients(2, zc);
-    double a = t1, b = t2;
-    const bool rising = z1 < z2;
-    const double tol = 1e-3 * (t2 - t1);
-    while (b - a > tol) {
-      const double m = 0.5 * (a + b);
-      if ((evalPoly(zc, 5, m) < nf) == rising) a = m;
-      else b = m;
-    }
-    const double tc = rising ? a : b;  // the near part ends on the near side
-    if (rising) {
-      if (!nearFree(t1, tc)) return false;
+    // The section is depth-monotone: one crossing of the near-field depth.
+    const double tc = nearSideCrossing(zc, t1, t2, z1, z2, nf, kCrossingToleranceM);
+    if (z1 < z2) {
+      sectionHull(q, t1, tc, hull);
       ta = tc;
     } else {
-      if (!nearFree(tc, t2)) return false;
+      sectionHull(q, tc, t2, hull);
       tb = tc;
     }
+    if (!sectionInside(hull, fov_planes_)) return false;
   }
-  sectionHull(p, ta, tb, hull);
-  const Eigen::Vector3d pa = p.position(ta), pb = p.position(tb);
-  auto inside = [&](const DepthPyramid& pyr) {
-    // End points first: most pyramids fail on them, at a fraction of the hull test's cost.
-    if (pa.z() > pyr.base_depth_m || pb.z() > pyr.base_depth_m) return false;
-    for (int i = 0; i < 4; ++i)
-      if (pyr.normals[i].dot(pa) < r || pyr.normals[i].dot(pb) < r) return false;
-    return hullInsidePyramid(hull, pyr.normals, r, pyr.base_depth_m, kMaxSubdivision);
-  };
-  for (const DepthPyramid& pyr : pyramids_)
-    if (inside(pyr)) return true;
-  if (static_cast<int>(pyramids_.size()) >= params_.max_pyramids) return false;
-  const Eigen::Vector3d& deepest = pa.z() > pb.z() ? pa : pb;
+  sectionHull(q, ta, tb, hull);
+  const int deep = hull.b[2][0] > hull.b[2][5] ? 0 : 5;
+  const int n = static_cast<int>(pyramids_.size());
+  // Only pyramids whose pixel rectangle holds the deep end's cell can hold the section (a point
+  // inside an inflated pyramid projects at least r f / z pixels inside its rectangle); the
+  // column and row masks give them without touching the others. The one that held the last
+  // section goes first: neighbouring candidates tend to share one.
+  int cu = 0, cv = 0;
+  if (n > 0 && cellOf(hull.b[0][deep], hull.b[1][deep], hull.b[2][deep], cu, cv)) {
+    const std::uint64_t* col = column_mask_.data() + static_cast<std::size_t>(cu) * mask_words_;
+    const std::uint64_t* row = row_mask_.data() + static_cast<std::size_t>(cv) * mask_words_;
+    const int last_word = last_hit_ / 64;
+    const std::uint64_t last_bit = std::uint64_t{1} << (last_hit_ % 64);
+    const bool last_covers = last_hit_ < n && (col[last_word] & row[last_word] & last_bit) != 0;
+    if (last_covers && sectionInside(hull, planes_[last_hit_])) return true;
+    for (int w = 0; w < mask_words_; ++w) {
+      std::uint64_t bits = col[w] & row[w];
+      if (w == last_word && last_covers) bits &= ~last_bit;
+      while (bits != 0) {
+        const int i = 64 * w + __builtin_ctzll(bits);
+        bits &= bits - 1;
+        if (sectionInside(hull, planes_[i])) {
+          last_hit_ = i;
+          return true;
+        }
+      }
+    }
+  }
+  if (n >= params_.max_pyramids) return false;
+  const Eigen::Vector3d deepest(hull.b[0][deep], hull.b[1][deep], hull.b[2][deep]);
   // A pyramid grown from a seed that an existing pyramid already holds would cover much the same
   // free space the section just failed to fit in: skip the (image-scanning) build.
   // (Tested on the seed's projection, without the radius margin, so seeds near a face count.)
@@ -395,42 +555,38 @@ bool DepthPyramidPlanner::sectionFree(const MinJerkPrimitive& p, double t1, doub
   DepthPyramid fresh;
   if (!buildPyramid(deepest, fresh)) return false;
   pyramids_.push_back(fresh);
-  return inside(pyramids_.back());
+  planes_.push_back(pyramidPlanes(fresh.normals, params_.vehicle_radius_m, fresh.base_depth_m));
+  const std::uint64_t bit = std::uint64_t{1} << (n % 64);
+  for (int c = fresh.u_min / stride_; c <= fresh.u_max / stride_; ++c)
+    column_mask_[static_cast<std::size_t>(c) * mask_words_ + n / 64] |= bit;
+  for (int r = fresh.v_min / stride_; r <= fresh.v_max / stride_; ++r)
+    row_mask_[static_cast<std::size_t>(r) * mask_words_ + n / 64] |= bit;
+  if (!sectionInside(hull, planes_.back())) return false;
+  last_hit_ = n;
+  return true;
 }
 
 bool DepthPyramidPlanner::checkCollision(const MinJerkPrimitive& p) {
   if (depth_.empty() || !std::isfinite(near_field_depth_m_)) return false;
-  const double T = p.duration();
+  Quintics q;
+  quintics(p, q);
+  const double T = q.duration;
   {
     // O(1) early out: an end point deeper than its pixel's depth minus the radius is in no
     // pyramid (their bases are at most that deep) nor in the near field, so it cannot be proven.
-    const Eigen::Vector3d e = p.position(T);
-    if (e.z() > near_field_depth_m_) {
-      if (!(e.z() > 0)) return false;  // behind the camera and outside the near field
-      const CameraIntrinsics& k = intrinsics_;
-      const double u = std::floor(k.fx * e.x() / e.z() + k.cx + 0.5), v = std::floor(k.fy * e.y() / e.z() + k.cy + 0.5);
-      if (!(u >= 0 && u < k.width && v >= 0 && v < k.height)) return false;
-      const std::size_t cell = static_cast<std::size_t>(v) / stride_ * grid_w_ + static_cast<std::size_t>(u) / stride_;
-      if (e.z() > depth_[cell] - params_.vehicle_radius_m) return false;
-    }
+    const double ex = horner5(q.c[0], T), ey = horner5(q.c[1], T), ez = horner5(q.c[2], T);
+    int cu, cv;
+    if (ez > near_field_depth_m_ &&
+        (!cellOf(ex, ey, ez, cu, cv) || ez > depth_[static_cast<std::size_t>(cv) * grid_w_ + cu] - params_.vehicle_radius_m))
+      return false;
   }
   // Split where the depth changes direction, so each section's deepest point is an end point.
-  double c[6];
-  p.positionCoefficients(2, c);
-  const double dz[5] = {c[1], 2 * c[2], 3 * c[3], 4 * c[4], 5 * c[5]};
   double splits[4];
-  int n = 0;
-  // Fast path: when the Bernstein hull of dz/dt keeps one sign the depth is monotone (the usual
-  // case for a forward flight) and no roots are needed.
-  const double dz5[6] = {dz[0], dz[1], dz[2], dz[3], dz[4], 0.0};
-  double bz[6];
-  quinticToBernstein(dz5, 0.0, T, bz);
-  const double bz_min = *std::min_element(bz, bz + 6), bz_max = *std::max_element(bz, bz + 6);
-  if (bz_min < 0 && bz_max > 0) n = signChangeRoots(dz, 4, 0.0, T, 1e-4 * T, splits);
+  const int n = depthTurningPoints(q.c[2], T, splits);
   double t_prev = 0.0;
   for (int i = 0; i <= n; ++i) {
     const double t_next = i < n ? splits[i] : T;
-    if (t_next > t_prev && !sectionFree(p, t_prev, t_next)) return false;
+    if (t_next > t_prev && !sectionFree(q, t_prev, t_next)) return false;
     t_prev = t_next;
   }
   return true;
@@ -468,6 +624,11 @@ PlanResult DepthPyramidPlanner::plan(const DepthImageView& depth, const CameraIn
   const ProgressRateCost default_cost(goal);
   const CandidateCost& J = cost ? *cost : default_cost;
   Random rng(seed);
+  // Uniform draws straight from the engine's top 53 bits: Random::uniform goes through
+  // generate_canonical, which costs several times more, and every candidate takes four draws.
+  std::mt19937_64& engine = rng.engine();
+  auto uniform = [&engine](double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(engine() >> 11) * 0x1.0p-53); };
+  const double inv_fx = 1.0 / k.fx, inv_fy = 1.0 / k.fy;
 
   const double f = params_.central_fraction;
   const double u_lo = 0.5 * (1 - f) * k.width - 0.5, u_hi = 0.5 * (1 + f) * k.width - 0.5;
@@ -488,14 +649,14 @@ PlanResult DepthPyramidPlanner::plan(const DepthImageView& depth, const CameraIn
     if (stop && n % params_.stop_check_interval == 0 && stop()) break;
     ++st.candidates;
     Eigen::Vector3d end;
-    if (goal_fraction > 0 && rng.uniform() < goal_fraction) {
+    if (goal_fraction > 0 && uniform(0.0, 1.0) < goal_fraction) {
       end = goal + rng.gaussian3(params_.goal_sample_stddev_m);
     } else {
-      const double u = rng.uniform(u_lo, u_hi), v = rng.uniform(v_lo, v_hi);
-      const double d = rng.uniform(params_.min_end_depth_m, params_.max_end_depth_m);
-      end = Eigen::Vector3d((u - k.cx) * d / k.fx, (v - k.cy) * d / k.fy, d);
+      const double u = uniform(u_lo, u_hi), v = uniform(v_lo, v_hi);
+      const double d = uniform(params_.min_end_depth_m, params_.max_end_depth_m);
+      end = Eigen::Vector3d((u - k.cx) * d * inv_fx, (v - k.cy) * d * inv_fy, d);
     }
-    const double T = rng.uniform(params_.min_duration_s, params_.max_duration_s);
+    const double T = uniform(params_.min_duration_s, params_.max_duration_s);
     const bool record = static_cast<int>(recorded_.size()) < params_.recorded_candidates;
     const double c = J.evaluate(start.position_m, end, T);
     if (params_.prune_by_cost && !(c < best_cost)) {

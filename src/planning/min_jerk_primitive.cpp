@@ -174,145 +174,182 @@ double MinJerkPrimitive::bodyRate(double t) const {
   return c.norm() / (fn * fn);
 }
 
-void MinJerkPrimitive::positionCoefficients(int i, double c[6]) const {
-  c[0] = p0_[i];
-  c[1] = v0_[i];
-  c[2] = a0_[i] / 2;
-  c[3] = gamma_[i] / 6;
-  c[4] = beta_[i] / 24;
-  c[5] = alpha_[i] / 120;
-}
 
 namespace {
 
-// Per-axis bounds of a cubic a(t) = a0 + g t + b t^2/2 + al t^3/6 (minus gravity) on [t1, t2],
-// and of |jerk| (jerk = g + b t + al t^2/2): extrema are at the ends or where the derivative is 0.
-inline void axisBounds(double a0, double ga, double be, double al, double grav, double t1, double t2, double& amin,
-                       double& amax, double& jmax_sq) {
-  auto acc = [&](double t) { return a0 + t * (ga + t * (be / 2 + t * al / 6)) - grav; };
-  auto jrk = [&](double t) { return ga + t * (be + t * al / 2); };
-  double v1 = acc(t1), v2 = acc(t2);
-  amin = std::min(v1, v2);
-  amax = std::max(v1, v2);
-  const double j1 = jrk(t1), j2 = jrk(t2);
-  jmax_sq = std::max(j1 * j1, j2 * j2);
-  // Roots of the jerk (stationary points of the acceleration).
-  const double qa = al / 2, qb = be, qc = ga;
-  double roots[2];
-  int n = 0;
-  if (std::abs(qa) > 1e-12) {
-    const double disc = qb * qb - 4 * qa * qc;
-    if (disc >= 0) {
-      const double s = std::sqrt(disc);
-      roots[n++] = (-qb + s) / (2 * qa);
-      roots[n++] = (-qb - s) / (2 * qa);
-    }
-    const double tv = -qb / (2 * qa);  // vertex of the jerk parabola
-    if (tv > t1 && tv < t2) {
-      const double jv = jrk(tv);
-      jmax_sq = std::max(jmax_sq, jv * jv);
-    }
-  } else if (std::abs(qb) > 1e-12) {
-    roots[n++] = -qc / qb;
-  }
-  for (int k = 0; k < n; ++k) {
-    if (roots[k] > t1 && roots[k] < t2) {
-      const double v = acc(roots[k]);
-      amin = std::min(amin, v);
-      amax = std::max(amax, v);
-    }
-  }
+// What the recursive feasibility test needs of one primitive, computed once rather than on
+// every section: per axis the thrust component f_i(t) = a_i(t) - g_i (a cubic), the jerk (a
+// quadratic), the times where f_i is stationary (roots of the jerk) and where |jerk_i| may peak
+// (the vertex of the jerk parabola).
+struct FeasibilityData {
+  double f[3][4];  // f_i(t) = f[i][0] + t (f[i][1] + t (f[i][2] + t f[i][3]))
+  double j[3][3];  // j_i(t) = j[i][0] + t (j[i][1] + t j[i][2])
+  double stationary[3][2];
+  int n_stationary[3];
+  double vertex[3];
+  bool has_vertex[3];
+  double fmin_sq, fmax_sq, wmax_sq, wmax, min_section;
+};
+
+inline double thrustAxis(const FeasibilityData& d, int i, double t) {
+  return d.f[i][0] + t * (d.f[i][1] + t * (d.f[i][2] + t * d.f[i][3]));
+}
+inline double jerkAxis(const FeasibilityData& d, int i, double t) {
+  return d.j[i][0] + t * (d.j[i][1] + t * d.j[i][2]);
 }
 
-}  // namespace
-
-InputFeasibility MinJerkPrimitive::checkInputFeasibility(const InputLimits& limits) const {
-  return checkSection(limits, 0.0, duration_s_);
+// Roll/pitch body rate |f x j| / |f|^2 at t (infinite where the thrust vanishes).
+double bodyRateAt(const FeasibilityData& d, double t) {
+  double f[3], j[3];
+  for (int i = 0; i < 3; ++i) {
+    f[i] = thrustAxis(d, i, t);
+    j[i] = jerkAxis(d, i, t);
+  }
+  const double fn_sq = f[0] * f[0] + f[1] * f[1] + f[2] * f[2];
+  if (!(fn_sq > 0.0)) return std::numeric_limits<double>::infinity();
+  const double c0 = f[1] * j[2] - f[2] * j[1], c1 = f[2] * j[0] - f[0] * j[2], c2 = f[0] * j[1] - f[1] * j[0];
+  return std::sqrt(c0 * c0 + c1 * c1 + c2 * c2) / fn_sq;
 }
 
-InputFeasibility MinJerkPrimitive::checkSection(const InputLimits& lim, double t1, double t2) const {
-  const double fmin_sq = lim.min_thrust_mps2 * lim.min_thrust_mps2;
-  const double fmax_sq = lim.max_thrust_mps2 * lim.max_thrust_mps2;
-  const double wmax_sq = lim.max_body_rate_radps * lim.max_body_rate_radps;
+// Mueller et al.'s recursive test on [t1, t2]; f1s, f2s are |f|^2 at the ends.
+InputFeasibility feasibleSection(const FeasibilityData& d, double t1, double t2, double f1s, double f2s) {
   // The section's end points give definite answers for the thrust.
-  const Eigen::Vector3d f1 = acceleration(t1) - gravity_, f2 = acceleration(t2) - gravity_;
-  const double f1s = f1.squaredNorm(), f2s = f2.squaredNorm();
-  if (std::max(f1s, f2s) > fmax_sq) return InputFeasibility::ThrustHigh;
-  if (std::min(f1s, f2s) < fmin_sq) return InputFeasibility::ThrustLow;
-
+  if (std::max(f1s, f2s) > d.fmax_sq) return InputFeasibility::ThrustHigh;
+  if (std::min(f1s, f2s) < d.fmin_sq) return InputFeasibility::ThrustLow;
   double lo_sq = 0, hi_sq = 0, j_sq = 0;
   for (int i = 0; i < 3; ++i) {
-    double amin, amax, jm;
-    axisBounds(a0_[i], gamma_[i], beta_[i], alpha_[i], gravity_[i], t1, t2, amin, amax, jm);
+    // Per-axis bounds of f_i and |j_i|: extrema are at the ends or where the derivative is 0.
+    const double v1 = thrustAxis(d, i, t1), v2 = thrustAxis(d, i, t2);
+    double amin = std::min(v1, v2), amax = std::max(v1, v2);
+    for (int k = 0; k < d.n_stationary[i]; ++k) {
+      const double t = d.stationary[i][k];
+      if (t > t1 && t < t2) {
+        const double v = thrustAxis(d, i, t);
+        amin = std::min(amin, v);
+        amax = std::max(amax, v);
+      }
+    }
+    const double j1 = jerkAxis(d, i, t1), j2 = jerkAxis(d, i, t2);
+    double jm = std::max(j1 * j1, j2 * j2);
+    if (d.has_vertex[i] && d.vertex[i] > t1 && d.vertex[i] < t2) {
+      const double jv = jerkAxis(d, i, d.vertex[i]);
+      jm = std::max(jm, jv * jv);
+    }
     const double s1 = amin * amin, s2 = amax * amax;
     hi_sq += std::max(s1, s2);
     if (amin * amax > 0) lo_sq += std::min(s1, s2);  // no sign change: |f_i| >= min(|amin|,|amax|)
     j_sq += jm;
   }
-  if (hi_sq < fmin_sq) return InputFeasibility::ThrustLow;
-  if (lo_sq > fmax_sq) return InputFeasibility::ThrustHigh;
+  if (hi_sq < d.fmin_sq) return InputFeasibility::ThrustLow;
+  if (lo_sq > d.fmax_sq) return InputFeasibility::ThrustHigh;
   // |omega_xy| <= |jerk| / |f|: bounded by jmax / fmin over the section.
-  if (lo_sq >= fmin_sq && hi_sq <= fmax_sq && j_sq <= wmax_sq * lo_sq) return InputFeasibility::Feasible;
+  if (lo_sq >= d.fmin_sq && hi_sq <= d.fmax_sq && j_sq <= d.wmax_sq * lo_sq) return InputFeasibility::Feasible;
 
   // Undecided. The exact rate at the ends can still prove a violation.
-  if (bodyRate(t1) > lim.max_body_rate_radps || bodyRate(t2) > lim.max_body_rate_radps) return InputFeasibility::Rates;
+  if (bodyRateAt(d, t1) > d.wmax || bodyRateAt(d, t2) > d.wmax) return InputFeasibility::Rates;
   const double tm = 0.5 * (t1 + t2);
-  if (tm - t1 < lim.min_section_s) return InputFeasibility::Indeterminable;
-  const InputFeasibility first = checkSection(lim, t1, tm);
+  if (tm - t1 < d.min_section) return InputFeasibility::Indeterminable;
+  double fms = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double v = thrustAxis(d, i, tm);
+    fms += v * v;
+  }
+  const InputFeasibility first = feasibleSection(d, t1, tm, f1s, fms);
   if (first != InputFeasibility::Feasible) return first;
-  return checkSection(lim, tm, t2);
+  return feasibleSection(d, tm, t2, fms, f2s);
 }
 
-void quinticToBernstein(const double c[6], double t1, double t2, double b[6]) {
-  // Taylor shift to t1 (repeated synthetic division), then scale to s in [0, 1].
-  double q[6] = {c[0], c[1], c[2], c[3], c[4], c[5]};
-  for (int i = 0; i < 5; ++i)
-    for (int k = 4; k >= i; --k) q[k] += t1 * q[k + 1];
-  const double h = t2 - t1;
-  double hk = h;
-  for (int k = 1; k < 6; ++k, hk *= h) q[k] *= hk;
-  // Power -> Bernstein: b_i = sum_{j<=i} C(i,j)/C(5,j) q_j.
-  b[0] = q[0];
-  b[1] = q[0] + q[1] / 5;
-  b[2] = q[0] + 2 * q[1] / 5 + q[2] / 10;
-  b[3] = q[0] + 3 * q[1] / 5 + 3 * q[2] / 10 + q[3] / 10;
-  b[4] = q[0] + 4 * q[1] / 5 + 6 * q[2] / 10 + 4 * q[3] / 10 + q[4] / 5;
-  b[5] = q[0] + q[1] + q[2] + q[3] + q[4] + q[5];
+}  // namespace
+
+InputFeasibility MinJerkPrimitive::checkInputFeasibility(const InputLimits& lim) const {
+  FeasibilityData d;
+  d.fmin_sq = lim.min_thrust_mps2 * lim.min_thrust_mps2;
+  d.fmax_sq = lim.max_thrust_mps2 * lim.max_thrust_mps2;
+  d.wmax_sq = lim.max_body_rate_radps * lim.max_body_rate_radps;
+  d.wmax = lim.max_body_rate_radps;
+  d.min_section = lim.min_section_s;
+  for (int i = 0; i < 3; ++i) {
+    const double al = alpha_[i], be = beta_[i], ga = gamma_[i];
+    d.f[i][0] = a0_[i] - gravity_[i];
+    d.f[i][1] = ga;
+    d.f[i][2] = 0.5 * be;
+    d.f[i][3] = al * (1.0 / 6.0);
+    d.j[i][0] = ga;
+    d.j[i][1] = be;
+    d.j[i][2] = 0.5 * al;
+    // Roots of the jerk (stationary points of f_i) and the vertex of the jerk parabola.
+    const double qa = 0.5 * al, qb = be, qc = ga;
+    d.n_stationary[i] = 0;
+    d.has_vertex[i] = false;
+    if (std::abs(qa) > 1e-12) {
+      const double disc = qb * qb - 4 * qa * qc;
+      const double inv = 0.5 / qa;
+      if (disc >= 0) {
+        const double sq = std::sqrt(disc);
+        d.stationary[i][0] = (-qb + sq) * inv;
+        d.stationary[i][1] = (-qb - sq) * inv;
+        d.n_stationary[i] = 2;
+      }
+      d.vertex[i] = -qb * inv;
+      d.has_vertex[i] = true;
+    } else if (std::abs(qb) > 1e-12) {
+      d.stationary[i][0] = -qc / qb;
+      d.n_stationary[i] = 1;
+    }
+  }
+  double f1s = 0, f2s = 0;
+  for (int i = 0; i < 3; ++i) {
+    const double v1 = thrustAxis(d, i, 0.0), v2 = thrustAxis(d, i, duration_s_);
+    f1s += v1 * v1;
+    f2s += v2 * v2;
+  }
+  return feasibleSection(d, 0.0, duration_s_, f1s, f2s);
 }
 
 namespace {
+// Splits Bernstein coefficients at s = 1/2 (de Casteljau).
+void halve(const double b[6], double left[6], double right[6]) {
+  double w[6] = {b[0], b[1], b[2], b[3], b[4], b[5]};
+  for (int r = 0; r < 6; ++r) {
+    left[r] = w[0];
+    right[5 - r] = w[5 - r];
+    for (int k = 0; k < 5 - r; ++k) w[k] = 0.5 * (w[k] + w[k + 1]);
+  }
+}
+
 // Proves b(s) >= 0 on [0,1] by the convex hull property, subdividing up to `depth` times.
 bool bernsteinNonNegative(const double b[6], int depth) {
   double lo = b[0];
   for (int i = 1; i < 6; ++i) lo = std::min(lo, b[i]);
   if (lo >= 0) return true;
   if (b[0] < 0 || b[5] < 0 || depth == 0) return false;
-  double left[6], right[6], w[6] = {b[0], b[1], b[2], b[3], b[4], b[5]};
-  for (int r = 0; r < 6; ++r) {  // de Casteljau at s = 1/2
-    left[r] = w[0];
-    right[5 - r] = w[5 - r];
-    for (int k = 0; k < 5 - r; ++k) w[k] = 0.5 * (w[k] + w[k + 1]);
-  }
+  double left[6], right[6];
+  halve(b, left, right);
   return bernsteinNonNegative(left, depth - 1) && bernsteinNonNegative(right, depth - 1);
+}
+
+// Proves lo <= b(s) <= hi on [0,1] the same way.
+bool bernsteinWithin(const double b[6], double lo, double hi, int depth) {
+  double mn = b[0], mx = b[0];
+  for (int i = 1; i < 6; ++i) {
+    mn = std::min(mn, b[i]);
+    mx = std::max(mx, b[i]);
+  }
+  if (mn >= lo && mx <= hi) return true;
+  if (b[0] < lo || b[0] > hi || b[5] < lo || b[5] > hi || depth == 0) return false;
+  double left[6], right[6];
+  halve(b, left, right);
+  return bernsteinWithin(left, lo, hi, depth - 1) && bernsteinWithin(right, lo, hi, depth - 1);
 }
 }  // namespace
 
 bool MinJerkPrimitive::velocityWithin(double max_mps) const {
   for (int i = 0; i < 3; ++i) {
-    // v_i(t) as a quintic (top coefficient 0); check max - v >= 0 and max + v >= 0.
+    // v_i(t) as a quintic (top coefficient 0): one Bernstein form bounds it from both sides.
     const double v[6] = {v0_[i], a0_[i], gamma_[i] / 2, beta_[i] / 6, alpha_[i] / 24, 0.0};
-    double upper[6], lower[6];
-    for (int k = 0; k < 6; ++k) {
-      upper[k] = -v[k];
-      lower[k] = v[k];
-    }
-    upper[0] += max_mps;
-    lower[0] += max_mps;
     double b[6];
-    quinticToBernstein(upper, 0.0, duration_s_, b);
-    if (!bernsteinNonNegative(b, 3)) return false;
-    quinticToBernstein(lower, 0.0, duration_s_, b);
-    if (!bernsteinNonNegative(b, 3)) return false;
+    quinticToBernstein(v, 0.0, duration_s_, b);
+    if (!bernsteinWithin(b, -max_mps, max_mps, 3)) return false;
   }
   return true;
 }

@@ -18,6 +18,23 @@
 
 namespace agri_fly {
 
+namespace detail {
+/// Per-axis power-basis coefficients of a primitive [m, m/s, ...], fetched once per collision
+/// check (the primitive's evaluators rebuild them on every call).
+struct Quintics {
+  double c[3][6];
+  double duration;
+};
+/// The five planes of a pyramid with apex at the camera, as the hull test reads them: inward
+/// normals of the left/right faces are (lr_x, 0, lr_z), of the top/bottom faces (0, tb_y, tb_z).
+/// Inside: n . p >= offset [m] for the four faces and z <= base [m].
+struct PyramidPlanes {
+  double lr_x[2], lr_z[2];
+  double tb_y[2], tb_z[2];
+  double offset, base;
+};
+}  // namespace detail
+
 /// Pinhole intrinsics of the depth image [pixels]. u = fx x/z + cx, v = fy y/z + cy; pixel (i, j)
 /// covers u in [i - 0.5, i + 0.5].
 struct CameraIntrinsics {
@@ -158,18 +175,28 @@ class DepthPyramidPlanner {
   const DepthPyramidPlannerParams& params() const { return params_; }
 
  private:
-  bool sectionFree(const MinJerkPrimitive& trajectory, double t1, double t2);
+  bool sectionFree(const detail::Quintics& trajectory, double t1, double t2);
+  /// Grid cell of the pixel a camera-frame point [m] projects into; false outside the image.
+  bool cellOf(double x, double y, double z, int& cu, int& cv) const;
   bool buildPyramid(const Eigen::Vector3d& seed_point_m, DepthPyramid& out) const;
 
   DepthPyramidPlannerParams params_;
   CameraIntrinsics intrinsics_;
   std::vector<float> depth_;  ///< grid of block minima; no-return pixels count as no_return_depth_m
+  std::vector<float> row_;    ///< one cleaned image row (scratch of prepareFrame)
   int stride_ = 1, grid_w_ = 0, grid_h_ = 0;
   double min_depth_m_ = 0;    ///< over the whole image
   double near_field_depth_m_ = 0;  ///< sections below this depth are free of every observed point
   Eigen::Vector3d fov_normals_[4];
+  detail::PyramidPlanes fov_planes_{};  ///< the near field: FOV widened by the margin, base at its depth
   int valid_pixels_ = 0;
   std::vector<DepthPyramid> pyramids_;
+  std::vector<detail::PyramidPlanes> planes_;  ///< pyramids_ inflated by the radius, same order
+  int last_hit_ = 0;  ///< index of the pyramid that held the last section (tried first)
+  /// Bit i of column_mask_[c * mask_words_ + i / 64] (row_mask_[r * ...]): pyramid i's pixel
+  /// rectangle spans grid column c (row r). Both set: the cell is inside the rectangle.
+  int mask_words_ = 1;
+  std::vector<std::uint64_t> column_mask_, row_mask_;
   std::vector<RecordedCandidate> recorded_;
 };
 

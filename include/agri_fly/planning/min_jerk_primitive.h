@@ -76,7 +76,15 @@ class MinJerkPrimitive {
   const Eigen::Vector3d& gravity() const { return gravity_; }
 
   /// Ascending power-basis coefficients of axis `axis` (6 values, [m, m/s, m/s^2 / 2, ...]).
-  void positionCoefficients(int axis, double out[6]) const;
+  /// Inline with products instead of divisions: the collision checker fetches them per candidate.
+  void positionCoefficients(int axis, double out[6]) const {
+    out[0] = p0_[axis];
+    out[1] = v0_[axis];
+    out[2] = 0.5 * a0_[axis];
+    out[3] = gamma_[axis] * (1.0 / 6.0);
+    out[4] = beta_[axis] * (1.0 / 24.0);
+    out[5] = alpha_[axis] * (1.0 / 120.0);
+  }
 
   /// Recursive input-feasibility test over the whole duration: never Feasible when the thrust or
   /// body rate bound is violated anywhere (the test is conservative).
@@ -93,8 +101,6 @@ class MinJerkPrimitive {
                    double t_end_s) const;
 
  private:
-  InputFeasibility checkSection(const InputLimits& limits, double t1, double t2) const;
-
   // Per axis: p(t) = p0 + v0 t + a0 t^2/2 + gamma t^3/6 + beta t^4/24 + alpha t^5/120.
   double p0_[3] = {0, 0, 0}, v0_[3] = {0, 0, 0}, a0_[3] = {0, 0, 0};
   double pf_[3] = {0, 0, 0}, vf_[3] = {0, 0, 0}, af_[3] = {0, 0, 0};
@@ -107,7 +113,25 @@ class MinJerkPrimitive {
 
 /// Helpers shared with the pyramid collision checker. A quintic in power basis c[0..5] restricted
 /// to [t1, t2] and re-parametrised on s in [0, 1] has Bernstein coefficients `out` (6 values);
-/// their convex hull bounds the polynomial on the section.
-void quinticToBernstein(const double c[6], double t1, double t2, double out[6]);
+/// their convex hull bounds the polynomial on the section. Inline: the collision checker runs it
+/// a few times per candidate.
+inline void quinticToBernstein(const double c[6], double t1, double t2, double out[6]) {
+  // Taylor shift to t1 (repeated synthetic division; sections starting at 0 skip it), then scale
+  // to s in [0, 1].
+  double q[6] = {c[0], c[1], c[2], c[3], c[4], c[5]};
+  if (t1 != 0.0)
+    for (int i = 0; i < 5; ++i)
+      for (int k = 4; k >= i; --k) q[k] += t1 * q[k + 1];
+  const double h = t2 - t1;
+  double hk = h;
+  for (int k = 1; k < 6; ++k, hk *= h) q[k] *= hk;
+  // Power -> Bernstein: b_i = sum_{j<=i} C(i,j)/C(5,j) q_j (products, not divisions: this is hot).
+  out[0] = q[0];
+  out[1] = q[0] + 0.2 * q[1];
+  out[2] = q[0] + 0.4 * q[1] + 0.1 * q[2];
+  out[3] = q[0] + 0.6 * q[1] + 0.3 * q[2] + 0.1 * q[3];
+  out[4] = q[0] + 0.8 * q[1] + 0.6 * q[2] + 0.4 * q[3] + 0.2 * q[4];
+  out[5] = q[0] + q[1] + q[2] + q[3] + q[4] + q[5];
+}
 
 }  // namespace agri_fly

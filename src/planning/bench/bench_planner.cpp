@@ -1,6 +1,7 @@
 // Planner benchmark: candidates evaluated within CPU-time budgets (the only place the planner is
 // given a clock), pyramids per frame, collision-check cost, and motion-primitive throughput.
-// Usage: bench_planner [scenes_per_case=100] [seed=1] [collision]
+// Usage: bench_planner [scenes_per_case=100] [seed=1] [collision|profile]
+//   collision: collision checks only (160x120); profile: time per pipeline stage, no budget.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,6 +10,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <limits>
+#include <random>
 #include <string>
 #include <utility>
 #include <vector>
@@ -146,7 +148,10 @@ CaseResult runCase(const CameraIntrinsics& k, double budget_ms, int scenes, std:
                    bool prune, const RenderedFrames* rendered = nullptr) {
   DepthPyramidPlannerParams params;
   params.max_candidates = std::numeric_limits<int>::max();
-  params.stop_check_interval = 16;
+  // Reading the thread CPU clock is a system call here (~2 us on these VMs, about six candidates'
+  // worth), so it is polled every 64 candidates, and only the candidates finished before the last
+  // poll that still saw time left are counted: a lower bound, short of the true count by < 64.
+  params.stop_check_interval = 64;
   params.prune_by_cost = prune;
   DepthPyramidPlanner planner(params);
   Random rng(seed);
@@ -164,7 +169,7 @@ CaseResult runCase(const CameraIntrinsics& k, double budget_ms, int scenes, std:
         Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(budget_ms));
     const PlanResult r = planner.plan(view, k, start, gravity, goal, Random::deriveSeed(seed, s), nullptr,
                                       [&] { return Clock::now() >= deadline; });
-    counts.push_back(r.stats.candidates);
+    counts.push_back(std::max(0, r.stats.candidates - params.stop_check_interval));
     pyramids.push_back(r.stats.pyramids);
     generated.push_back(r.stats.candidates - r.stats.rejected_cost);
     checked.push_back(r.stats.collision_checked);
@@ -213,6 +218,91 @@ double collisionCheckNs(const CameraIntrinsics& k, int scenes, std::uint64_t see
   }
   if (pyramids_per_frame) *pyramids_per_frame = pyramids / scenes;
   return total_ns / checks;
+}
+
+// Per-stage cost of the full pipeline (`bench_planner N seed profile`): the planner's candidate
+// distribution is drawn up front, then each stage runs on its own over the same candidates, so
+// its time per candidate reads directly. The collision check runs twice: on the fresh frame
+// (pyramids built on the way) and again with every pyramid already built.
+void profileStages(const CameraIntrinsics& k, const RenderedFrames* rendered, bool orchard, int scenes,
+                   std::uint64_t seed, const char* name) {
+  const int n = 15000;  // about what a 13.5 ms budget holds
+  DepthPyramidPlannerParams params;
+  DepthPyramidPlanner planner(params);
+  params.prune_by_cost = false;
+  params.max_candidates = n;
+  DepthPyramidPlanner full(params);
+  Random rng(seed);
+  std::vector<float> depth;
+  const Eigen::Vector3d gravity(0, 9.80665, 0), goal(0, 0, 100), zero = Eigen::Vector3d::Zero();
+  std::vector<Eigen::Vector3d> ends(n);
+  std::vector<double> durations(n);
+  std::vector<MinJerkPrimitive> prims(n);
+  enum { kSample, kCost, kGenerate, kFeasibility, kSpeed, kPrepare, kCollision, kCollisionAgain, kStages };
+  double ns[kStages] = {};
+  double pyramids = 0, free = 0, sink = 0, plan_ns = 0;
+  for (int s = 0; s < scenes; ++s) {
+    if (rendered) depth = rendered->frames[s % rendered->frames.size()];
+    else if (orchard) orchardScene(rng, k, depth);
+    else syntheticScene(rng, k, depth);
+    const PlannerStartState start = randomStart(rng);
+    Random draw(Random::deriveSeed(seed, s));
+    const double f = params.central_fraction;
+    const double u_lo = 0.5 * (1 - f) * k.width - 0.5, u_hi = 0.5 * (1 + f) * k.width - 0.5;
+    const double v_lo = 0.5 * (1 - f) * k.height - 0.5, v_hi = 0.5 * (1 + f) * k.height - 0.5;
+    std::mt19937_64& engine = draw.engine();  // drawn as DepthPyramidPlanner::plan draws them
+    auto uniform = [&engine](double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(engine() >> 11) * 0x1.0p-53); };
+    const double inv_fx = 1.0 / k.fx, inv_fy = 1.0 / k.fy;
+    Clock::time_point t[kStages + 1];
+    t[kSample] = Clock::now();
+    for (int i = 0; i < n; ++i) {
+      const double u = uniform(u_lo, u_hi), v = uniform(v_lo, v_hi);
+      const double d = uniform(params.min_end_depth_m, params.max_end_depth_m);
+      ends[i] = Eigen::Vector3d((u - k.cx) * d * inv_fx, (v - k.cy) * d * inv_fy, d);
+      durations[i] = uniform(params.min_duration_s, params.max_duration_s);
+    }
+    t[kCost] = Clock::now();
+    const ProgressRateCost cost(goal);
+    const CandidateCost& J = cost;
+    for (int i = 0; i < n; ++i) sink += J.evaluate(start.position_m, ends[i], durations[i]);
+    t[kGenerate] = Clock::now();
+    for (int i = 0; i < n; ++i) {
+      MinJerkPrimitive& p = prims[i];
+      p.reset(start.position_m, start.velocity_mps, start.acceleration_mps2, gravity);
+      p.setGoalPosition(ends[i]);
+      p.setGoalVelocity(zero);
+      p.setGoalAcceleration(zero);
+      p.generate(durations[i]);
+    }
+    t[kFeasibility] = Clock::now();
+    for (int i = 0; i < n; ++i) sink += prims[i].checkInputFeasibility(params.limits) == InputFeasibility::Feasible;
+    t[kSpeed] = Clock::now();
+    for (int i = 0; i < n; ++i) sink += prims[i].velocityWithin(params.max_speed_per_axis_mps);
+    t[kPrepare] = Clock::now();
+    planner.prepareFrame(DepthImageView{depth.data(), k.width, k.height, 0}, k);
+    t[kCollision] = Clock::now();
+    for (int i = 0; i < n; ++i) free += planner.checkCollision(prims[i]);
+    t[kCollisionAgain] = Clock::now();
+    for (int i = 0; i < n; ++i) sink += planner.checkCollision(prims[i]);
+    t[kStages] = Clock::now();
+    for (int i = 0; i < kStages; ++i) ns[i] += std::chrono::duration<double, std::nano>(t[i + 1] - t[i]).count();
+    pyramids += planner.pyramids().size();
+    // The whole pipeline as plan() runs it, for the same number of candidates and no clock.
+    const auto p0 = Clock::now();
+    const PlanResult r = full.plan(DepthImageView{depth.data(), k.width, k.height, 0}, k, start, gravity, goal,
+                                   Random::deriveSeed(seed, s));
+    plan_ns += std::chrono::duration<double, std::nano>(Clock::now() - p0).count();
+    sink += r.stats.collision_free;
+  }
+  const double c = static_cast<double>(n) * scenes;
+  std::printf("profile %s %dx%d (%d frames x %d candidates), ns per candidate: sample %.1f, cost %.1f, generate %.1f, "
+              "feasibility %.1f, speed bound %.1f, collision %.1f (%.1f with every pyramid already built); "
+              "frame preparation %.0f us; %.1f pyramids per frame; %.1f %% collision-free; plan() full pipeline "
+              "%.1f ns per candidate (checksum %.6g)\n",
+              name, k.width, k.height, scenes, n, ns[kSample] / c, ns[kCost] / c, ns[kGenerate] / c,
+              ns[kFeasibility] / c, ns[kSpeed] / c, ns[kCollision] / c, ns[kCollisionAgain] / c,
+              ns[kPrepare] / scenes / 1e3, pyramids / scenes, 100.0 * free / c, plan_ns / c, sink);
+  std::fflush(stdout);
 }
 
 struct PrimitiveInput {
@@ -267,6 +357,17 @@ void primitiveThroughput(std::uint64_t seed, double& gen_cost_per_s, double& gen
 int main(int argc, char** argv) {
   const int scenes = argc > 1 ? std::max(1, std::atoi(argv[1])) : 100;
   const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+  if (argc > 3 && std::string(argv[3]) == "profile") {  // profiling aid: time per stage
+    const int frames = std::max(1, scenes / 5);
+    profileStages(camera(640, 480), nullptr, false, frames, seed, "synthetic");
+    profileStages(camera(160, 120), nullptr, false, frames, seed, "synthetic");
+    profileStages(camera(640, 480), nullptr, true, frames, seed, "orchard");
+    RenderedFrames rendered;
+    const char* path = std::getenv("BENCH_PLANNER_DEPTH_FRAMES");
+    if (path && loadRenderedFrames(path, &rendered))
+      profileStages(rendered.camera, &rendered, false, frames, seed, "rendered-almond_orchard");
+    return 0;
+  }
   if (argc > 3 && std::string(argv[3]) == "collision") {  // profiling aid: collision checks only
     std::printf("collision check 160x120: %.0f ns\n", collisionCheckNs(camera(160, 120), scenes, seed, nullptr));
     return 0;
