@@ -59,7 +59,9 @@ std::vector<float> randomDepthImage(Random& rng, const CameraIntrinsics& k) {
   return d;
 }
 
-void bruteForceCollisionCheck(int grid_stride, int trials, std::uint64_t seed) {
+// rest_end: the primitive ends at rest (the planner's candidates; the checker deflates the double
+// root of dz/dt there); otherwise it ends moving with a free acceleration (the general path).
+void bruteForceCollisionCheck(int grid_stride, int trials, std::uint64_t seed, bool rest_end = true) {
   const CameraIntrinsics k = makeCamera(40, 30);
   DepthPyramidPlannerParams params;
   params.pyramid_grid_stride_px = grid_stride;
@@ -83,8 +85,12 @@ void bruteForceCollisionCheck(int grid_stride, int trials, std::uint64_t seed) {
             Eigen::Vector3d(rng.symmetric(2), rng.symmetric(2), rng.symmetric(2)), kGravityCam);
     const double ez = rng.uniform(0.5, 4.0);
     p.setGoalPosition(backProject(k, rng.uniformInt(0, k.width - 1), rng.uniformInt(0, k.height - 1), ez));
-    p.setGoalVelocity(Eigen::Vector3d::Zero());
-    p.setGoalAcceleration(Eigen::Vector3d::Zero());
+    if (rest_end) {
+      p.setGoalVelocity(Eigen::Vector3d::Zero());
+      p.setGoalAcceleration(Eigen::Vector3d::Zero());
+    } else {
+      p.setGoalVelocity(Eigen::Vector3d(rng.symmetric(1), rng.symmetric(1), rng.symmetric(1.5)));
+    }
     p.generate(rng.uniform(1.0, 3.0));
     const bool free = planner.checkCollision(p);
     double clearance = std::numeric_limits<double>::infinity();
@@ -102,8 +108,8 @@ void bruteForceCollisionCheck(int grid_stride, int trials, std::uint64_t seed) {
       if (!free) ++false_alarms;
     }
   }
-  std::printf("collision check (grid stride %d): %d/%d reported free, %d with clearance >= radius; "
-              "false-alarm rate %.1f %%\n", grid_stride, reported_free, trials, truly_free,
+  std::printf("collision check (grid stride %d%s): %d/%d reported free, %d with clearance >= radius; "
+              "false-alarm rate %.1f %%\n", grid_stride, rest_end ? "" : ", moving end", reported_free, trials, truly_free,
               100.0 * false_alarms / std::max(1, truly_free));
   // Both outcomes must occur in the sample, or the test shows nothing.
   EXPECT_GT(reported_free, trials / 20);
@@ -114,6 +120,40 @@ TEST(DepthPyramidPlanner, CollisionCheckIsConservativeAgainstBruteForce) { brute
 
 // Pyramids grown on a coarse grid of block minima (as at 640x480) stay conservative.
 TEST(DepthPyramidPlanner, CoarseGridCollisionCheckIsConservative) { bruteForceCollisionCheck(3, 3000, 22); }
+
+// Primitives that end moving: dz/dt has no double root at the end, so the sections come from the
+// general root isolator.
+TEST(DepthPyramidPlanner, MovingEndCollisionCheckIsConservative) { bruteForceCollisionCheck(1, 3000, 23, false); }
+
+// A pyramid built for one trajectory is found again through the per-column/row lookup: with room
+// for a single pyramid, nothing can be proven free unless the lookup returns it.
+TEST(DepthPyramidPlanner, ExistingPyramidsAreFoundAgain) {
+  const CameraIntrinsics k = makeCamera(64, 48);
+  std::vector<float> depth(k.width * k.height, 6.0f);
+  for (int v = 0; v < k.height; ++v)
+    for (int u = 0; u < 10; ++u) depth[v * k.width + u] = 1.0f;  // keeps the near field shallow
+  DepthPyramidPlannerParams params;
+  params.max_pyramids = 1;
+  DepthPyramidPlanner planner(params);
+  ASSERT_EQ(planner.prepareFrame(view(depth, k), k), "");
+  auto primitive = [&](const Eigen::Vector3d& end) {
+    MinJerkPrimitive p;
+    p.reset(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 0, 1), Eigen::Vector3d::Zero(), kGravityCam);
+    p.setGoalPosition(end);
+    p.setGoalVelocity(Eigen::Vector3d::Zero());
+    p.setGoalAcceleration(Eigen::Vector3d::Zero());
+    p.generate(2.5);
+    return p;
+  };
+  const MinJerkPrimitive a = primitive(backProject(k, 40, 24, 3.0)), b = primitive(backProject(k, 44, 20, 2.5));
+  ASSERT_TRUE(planner.checkCollision(a));
+  ASSERT_EQ(planner.pyramids().size(), 1u);
+  EXPECT_TRUE(planner.checkCollision(a));
+  EXPECT_TRUE(planner.checkCollision(b));
+  EXPECT_EQ(planner.pyramids().size(), 1u);
+  // One into the near obstacle's columns stays unproven.
+  EXPECT_FALSE(planner.checkCollision(primitive(backProject(k, 5, 24, 2.0))));
+}
 
 // --- Closed loop through a cylinder forest --------------------------------------------------
 
