@@ -102,8 +102,11 @@ void quintics(const MinJerkPrimitive& p, Quintics& q) {
   q.duration = p.duration();
 }
 
-inline double horner5(const double* c, double t) {
-  return c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))));
+// Estrin's scheme rather than Horner's: half the dependent multiply-add chain, which is what the
+// crossing iteration waits on.
+inline double evalQuintic(const double* c, double t) {
+  const double t2 = t * t;
+  return (c[0] + c[1] * t) + t2 * ((c[2] + c[3] * t) + t2 * (c[4] + c[5] * t));
 }
 
 // Control points (Bernstein, per axis) of the primitive on [t1, t2]; points 0 and 5 are the
@@ -233,12 +236,9 @@ double nearSideCrossing(const double* c, double t1, double t2, double z1, double
   const double tol_t = 1e-3 * std::abs(t2 - t1);
   double t = tn - hn * (tf - tn) / (hf - hn);
   for (int it = 0; it < 30; ++it) {
-    double h = c[5], dh = 0;
-    for (int k = 4; k >= 0; --k) {
-      dh = dh * t + h;
-      h = h * t + c[k];
-    }
-    h -= target;
+    const double t2 = t * t;
+    const double h = evalQuintic(c, t) - target;
+    const double dh = (c[1] + 2 * c[2] * t) + t2 * ((3 * c[3] + 4 * c[4] * t) + t2 * (5 * c[5]));
     if (std::abs(h) <= 0.5 * tol_z) return t;
     if (h < 0) {
       tn = t;
@@ -493,7 +493,7 @@ bool DepthPyramidPlanner::cellOf(double x, double y, double z, int& cu, int& cv)
 bool DepthPyramidPlanner::sectionFree(const Quintics& q, double t1, double t2) {
   SectionHull hull;
   const double* zc = q.c[2];
-  const double z1 = horner5(zc, t1), z2 = horner5(zc, t2);
+  const double z1 = evalQuintic(zc, t1), z2 = evalQuintic(zc, t2);
   const double nf = near_field_depth_m_;
   // Near field: shallower than every observed point minus the radius, and inside the field of
   // view widened by near_field_margin_m (the start sits just behind the camera).
@@ -574,7 +574,7 @@ bool DepthPyramidPlanner::checkCollision(const MinJerkPrimitive& p) {
   {
     // O(1) early out: an end point deeper than its pixel's depth minus the radius is in no
     // pyramid (their bases are at most that deep) nor in the near field, so it cannot be proven.
-    const double ex = horner5(q.c[0], T), ey = horner5(q.c[1], T), ez = horner5(q.c[2], T);
+    const double ex = evalQuintic(q.c[0], T), ey = evalQuintic(q.c[1], T), ez = evalQuintic(q.c[2], T);
     int cu, cv;
     if (ez > near_field_depth_m_ &&
         (!cellOf(ex, ey, ez, cu, cv) || ez > depth_[static_cast<std::size_t>(cv) * grid_w_ + cu] - params_.vehicle_radius_m))

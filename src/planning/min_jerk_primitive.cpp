@@ -211,16 +211,18 @@ double bodyRateAt(const FeasibilityData& d, double t) {
   return std::sqrt(c0 * c0 + c1 * c1 + c2 * c2) / fn_sq;
 }
 
-// Mueller et al.'s recursive test on [t1, t2]; f1s, f2s are |f|^2 at the ends.
-InputFeasibility feasibleSection(const FeasibilityData& d, double t1, double t2, double f1s, double f2s) {
+// Mueller et al.'s recursive test on [t1, t2]; f1, f2 are the thrust vectors at the ends (shared
+// with the neighbouring sections, so each is evaluated once).
+InputFeasibility feasibleSection(const FeasibilityData& d, double t1, double t2, const double f1[3], const double f2[3]) {
+  const double f1s = f1[0] * f1[0] + f1[1] * f1[1] + f1[2] * f1[2];
+  const double f2s = f2[0] * f2[0] + f2[1] * f2[1] + f2[2] * f2[2];
   // The section's end points give definite answers for the thrust.
   if (std::max(f1s, f2s) > d.fmax_sq) return InputFeasibility::ThrustHigh;
   if (std::min(f1s, f2s) < d.fmin_sq) return InputFeasibility::ThrustLow;
   double lo_sq = 0, hi_sq = 0, j_sq = 0;
   for (int i = 0; i < 3; ++i) {
     // Per-axis bounds of f_i and |j_i|: extrema are at the ends or where the derivative is 0.
-    const double v1 = thrustAxis(d, i, t1), v2 = thrustAxis(d, i, t2);
-    double amin = std::min(v1, v2), amax = std::max(v1, v2);
+    double amin = std::min(f1[i], f2[i]), amax = std::max(f1[i], f2[i]);
     for (int k = 0; k < d.n_stationary[i]; ++k) {
       const double t = d.stationary[i][k];
       if (t > t1 && t < t2) {
@@ -249,14 +251,10 @@ InputFeasibility feasibleSection(const FeasibilityData& d, double t1, double t2,
   if (bodyRateAt(d, t1) > d.wmax || bodyRateAt(d, t2) > d.wmax) return InputFeasibility::Rates;
   const double tm = 0.5 * (t1 + t2);
   if (tm - t1 < d.min_section) return InputFeasibility::Indeterminable;
-  double fms = 0;
-  for (int i = 0; i < 3; ++i) {
-    const double v = thrustAxis(d, i, tm);
-    fms += v * v;
-  }
-  const InputFeasibility first = feasibleSection(d, t1, tm, f1s, fms);
+  const double fm[3] = {thrustAxis(d, 0, tm), thrustAxis(d, 1, tm), thrustAxis(d, 2, tm)};
+  const InputFeasibility first = feasibleSection(d, t1, tm, f1, fm);
   if (first != InputFeasibility::Feasible) return first;
-  return feasibleSection(d, tm, t2, fms, f2s);
+  return feasibleSection(d, tm, t2, fm, f2);
 }
 
 }  // namespace
@@ -297,13 +295,9 @@ InputFeasibility MinJerkPrimitive::checkInputFeasibility(const InputLimits& lim)
       d.n_stationary[i] = 1;
     }
   }
-  double f1s = 0, f2s = 0;
-  for (int i = 0; i < 3; ++i) {
-    const double v1 = thrustAxis(d, i, 0.0), v2 = thrustAxis(d, i, duration_s_);
-    f1s += v1 * v1;
-    f2s += v2 * v2;
-  }
-  return feasibleSection(d, 0.0, duration_s_, f1s, f2s);
+  const double f1[3] = {d.f[0][0], d.f[1][0], d.f[2][0]};
+  const double f2[3] = {thrustAxis(d, 0, duration_s_), thrustAxis(d, 1, duration_s_), thrustAxis(d, 2, duration_s_)};
+  return feasibleSection(d, 0.0, duration_s_, f1, f2);
 }
 
 namespace {
@@ -346,7 +340,7 @@ bool bernsteinWithin(const double b[6], double lo, double hi, int depth) {
 bool MinJerkPrimitive::velocityWithin(double max_mps) const {
   for (int i = 0; i < 3; ++i) {
     // v_i(t) as a quintic (top coefficient 0): one Bernstein form bounds it from both sides.
-    const double v[6] = {v0_[i], a0_[i], gamma_[i] / 2, beta_[i] / 6, alpha_[i] / 24, 0.0};
+    const double v[6] = {v0_[i], a0_[i], 0.5 * gamma_[i], beta_[i] * (1.0 / 6.0), alpha_[i] * (1.0 / 24.0), 0.0};
     double b[6];
     quinticToBernstein(v, 0.0, duration_s_, b);
     if (!bernsteinWithin(b, -max_mps, max_mps, 3)) return false;

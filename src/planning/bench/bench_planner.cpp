@@ -144,14 +144,44 @@ bool loadRenderedFrames(const std::string& path, RenderedFrames* out) {
   return ok;
 }
 
+// The stop callback of a budgeted plan. Reading the thread CPU clock is a system call on these
+// VMs (~2 us, several candidates' worth), so the clock is read only about halfway to the deadline
+// each time (from the time per poll so far), then at every poll near it: a dozen reads a plan
+// instead of one per poll. Counted are only the candidates finished at the last read that still
+// saw time left: a lower bound on the candidates evaluated within the budget.
+class BudgetPoll {
+ public:
+  explicit BudgetPoll(double budget_ms)
+      : start_(Clock::now()),
+        deadline_(start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(budget_ms))) {}
+  bool operator()() {
+    ++calls_;  // the plan polls before candidate (calls_ - 1) * interval
+    if (calls_ < next_read_) return false;
+    const Clock::time_point now = Clock::now();
+    if (now >= deadline_) return true;
+    last_in_budget_ = calls_;
+    if (calls_ == 1) {  // the first poll comes after the frame preparation: time candidates from here
+      first_ = now;
+      next_read_ = 2;
+      return false;
+    }
+    const double per_call = std::chrono::duration<double>(now - first_).count() / (calls_ - 1);
+    const double calls_left = std::chrono::duration<double>(deadline_ - now).count() / per_call;
+    next_read_ = calls_ + std::max(1L, static_cast<long>(0.5 * calls_left));
+    return false;
+  }
+  int candidatesWithinBudget(int interval) const { return static_cast<int>(std::max(0L, last_in_budget_ - 1) * interval); }
+
+ private:
+  Clock::time_point start_, deadline_, first_;
+  long calls_ = 0, next_read_ = 0, last_in_budget_ = 0;
+};
+
 CaseResult runCase(const CameraIntrinsics& k, double budget_ms, int scenes, std::uint64_t seed, bool orchard,
                    bool prune, const RenderedFrames* rendered = nullptr) {
   DepthPyramidPlannerParams params;
   params.max_candidates = std::numeric_limits<int>::max();
-  // Reading the thread CPU clock is a system call here (~2 us on these VMs, about six candidates'
-  // worth), so it is polled every 64 candidates, and only the candidates finished before the last
-  // poll that still saw time left are counted: a lower bound, short of the true count by < 64.
-  params.stop_check_interval = 64;
+  params.stop_check_interval = 16;
   params.prune_by_cost = prune;
   DepthPyramidPlanner planner(params);
   Random rng(seed);
@@ -165,11 +195,10 @@ CaseResult runCase(const CameraIntrinsics& k, double budget_ms, int scenes, std:
     else syntheticScene(rng, k, depth);
     const PlannerStartState start = randomStart(rng);
     DepthImageView view{depth.data(), k.width, k.height, 0};
-    const Clock::time_point deadline =
-        Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(budget_ms));
-    const PlanResult r = planner.plan(view, k, start, gravity, goal, Random::deriveSeed(seed, s), nullptr,
-                                      [&] { return Clock::now() >= deadline; });
-    counts.push_back(std::max(0, r.stats.candidates - params.stop_check_interval));
+    BudgetPoll poll(budget_ms);
+    const PlanResult r =
+        planner.plan(view, k, start, gravity, goal, Random::deriveSeed(seed, s), nullptr, [&] { return poll(); });
+    counts.push_back(poll.candidatesWithinBudget(params.stop_check_interval));
     pyramids.push_back(r.stats.pyramids);
     generated.push_back(r.stats.candidates - r.stats.rejected_cost);
     checked.push_back(r.stats.collision_checked);
