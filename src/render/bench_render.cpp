@@ -3,11 +3,16 @@
 // layout), of the side data cameras, and triangles drawn per frame with and without culling + LOD.
 // Usage: render_bench [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml]
 //        [--dump-depth FILE]   (front depth frames along the corridor for scripts/bench_planner)
+//        [--front-only]        (only the front camera with culling + LOD)
+//        [--census]            (triangles per scene LOD and part type)
+// Per camera it prints the mean wall time of the renderer's phases (RenderStats) and the process
+// CPU time per frame, which other load on the machine inflates less than frames/s.
 // The last line is "render: <fps> fps" (front camera, depth + RGB + instance, culling + LOD on).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <memory>
 #include <string>
 
@@ -75,12 +80,39 @@ struct Figures {
   double fps = 0.0;
   double triangles_per_frame = 0.0;
   double chunks_per_frame = 0.0;
+  double cpu_ms_per_frame = 0.0;   // process CPU time (all threads) per frame
+  double main_cpu_ms_per_frame = 0.0;  // of the calling thread; the rest is llvmpipe's rasteriser threads
+  RenderStats phases;             // mean per frame of the timed phases [s]
 };
+
+double cpuSeconds(clockid_t clock) {
+  timespec ts{};
+  clock_gettime(clock, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// "cull 0.3 draw 20.1 finish 30.2 readback 3.1 post 1.2 ms" (mean wall time per frame).
+std::string phaseText(const RenderStats& p) {
+  char text[200];
+  std::snprintf(text, sizeof(text), "cull %.1f, draw %.1f (%.1f CPU), finish %.1f, readback %.1f, post %.1f ms",
+                1e3 * p.cull_s, 1e3 * p.draw_s, 1e3 * p.draw_cpu_s, 1e3 * p.finish_s, 1e3 * p.readback_s,
+                1e3 * p.post_s);
+  return text;
+}
+
+// "45.1 ms (calling thread 20.3, rasteriser threads 24.8)".
+std::string cpuText(const Figures& f) {
+  char text[120];
+  std::snprintf(text, sizeof(text), "%.1f ms (calling thread %.1f, rasteriser threads %.1f)", f.cpu_ms_per_frame,
+                f.main_cpu_ms_per_frame, f.cpu_ms_per_frame - f.main_cpu_ms_per_frame);
+  return text;
+}
 
 Figures fly(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isometry3d& base_T_optical,
             const RenderRequest& request, int frames, double corridor_y, double x0, double x1) {
   Figures f;
   std::size_t triangles = 0, chunks = 0;
+  const double cpu_start = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID), main_cpu_start = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
   const auto start = std::chrono::steady_clock::now();
   for (int i = 0; i < frames; ++i) {
     Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
@@ -88,8 +120,16 @@ Figures fly(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isom
     const RenderedFrame frame = r->render(cam, world_T_base * base_T_optical, request);
     triangles += frame.stats.triangles_drawn;
     chunks += frame.stats.chunks_drawn;
+    f.phases.cull_s += frame.stats.cull_s / frames;
+    f.phases.draw_s += frame.stats.draw_s / frames;
+    f.phases.draw_cpu_s += frame.stats.draw_cpu_s / frames;
+    f.phases.finish_s += frame.stats.finish_s / frames;
+    f.phases.readback_s += frame.stats.readback_s / frames;
+    f.phases.post_s += frame.stats.post_s / frames;
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  f.cpu_ms_per_frame = 1e3 * (cpuSeconds(CLOCK_PROCESS_CPUTIME_ID) - cpu_start) / frames;
+  f.main_cpu_ms_per_frame = 1e3 * (cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - main_cpu_start) / frames;
   f.fps = frames / seconds;
   f.triangles_per_frame = static_cast<double>(triangles) / frames;
   f.chunks_per_frame = static_cast<double>(chunks) / frames;
@@ -127,6 +167,8 @@ int main(int argc, char** argv) {
   int frames = 150;
   bool synthetic = false;
   bool instance = true;
+  bool census = false;      // --census: triangles per scene LOD and part type
+  bool front_only = false;  // --front-only: only the front camera with culling + LOD (quick iterations)
   std::string config_path = std::string(AGRI_FLY_SOURCE_DIR) + "/config/cameras.yaml";
   std::string dump_depth;  // --dump-depth: write front depth frames for scripts/bench_planner and exit
   for (int i = 1; i < argc; ++i) {
@@ -136,6 +178,10 @@ int main(int argc, char** argv) {
       frames = std::max(2, std::atoi(argv[++i]));
     } else if (!std::strcmp(argv[i], "--synthetic")) {
       synthetic = true;
+    } else if (!std::strcmp(argv[i], "--census")) {
+      census = true;
+    } else if (!std::strcmp(argv[i], "--front-only")) {
+      front_only = true;
     } else if (!std::strcmp(argv[i], "--no-instance")) {
       instance = false;
     } else if (!std::strcmp(argv[i], "--config") && i + 1 < argc) {
@@ -143,7 +189,7 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--dump-depth") && i + 1 < argc) {
       dump_depth = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE] [--front-only] [--census]\n", argv[0]);
       return 2;
     }
   }
@@ -170,7 +216,25 @@ int main(int argc, char** argv) {
       PlantFactory factory(source_dir + "/models");
       Scene scene = Scene::load(scene_name, source_dir + "/scenes", factory);
       const std::size_t tris = uploadScene(scene, fast.get());
-      uploadScene(scene, slow.get());
+      if (!front_only) uploadScene(scene, slow.get());
+      if (census) {
+        // Triangles per LOD and part type over all chunks: what a level of detail spends where.
+        const std::vector<PartType> types = partTypeTable(scene);
+        const char* names[kPartTypeCount] = {"ground", "trunk", "branch", "leaf", "fruit", "flower", "structure"};
+        for (std::size_t lod = 0; lod < 4; ++lod) {
+          std::size_t by_type[kPartTypeCount] = {0};
+          bool any = false;
+          for (const SceneChunk& c : scene.chunks()) {
+            if (lod >= c.lods.size()) continue;
+            any = true;
+            for (PartId id : c.lods[lod].triangle_part_ids) ++by_type[id < types.size() ? static_cast<int>(types[id]) : 6];
+          }
+          if (!any) break;
+          std::printf("census LOD%zu triangles:", lod);
+          for (int k = 0; k < kPartTypeCount; ++k) std::printf(" %s %zu", names[k], by_type[k]);
+          std::printf("\n");
+        }
+      }
       what = "scene " + scene_name + " (" + std::to_string(scene.plants().size()) + " plants, " +
              std::to_string(tris) + " full-detail triangles, " + std::to_string(scene.chunks().size()) + " chunks)";
     } catch (const std::exception& e) {
@@ -184,6 +248,7 @@ int main(int argc, char** argv) {
 #endif
   if (synthetic) {
     for (OsmesaRenderer* r : {fast.get(), slow.get()}) {
+      if (front_only && r == slow.get()) continue;
       Random rng(3);
       PartId next = 1;
       std::vector<PartType> types{PartType::kGround};
@@ -213,19 +278,26 @@ int main(int argc, char** argv) {
     return 0;
   }
   // Warm-up: shader JIT and framebuffer allocation happen on the first frames.
+  RenderRequest side_request;
+  side_request.full_detail = left->full_detail;  // as the renderer node draws it (dataset cameras: full detail)
   fly(fast.get(), front->intrinsics, front->baseToOptical(), front_request, 3, corridor_y, x0, x1);
-  fly(fast.get(), left->intrinsics, left->baseToOptical(), front_request, 2, corridor_y, x0, x1);
+  if (!front_only) fly(fast.get(), left->intrinsics, left->baseToOptical(), side_request, 2, corridor_y, x0, x1);
   const Figures f = fly(fast.get(), front->intrinsics, front->baseToOptical(), front_request, frames, corridor_y, x0, x1);
-  const Figures f_slow =
-      fly(slow.get(), front->intrinsics, front->baseToOptical(), front_request, std::max(5, frames / 10), corridor_y, x0, x1);
-  const Figures s = fly(fast.get(), left->intrinsics, left->baseToOptical(), RenderRequest(), std::max(5, frames / 5),
-                        corridor_y, x0, x1);
   std::printf("front %dx%d depth+rgb%s, culling+LOD: %.1f fps, %.0f triangles/frame, %.1f chunks/frame\n",
               front->intrinsics.width_px, front->intrinsics.height_px, instance ? "+instance" : "", f.fps,
               f.triangles_per_frame, f.chunks_per_frame);
-  std::printf("front without culling or LOD: %.1f fps, %.0f triangles/frame\n", f_slow.fps, f_slow.triangles_per_frame);
-  std::printf("side (left) %dx%d rgb+depth+instance, culling+LOD: %.1f fps, %.0f triangles/frame\n",
-              left->intrinsics.width_px, left->intrinsics.height_px, s.fps, s.triangles_per_frame);
+  std::printf("  front phases: %s\n  front CPU/frame: %s\n", phaseText(f.phases).c_str(), cpuText(f).c_str());
+  if (!front_only) {
+    const Figures f_slow = fly(slow.get(), front->intrinsics, front->baseToOptical(), front_request,
+                               std::max(5, frames / 10), corridor_y, x0, x1);
+    const Figures s = fly(fast.get(), left->intrinsics, left->baseToOptical(), side_request, std::max(5, frames / 5),
+                          corridor_y, x0, x1);
+    std::printf("front without culling or LOD: %.1f fps, %.0f triangles/frame\n", f_slow.fps, f_slow.triangles_per_frame);
+    std::printf("side (left) %dx%d rgb+depth+instance, culling%s: %.1f fps, %.0f triangles/frame\n",
+                left->intrinsics.width_px, left->intrinsics.height_px, side_request.full_detail ? ", full detail" : "+LOD",
+                s.fps, s.triangles_per_frame);
+    std::printf("  side phases: %s\n  side CPU/frame: %s\n", phaseText(s.phases).c_str(), cpuText(s).c_str());
+  }
   std::printf("render: %.1f fps\n", f.fps);
   return 0;
 }

@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -174,6 +176,12 @@ Eigen::Matrix4f projectionMatrix(const PinholeCameraParams& c, double far_clip_m
   p(2, 3) = -2.0 * f * n / (f - n);
   p(3, 2) = 1.0;
   return p.cast<float>();
+}
+
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 std::string glErrorText(GLenum e) {
@@ -524,6 +532,15 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   if (!why.empty()) throw RenderError("render: camera '" + camera.name + "': " + why);
   if (!world_T_optical.matrix().allFinite()) throw RenderError("render: camera '" + camera.name + "': pose is not finite");
   Impl& d = *impl_;
+  using Clock = std::chrono::steady_clock;
+  auto seconds_since = [](Clock::time_point& t) {
+    const Clock::time_point now = Clock::now();
+    const double s = std::chrono::duration<double>(now - t).count();
+    t = now;
+    return s;
+  };
+  Clock::time_point t = Clock::now();
+  double clear_s = 0.0;
   d.makeCurrent();
   const int w = camera.width_px, h = camera.height_px;
   Framebuffer& fb = d.framebuffer(w, h);
@@ -543,6 +560,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   glClearBufferuiv(GL_COLOR, 1, no_part);
   glClearBufferfv(GL_COLOR, 2, nan4);
   glClearBufferfv(GL_DEPTH, 0, &far_depth);
+  clear_s = seconds_since(t);
 
   const bool masked = request.part_type_mask != 0xFFFFFFFFu;
   const GLuint program = masked ? d.masked_program : d.program;
@@ -623,6 +641,8 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   }
   // Front to back, so that early depth testing rejects most of the canopy's overdraw.
   std::stable_sort(draws.begin(), draws.end(), [](const Draw& a, const Draw& b) { return a.distance < b.distance; });
+  frame.stats.cull_s = seconds_since(t);
+  const double draw_cpu_start = threadCpuSeconds();
   GLuint bound_vao = 0;
   for (const Draw& draw : draws) {
     if (draw.mesh->vao != bound_vao) {
@@ -641,6 +661,10 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   }
   glBindVertexArray(0);
   checkGl("draw");
+  frame.stats.draw_s = clear_s + seconds_since(t);
+  frame.stats.draw_cpu_s = threadCpuSeconds() - draw_cpu_start;
+  glFinish();
+  frame.stats.finish_s = seconds_since(t);
 
   // GL row 0 is image row 0 because the projection flips y; no copy-flip needed. Each attachment
   // is read in its storage format (llvmpipe's fast path); RGBA -> RGB is packed here.
@@ -650,14 +674,6 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
     d.rgba_scratch.resize(n * 4);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, d.rgba_scratch.data());
-    frame.rgb.resize(n * 3);
-    const std::uint8_t* src = d.rgba_scratch.data();
-    std::uint8_t* dst = frame.rgb.data();
-    for (std::size_t i = 0; i < n; ++i, src += 4, dst += 3) {
-      dst[0] = src[0];
-      dst[1] = src[1];
-      dst[2] = src[2];
-    }
   }
   if (request.instance) {
     frame.instance.resize(n);
@@ -668,12 +684,26 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
     frame.depth_m.resize(n);
     glReadBuffer(GL_COLOR_ATTACHMENT2);
     glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, frame.depth_m.data());
+  }
+  frame.stats.readback_s = seconds_since(t);
+  if (request.rgb) {
+    frame.rgb.resize(n * 3);
+    const std::uint8_t* src = d.rgba_scratch.data();
+    std::uint8_t* dst = frame.rgb.data();
+    for (std::size_t i = 0; i < n; ++i, src += 4, dst += 3) {
+      dst[0] = src[0];
+      dst[1] = src[1];
+      dst[2] = src[2];
+    }
+  }
+  if (request.depth) {
     const float near_m = static_cast<float>(camera.near_m), far_m = static_cast<float>(camera.far_m);
     const float nan = std::numeric_limits<float>::quiet_NaN();
     for (float& z : frame.depth_m) {
       if (!(z >= near_m && z <= far_m)) z = nan;
     }
   }
+  frame.stats.post_s = seconds_since(t);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   checkGl("read back");
   return frame;

@@ -70,6 +70,15 @@ struct RenderStats {
   std::size_t chunks_total = 0;
   std::size_t chunks_drawn = 0;
   std::size_t triangles_drawn = 0;  ///< sum over drawn chunks of the chosen LOD's triangle count
+  /// Wall time of the frame's phases [s], for benchmarks (never asserted: it depends on the machine).
+  /// In llvmpipe, draw calls run the vertex shader and bin triangles on the calling thread;
+  /// rasterisation and fragment shading run on the LP_NUM_THREADS threads until glFinish.
+  double cull_s = 0.0;      ///< culling, LOD choice, sorting
+  double draw_s = 0.0;      ///< glClear + draw calls (vertex work)
+  double draw_cpu_s = 0.0;  ///< CPU time of the calling thread in those draw calls [s] (insensitive to other load)
+  double finish_s = 0.0;    ///< glFinish (fragment work)
+  double readback_s = 0.0;  ///< glReadPixels of the requested attachments
+  double post_s = 0.0;      ///< RGBA -> RGB packing, depth range -> NaN
 };
 
 /// The thinned copy of `mesh` (see ThinnedLodParams): leaf parts (by `type_by_part_id`) kept with
