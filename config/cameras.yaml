@@ -12,7 +12,8 @@ renderer:
   frustum_culling: true
   level_of_detail: true
   lod_distance_scale: 1.5            # > 1: coarser LODs nearer (faster); 1.5 = front camera at ~25 fps on 2 cores
-  cull_cell_size_m: 2.0              # meshes are frustum-culled in cells of this size (0: whole chunks)
+  cull_cell_size_m: 2.0              # meshes are culled, and their LOD chosen, in cells of this size (0: whole chunks)
+  raster_flush_triangles: 20000      # glFlush every this many triangles: rasterise near cells while far ones are binned
   # Renderer-made LODs beyond the scene's: a hashed subset of the leaves, enlarged to keep the
   # canopy's cover (kept leaves keep their ids; fruit and wood untouched).
   thinned_lods:

@@ -138,6 +138,7 @@ RendererConfig loadRendererConfig(const YamlReader& y) {
     p.llvmpipe_threads = r.getInt("llvmpipe_threads", p.llvmpipe_threads);
     p.lod_distance_scale = static_cast<float>(r.getDouble("lod_distance_scale", p.lod_distance_scale));
     p.cull_cell_size_m = static_cast<float>(r.getDouble("cull_cell_size_m", p.cull_cell_size_m));
+    p.raster_flush_triangles = r.getInt("raster_flush_triangles", p.raster_flush_triangles);
     if (r.has("thinned_lods")) {
       p.thinned_lods.clear();
       for (const YamlReader& t : r.sequence("thinned_lods")) {

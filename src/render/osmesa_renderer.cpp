@@ -33,8 +33,9 @@ struct GpuVertex {
 static_assert(sizeof(GpuVertex) == 32, "packed vertex");
 
 // Lighting is per vertex (Gouraud): llvmpipe is bound by vertex and setup work under a canopy of
-// small leaf triangles, and three varyings (colour, depth, part) cost less than five. The side of
-// a face the camera sees is lit (leaves are seen from both sides).
+// small leaf triangles, and every varying costs triangle setup. Depth needs none: it comes from the
+// reversed-Z float depth buffer (see projectionMatrix). The side of a face the camera sees is lit
+// (leaves are seen from both sides).
 const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -47,11 +48,9 @@ uniform vec3 u_camera_w;
 uniform float u_ambient;
 uniform float u_diffuse;
 out vec3 v_color;
-out float v_depth;
 flat out uint v_part;
 void main() {
   vec4 p = u_world_to_optical * vec4(a_position, 1.0);
-  v_depth = p.z;
   vec3 n = a_normal;
   if (dot(n, u_camera_w - a_position) < 0.0) n = -n;
   float light = u_ambient + u_diffuse * max(dot(n, u_sun_w), 0.0);
@@ -65,7 +64,6 @@ void main() {
 // the discard lives in a separate program so that the normal pass keeps early depth testing.
 const char* kFragmentShaderBody = R"(
 in vec3 v_color;
-in float v_depth;
 flat in uint v_part;
 #ifdef MASKED
 uniform usamplerBuffer u_part_types;
@@ -74,7 +72,6 @@ uniform int u_part_type_count;
 #endif
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out uint o_part;
-layout(location = 2) out float o_depth;
 void main() {
 #ifdef MASKED
   uint type = 6u;
@@ -83,7 +80,6 @@ void main() {
 #endif
   o_color = vec4(v_color, 1.0);
   o_part = v_part;
-  o_depth = v_depth;
 }
 )";
 
@@ -125,9 +121,11 @@ GLuint linkProgram(bool masked) {
 }
 
 // A spatial cell of a mesh: a contiguous index range culled on its own, so a tree beside or
-// above the camera costs only its part in view.
+// above the camera costs only its part in view, and given its own level of detail, so the far
+// side of a tree beside the camera is not drawn at full detail.
 struct GpuCell {
-  Eigen::AlignedBox3f bounds;
+  Eigen::AlignedBox3f bounds;     // of its triangles
+  Eigen::AlignedBox3f grid_box;   // its cube of the cull_cell_size_m grid (same at every LOD); empty: no grid
   GLsizei first_index = 0;
   GLsizei index_count = 0;
   GLuint first_vertex = 0, last_vertex = 0;  // the cell's vertex range (for glDrawRangeElements)
@@ -159,12 +157,23 @@ struct GpuChunk {
   std::vector<GpuMesh> thinned;  // one per RendererParams::thinned_lods entry (may be empty meshes)
 };
 
+struct Draw {
+  double distance;
+  const GpuMesh* mesh;
+  const GpuCell* cell;  // nullptr: the whole mesh
+};
+
 struct Framebuffer {
-  GLuint fbo = 0, color = 0, part = 0, depth_linear = 0, depth_buffer = 0;
+  GLuint fbo = 0, color = 0, part = 0, depth_buffer = 0;
 };
 
 // The projection that maps the optical frame to clip space so that GL's window coordinates equal
 // image coordinates + 0.5 (fragment centres sit on ROS pixel centres) with row 0 at the top.
+// Depth is reversed Z with a [0, 1] clip range (glClipControl): window depth
+// d = n (f - z) / (z (f - n)), 1 at the near clip n, 0 at the far clip f, so z = n f / (d (f - n) + n).
+// In a float depth buffer this keeps ~1e-7 relative precision at every distance (a standard
+// [-1, 1] mapping loses it near 1), which makes reading z back from the depth buffer exact to
+// well under 1 mm at 10 m and spares a colour attachment and a varying.
 Eigen::Matrix4f projectionMatrix(const PinholeCameraParams& c, double far_clip_m) {
   const double w = c.width_px, h = c.height_px, n = c.clip_near_m, f = far_clip_m;
   Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
@@ -172,8 +181,8 @@ Eigen::Matrix4f projectionMatrix(const PinholeCameraParams& c, double far_clip_m
   p(0, 2) = 2.0 * (c.cx_px + 0.5) / w - 1.0;
   p(1, 1) = 2.0 * c.fy_px / h;
   p(1, 2) = 2.0 * (c.cy_px + 0.5) / h - 1.0;
-  p(2, 2) = (f + n) / (f - n);
-  p(2, 3) = -2.0 * f * n / (f - n);
+  p(2, 2) = -n / (f - n);
+  p(2, 3) = n * f / (f - n);
   p(3, 2) = 1.0;
   return p.cast<float>();
 }
@@ -259,6 +268,8 @@ std::string RendererParams::validate() const {
     why << "cull_cell_size_m must be >= 0";
   } else if (llvmpipe_threads < 0) {
     why << "llvmpipe_threads must be >= 0";
+  } else if (raster_flush_triangles < 0) {
+    why << "raster_flush_triangles must be >= 0";
   }
   for (std::size_t i = 0; i < thinned_lods.size() && why.str().empty(); ++i) {
     const ThinnedLodParams& t = thinned_lods[i];
@@ -282,11 +293,29 @@ struct OsmesaRenderer::Impl {
   std::map<std::pair<int, int>, Framebuffer> framebuffers;
   std::vector<std::uint8_t> rgba_scratch;
   std::vector<PartType> part_types;
+  std::vector<Draw> draws;
+  // GL 4.5 / ARB_clip_control, which libOSMesa does not export as a symbol.
+  void (*clip_control)(GLenum origin, GLenum depth) = nullptr;
 
   void makeCurrent() {
     if (!OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 4, 4)) {
       throw RenderError("render: OSMesaMakeCurrent failed");
     }
+  }
+
+  // The level of detail at `distance` [m, before lod_distance_scale]: 0..lods-1 are the scene's
+  // LODs, lods.size() + t the thinned LOD t. Never decreases with distance.
+  std::size_t levelAt(const GpuChunk& chunk, double distance) const {
+    const double lod_distance = distance * params.lod_distance_scale;
+    std::size_t level = 0;
+    while (level + 1 < chunk.lods.size() && lod_distance > chunk.lod_max_distance_m[level]) ++level;
+    for (std::size_t t = 0; t < chunk.thinned.size(); ++t) {
+      if (lod_distance >= params.thinned_lods[t].from_distance_m && !chunk.thinned[t].alias) level = chunk.lods.size() + t;
+    }
+    return level;
+  }
+  const GpuMesh& levelMesh(const GpuChunk& chunk, std::size_t level) const {
+    return level < chunk.lods.size() ? chunk.lods[level] : chunk.thinned[level - chunk.lods.size()];
   }
 
   Framebuffer& framebuffer(int w, int h) {
@@ -303,7 +332,6 @@ struct OsmesaRenderer::Impl {
     };
     makeTarget(&fb.color, GL_RGBA8, GL_COLOR_ATTACHMENT0);
     makeTarget(&fb.part, GL_R32UI, GL_COLOR_ATTACHMENT1);
-    makeTarget(&fb.depth_linear, GL_R32F, GL_COLOR_ATTACHMENT2);
     makeTarget(&fb.depth_buffer, GL_DEPTH_COMPONENT32F, GL_DEPTH_ATTACHMENT);
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
@@ -344,21 +372,53 @@ struct OsmesaRenderer::Impl {
       in_cell.emplace(key, index);
       return index;
     };
-    // Triangles grouped by the cell of their centroid (stable order inside a cell).
+    // Triangles grouped by cell (stable order inside a cell). A small part (extent up to half a
+    // cell: leaves, fruit, twigs) goes whole to the cell of its triangle-corner centroid, which
+    // thinLeaves' scaling about that same centroid does not move: the part lands in the same cell
+    // at every LOD, so choosing LODs per cell never draws half a leaf, or a leaf twice. Larger
+    // parts are split by triangle centroid.
     const float cell = params.cull_cell_size_m;
+    auto keyOf = [cell](const Eigen::Vector3f& p) {
+      return std::array<int, 3>{static_cast<int>(std::floor(p.x() / cell)), static_cast<int>(std::floor(p.y() / cell)),
+                                static_cast<int>(std::floor(p.z() / cell))};
+    };
+    struct PartExtent {
+      Eigen::AlignedBox3f box;
+      Eigen::Vector3f corner_sum = Eigen::Vector3f::Zero();
+      int corners = 0;
+    };
+    std::unordered_map<PartId, PartExtent> parts;
+    if (cell > 0.0f) {
+      for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+        PartExtent& e = parts[mesh.triangle_part_ids[t]];
+        for (int k = 0; k < 3; ++k) {
+          e.box.extend(mesh.vertices_m[mesh.triangles[t][k]]);
+          e.corner_sum += mesh.vertices_m[mesh.triangles[t][k]];
+        }
+        e.corners += 3;
+      }
+    }
     std::map<std::array<int, 3>, std::vector<std::size_t>> by_cell;
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
       std::array<int, 3> key{0, 0, 0};
       if (cell > 0.0f) {
-        const Eigen::Vector3f c = (mesh.vertices_m[mesh.triangles[t][0]] + mesh.vertices_m[mesh.triangles[t][1]] +
-                                   mesh.vertices_m[mesh.triangles[t][2]]) / 3.0f;
-        for (int k = 0; k < 3; ++k) key[k] = static_cast<int>(std::floor(c[k] / cell));
+        const PartExtent& e = parts[mesh.triangle_part_ids[t]];
+        if (e.box.sizes().maxCoeff() <= 0.5f * cell) {
+          key = keyOf(e.corner_sum / static_cast<float>(e.corners));
+        } else {
+          key = keyOf((mesh.vertices_m[mesh.triangles[t][0]] + mesh.vertices_m[mesh.triangles[t][1]] +
+                       mesh.vertices_m[mesh.triangles[t][2]]) / 3.0f);
+        }
       }
       by_cell[key].push_back(t);
     }
     GpuMesh g;
     for (const auto& kv : by_cell) {
       GpuCell c;
+      if (cell > 0.0f) {
+        const Eigen::Vector3f lo(kv.first[0] * cell, kv.first[1] * cell, kv.first[2] * cell);
+        c.grid_box = Eigen::AlignedBox3f(lo, lo + Eigen::Vector3f::Constant(cell));
+      }
       in_cell.clear();
       c.first_vertex = static_cast<GLuint>(vertices.size());
       c.first_index = static_cast<GLsizei>(indices.size());
@@ -412,8 +472,8 @@ struct OsmesaRenderer::Impl {
     }
     for (auto& kv : framebuffers) {
       Framebuffer& fb = kv.second;
-      GLuint rbs[4] = {fb.color, fb.part, fb.depth_linear, fb.depth_buffer};
-      glDeleteRenderbuffers(4, rbs);
+      GLuint rbs[3] = {fb.color, fb.part, fb.depth_buffer};
+      glDeleteRenderbuffers(3, rbs);
       glDeleteFramebuffers(1, &fb.fbo);
     }
     if (part_type_texture) glDeleteTextures(1, &part_type_texture);
@@ -448,6 +508,11 @@ OsmesaRenderer::OsmesaRenderer(const RendererParams& params) : impl_(new Impl) {
     throw RenderError(s.str());
   }
   impl_->makeCurrent();
+  impl_->clip_control = reinterpret_cast<void (*)(GLenum, GLenum)>(OSMesaGetProcAddress("glClipControl"));
+  if (!impl_->clip_control) {
+    throw RenderError("render: the OpenGL context lacks glClipControl (GL 4.5 / ARB_clip_control, Mesa >= 17), "
+                      "needed for the reversed-Z depth buffer");
+  }
   impl_->program = linkProgram(false);
   impl_->masked_program = linkProgram(true);
   glGenBuffers(1, &impl_->part_type_buffer);
@@ -545,20 +610,21 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   const int w = camera.width_px, h = camera.height_px;
   Framebuffer& fb = d.framebuffer(w, h);
   glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo);
-  const GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-  glDrawBuffers(3, buffers);
+  // Only the requested images are written (an unbound attachment costs llvmpipe nothing per fragment).
+  const GLenum buffers[2] = {request.rgb ? GLenum(GL_COLOR_ATTACHMENT0) : GLenum(GL_NONE),
+                             request.instance ? GLenum(GL_COLOR_ATTACHMENT1) : GLenum(GL_NONE)};
+  glDrawBuffers(2, buffers);
   glViewport(0, 0, w, h);
+  d.clip_control(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
+  glDepthFunc(GL_GREATER);  // reversed Z
   glDisable(GL_CULL_FACE);  // leaves are single-sided quads seen from both sides
   glDisable(GL_BLEND);
   const float sky[4] = {d.params.sky_color.r / 255.0f, d.params.sky_color.g / 255.0f, d.params.sky_color.b / 255.0f, 1.0f};
   const GLuint no_part[4] = {kNoPart, 0, 0, 0};
-  const float nan4[4] = {std::numeric_limits<float>::quiet_NaN(), 0, 0, 0};
-  const float far_depth = 1.0f;
-  glClearBufferfv(GL_COLOR, 0, sky);
-  glClearBufferuiv(GL_COLOR, 1, no_part);
-  glClearBufferfv(GL_COLOR, 2, nan4);
+  const float far_depth = 0.0f;  // reversed Z
+  if (request.rgb) glClearBufferfv(GL_COLOR, 0, sky);
+  if (request.instance) glClearBufferuiv(GL_COLOR, 1, no_part);
   glClearBufferfv(GL_DEPTH, 0, &far_depth);
   clear_s = seconds_since(t);
 
@@ -605,45 +671,64 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   frame.width_px = w;
   frame.height_px = h;
   frame.stats.chunks_total = d.chunks.size();
-  struct Draw {
-    double distance;
-    const GpuMesh* mesh;
-    const GpuCell* cell;  // nullptr: the whole mesh
+  std::vector<Draw>& draws = d.draws;  // reused: no allocation per frame
+  draws.clear();
+  const bool lod = d.params.level_of_detail && !request.full_detail;
+  // Per-cell LODs need the cells' grid (cull_cell_size_m > 0) and are chosen among visible cells.
+  const bool lod_per_cell = lod && d.params.frustum_culling && d.params.cull_cell_size_m > 0.0f;
+  auto distanceTo = [&camera_w](const Eigen::AlignedBox3f& box) {
+    const Eigen::Vector3d c = camera_w.cast<double>();
+    return (c.cwiseMax(box.min().cast<double>()).cwiseMin(box.max().cast<double>()) - c).norm();
   };
-  std::vector<Draw> draws;
   for (const GpuChunk& chunk : d.chunks) {
-    const Eigen::Vector3d lo = chunk.bounds.min().cast<double>(), hi = chunk.bounds.max().cast<double>();
-    const Eigen::Vector3d nearest = camera_w.cast<double>().cwiseMax(lo).cwiseMin(hi);
-    const double distance = (nearest - camera_w.cast<double>()).norm();
     if (d.params.frustum_culling && boxOutside(planes, chunk.bounds)) continue;
-    const GpuMesh* chosen = &chunk.lods[0];
-    if (d.params.level_of_detail && !request.full_detail) {
-      const double lod_distance = distance * d.params.lod_distance_scale;
-      std::size_t lod = 0;
-      while (lod + 1 < chunk.lods.size() && lod_distance > chunk.lod_max_distance_m[lod]) ++lod;
-      chosen = &chunk.lods[lod];
-      for (std::size_t t = 0; t < chunk.thinned.size(); ++t) {
-        if (lod_distance >= d.params.thinned_lods[t].from_distance_m && !chunk.thinned[t].alias) chosen = &chunk.thinned[t];
+    const double distance = distanceTo(chunk.bounds);
+    bool drawn = false;
+    auto addCells = [&](const GpuMesh& mesh, std::size_t level) {
+      for (const GpuCell& cell : mesh.cells) {
+        if (lod_per_cell && d.levelAt(chunk, distanceTo(cell.grid_box)) != level) continue;
+        if (boxOutside(planes, cell.bounds)) continue;
+        draws.push_back({distanceTo(cell.bounds), &mesh, &cell});
+        drawn = true;
       }
+    };
+    if (lod_per_cell) {
+      // Levels only grow with distance, so the cells' levels lie between those of the chunk's
+      // nearest point and of its farthest corner.
+      const Eigen::Vector3f c = camera_w;
+      const Eigen::Vector3f far_corner((c.x() - chunk.bounds.min().x() > chunk.bounds.max().x() - c.x()) ? chunk.bounds.min().x() : chunk.bounds.max().x(),
+                                       (c.y() - chunk.bounds.min().y() > chunk.bounds.max().y() - c.y()) ? chunk.bounds.min().y() : chunk.bounds.max().y(),
+                                       (c.z() - chunk.bounds.min().z() > chunk.bounds.max().z() - c.z()) ? chunk.bounds.min().z() : chunk.bounds.max().z());
+      const std::size_t first = d.levelAt(chunk, distance);
+      // + one cell diagonal: a cell's grid cube may reach beyond the chunk's bounds.
+      const std::size_t last = d.levelAt(chunk, (far_corner - c).norm() + std::sqrt(3.0) * d.params.cull_cell_size_m);
+      for (std::size_t level = first; level <= last; ++level) {
+        const GpuMesh& mesh = d.levelMesh(chunk, level);
+        if (mesh.index_count > 0 && !mesh.alias) addCells(mesh, level);
+      }
+      frame.stats.chunks_drawn += drawn;
+      continue;
     }
-    const GpuMesh& mesh = *chosen;
+    const GpuMesh& mesh = lod ? d.levelMesh(chunk, d.levelAt(chunk, distance)) : chunk.lods[0];
     if (mesh.index_count == 0) continue;
     ++frame.stats.chunks_drawn;
     if (!d.params.frustum_culling) {
       draws.push_back({distance, &mesh, nullptr});
       continue;
     }
-    for (const GpuCell& cell : mesh.cells) {
-      if (boxOutside(planes, cell.bounds)) continue;
-      const Eigen::Vector3f near_point = camera_w.cwiseMax(cell.bounds.min()).cwiseMin(cell.bounds.max());
-      draws.push_back({(near_point - camera_w).norm(), &mesh, &cell});
-    }
+    addCells(mesh, 0);
   }
   // Front to back, so that early depth testing rejects most of the canopy's overdraw.
   std::stable_sort(draws.begin(), draws.end(), [](const Draw& a, const Draw& b) { return a.distance < b.distance; });
   frame.stats.cull_s = seconds_since(t);
   const double draw_cpu_start = threadCpuSeconds();
   GLuint bound_vao = 0;
+  // llvmpipe bins triangles on this thread and rasterises a binned scene on its own threads only
+  // when the scene is flushed: flushing every few thousand triangles lets the rasteriser work on
+  // the near cells while this thread bins the far ones (without it the two phases run one after
+  // the other and one core idles during binning).
+  const auto flush_every = static_cast<std::size_t>(d.params.raster_flush_triangles);
+  std::size_t next_flush = flush_every;
   for (const Draw& draw : draws) {
     if (draw.mesh->vao != bound_vao) {
       glBindVertexArray(draw.mesh->vao);
@@ -657,6 +742,10 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
       glDrawRangeElements(GL_TRIANGLES, cell.first_vertex, cell.last_vertex, cell.index_count, GL_UNSIGNED_INT,
                           reinterpret_cast<void*>(static_cast<std::size_t>(cell.first_index) * sizeof(std::uint32_t)));
       frame.stats.triangles_drawn += static_cast<std::size_t>(cell.index_count / 3);
+    }
+    if (flush_every > 0 && frame.stats.triangles_drawn >= next_flush) {
+      glFlush();
+      next_flush = frame.stats.triangles_drawn + flush_every;
     }
   }
   glBindVertexArray(0);
@@ -682,8 +771,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   }
   if (request.depth) {
     frame.depth_m.resize(n);
-    glReadBuffer(GL_COLOR_ATTACHMENT2);
-    glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, frame.depth_m.data());
+    glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, frame.depth_m.data());
   }
   frame.stats.readback_s = seconds_since(t);
   if (request.rgb) {
@@ -697,10 +785,16 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
     }
   }
   if (request.depth) {
-    const float near_m = static_cast<float>(camera.near_m), far_m = static_cast<float>(camera.far_m);
+    // Window depth -> z in one pass (see projectionMatrix), NaN outside [near_m, far_m] and where
+    // nothing was hit (d = 0, the cleared value, even when far_m = view distance). In double so
+    // that the only error is the buffer's own (~1e-7 relative).
+    const double n_clip = camera.clip_near_m, f_clip = camera.view_distance_m;
+    const double nf = n_clip * f_clip, f_minus_n = f_clip - n_clip;
+    const double near_m = camera.near_m, far_m = camera.far_m;
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    for (float& z : frame.depth_m) {
-      if (!(z >= near_m && z <= far_m)) z = nan;
+    for (float& value : frame.depth_m) {
+      const double z = nf / (static_cast<double>(value) * f_minus_n + n_clip);
+      value = (value > 0.0f && z >= near_m && z <= far_m) ? static_cast<float>(z) : nan;
     }
   }
   frame.stats.post_s = seconds_since(t);

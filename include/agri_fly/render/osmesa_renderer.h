@@ -46,6 +46,9 @@ struct RendererParams {
   float lod_distance_scale = 1.0f;
   /// Ascending from_distance_m. Needs part types (setPartTypes) before addChunk to find leaves.
   std::vector<ThinnedLodParams> thinned_lods{{8.0f, 0.3f}, {16.0f, 0.1f}};
+  /// glFlush after every this many triangles of a frame (0: only at the end), so that llvmpipe's
+  /// rasteriser threads shade the first cells while the calling thread bins the next ones.
+  int raster_flush_triangles = 20000;
   int gl_major_version = 3;         ///< requested core-profile version (>= 3.3 needed)
   int gl_minor_version = 3;
   /// Exported as LP_NUM_THREADS (llvmpipe rasteriser threads) when that variable is unset; 0 leaves it.
