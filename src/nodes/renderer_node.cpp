@@ -246,7 +246,7 @@ class RendererNode {
         topics_[index].instance.publish(
             image(frame.instance, w, h, 1, sensor_msgs::image_encodings::TYPE_32SC1, stamp, frame_id));
       }
-      if (capture) writeDataset(c, stamp, world_T_optical, frame);
+      if (capture) writeDataset(c, stamp, world_T_optical, std::move(frame));
     }
     agri_fly::LockstepAck ack;
     ack.header.stamp = stamp;
@@ -300,20 +300,25 @@ class RendererNode {
                                  status.capture_cameras.end();
   }
 
+  // The frame is handed to the writer's background thread (PNG encoding does not hold up the
+  // lockstep); a failed write is reported by a later call, hence the throttled error here.
   void writeDataset(const CameraConfig& c, const ros::Time& stamp, const Eigen::Isometry3d& world_T_optical,
-                    const RenderedFrame& frame) {
+                    RenderedFrame&& frame) {
     try {
+      const std::uint32_t fruit = RenderRequest::maskOf(PartType::kFruit);
+      // A full-detail frame is the visibility's "everything" pass: only the fruit-only pass is extra.
+      const std::vector<PartVisibility> vis =
+          c.full_detail ? computeVisibility(&renderer_, c.intrinsics, world_T_optical, fruit, frame)
+                        : computeVisibility(&renderer_, c.intrinsics, world_T_optical, fruit);
       std::unordered_map<PartId, double> fractions;
-      for (const auto& v : computeVisibility(&renderer_, c.intrinsics, world_T_optical, RenderRequest::maskOf(PartType::kFruit))) {
-        fractions[v.part_id] = v.visible_fraction;
-      }
-      dataset_->addFrame(c.intrinsics.name, static_cast<std::int64_t>(stamp.toNSec()), c.intrinsics, world_T_optical, frame,
-                         fractions);
+      for (const auto& v : vis) fractions[v.part_id] = v.visible_fraction;
       // Fruits annotated: what the writer annotates, fruit parts with enough pixels in the frame.
       std::unordered_map<PartId, int> fruit_px;
       for (const PartId id : frame.instance) {
         if (id != kNoPart && scene_->part(id).type == PartType::kFruit) ++fruit_px[id];
       }
+      dataset_->addFrame(c.intrinsics.name, static_cast<std::int64_t>(stamp.toNSec()), c.intrinsics, world_T_optical,
+                         std::move(frame), std::move(fractions));
       for (const auto& [id, px] : fruit_px) {
         if (px >= DatasetWriterParams().min_visible_px) fruits_imaged_.insert(id);
       }
@@ -384,6 +389,18 @@ class RendererNode {
     return true;
   }
 
+ public:
+  /// Writes what the dataset writer still holds; a failure is logged.
+  void closeDataset() {
+    if (!dataset_) return;
+    try {
+      dataset_->close();
+    } catch (const std::exception& e) {
+      ROS_ERROR("renderer: dataset: %s", e.what());
+    }
+  }
+
+ private:
   ros::NodeHandle nh_;
   NodeSettings s_;
   std::unique_ptr<Scene> scene_;
@@ -431,5 +448,6 @@ int main(int argc, char** argv) {
     return agri_fly::startupFailure();
   }
   ros::spin();
+  node->closeDataset();
   return 0;
 }

@@ -4,6 +4,7 @@
 // Usage: render_bench [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml]
 //        [--dump-depth FILE]   (front depth frames along the corridor for scripts/bench_planner)
 //        [--front-only]        (only the front camera with culling + LOD)
+//        [--dataset-only]      (only the side camera's dataset frames: render + visibility + writer)
 //        [--census]            (triangles per scene LOD and part type)
 // Per camera it prints the mean wall time of the renderer's phases (RenderStats) and the process
 // CPU time per frame, which other load on the machine inflates less than frames/s.
@@ -13,12 +14,16 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
+#include <unistd.h>
 #include <memory>
 #include <string>
 
 #include "agri_fly/common/random.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/render/camera_config.h"
+#include "agri_fly/render/dataset_writer.h"
+#include "agri_fly/render/visibility.h"
 #include "agri_fly/render/osmesa_renderer.h"
 #ifdef AGRI_FLY_RENDER_WITH_SCENE
 #include "agri_fly/plants/plant_factory.h"
@@ -136,6 +141,44 @@ Figures fly(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isom
   return f;
 }
 
+// What a dataset camera frame costs the render thread in the renderer node: the full-detail
+// render, the fruit visibility and handing the frame to the dataset writer. `one_pass`: the
+// visibility reuses the frame (one extra fruit-only pass) and the writer encodes on its
+// background thread; otherwise two extra passes and synchronous PNG writing (the previous way).
+// Returns ms per frame on the calling thread (wall), including the writer's final drain.
+double datasetFrames(OsmesaRenderer* r, const CameraConfig& cam, int frames, double corridor_y, double x0, double x1,
+                     bool one_pass, double* render_thread_ms) {
+  const std::string dir = (std::filesystem::temp_directory_path() /
+                           ("agri_fly_render_bench_" + std::to_string(::getpid()) + (one_pass ? "_a" : "_s"))).string();
+  DatasetWriterParams params;
+  params.max_queued_frames = one_pass ? 4 : 0;
+  const auto start = std::chrono::steady_clock::now();
+  double handed_over_s = 0.0;
+  {
+    DatasetWriter writer(dir, [](PartId id) { return id == kNoPart ? std::string() : std::string("part"); }, params);
+    RenderRequest request;
+    request.full_detail = true;
+    const std::uint32_t fruit = RenderRequest::maskOf(PartType::kFruit);
+    for (int i = 0; i < frames; ++i) {
+      Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
+      world_T_base.translation() = Eigen::Vector3d(x0 + (x1 - x0) * i / std::max(1, frames - 1), corridor_y, 2.0);
+      const Eigen::Isometry3d pose = world_T_base * cam.baseToOptical();
+      RenderedFrame frame = r->render(cam.intrinsics, pose, request);
+      const auto vis = one_pass ? computeVisibility(r, cam.intrinsics, pose, fruit, frame)
+                                : computeVisibility(r, cam.intrinsics, pose, fruit);
+      std::unordered_map<PartId, double> fractions;
+      for (const auto& v : vis) fractions[v.part_id] = v.visible_fraction;
+      writer.addFrame(cam.intrinsics.name, i, cam.intrinsics, pose, std::move(frame), std::move(fractions));
+    }
+    handed_over_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    writer.close();
+  }
+  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::filesystem::remove_all(dir);
+  *render_thread_ms = 1e3 * handed_over_s / frames;
+  return 1e3 * total_s / frames;
+}
+
 // Writes the front camera's depth along the corridor for the planner benchmark: "AFDEPTH1", then
 // int32 width, height, count, float64 fx, fy, cx, cy, then count frames of width*height float32
 // metres (NaN = no return), row-major.
@@ -169,6 +212,7 @@ int main(int argc, char** argv) {
   bool instance = true;
   bool census = false;      // --census: triangles per scene LOD and part type
   bool front_only = false;  // --front-only: only the front camera with culling + LOD (quick iterations)
+  bool dataset_only = false;  // --dataset-only: only the side dataset-frame figure (profiling the writer)
   std::string config_path = std::string(AGRI_FLY_SOURCE_DIR) + "/config/cameras.yaml";
   std::string dump_depth;  // --dump-depth: write front depth frames for scripts/bench_planner and exit
   for (int i = 1; i < argc; ++i) {
@@ -182,6 +226,8 @@ int main(int argc, char** argv) {
       census = true;
     } else if (!std::strcmp(argv[i], "--front-only")) {
       front_only = true;
+    } else if (!std::strcmp(argv[i], "--dataset-only")) {
+      dataset_only = front_only = true;
     } else if (!std::strcmp(argv[i], "--no-instance")) {
       instance = false;
     } else if (!std::strcmp(argv[i], "--config") && i + 1 < argc) {
@@ -189,7 +235,7 @@ int main(int argc, char** argv) {
     } else if (!std::strcmp(argv[i], "--dump-depth") && i + 1 < argc) {
       dump_depth = argv[++i];
     } else {
-      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE] [--front-only] [--census]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE] [--front-only] [--dataset-only] [--census]\n", argv[0]);
       return 2;
     }
   }
@@ -282,6 +328,12 @@ int main(int argc, char** argv) {
   side_request.full_detail = left->full_detail;  // as the renderer node draws it (dataset cameras: full detail)
   fly(fast.get(), front->intrinsics, front->baseToOptical(), front_request, 3, corridor_y, x0, x1);
   if (!front_only) fly(fast.get(), left->intrinsics, left->baseToOptical(), side_request, 2, corridor_y, x0, x1);
+  if (dataset_only) {
+    double ms = 0.0;
+    const double total = datasetFrames(fast.get(), *left, std::max(3, frames / 15), corridor_y, x0, x1, true, &ms);
+    std::printf("side dataset frame: render thread %.0f ms, %.0f ms including the writer's drain\n", ms, total);
+    return 0;
+  }
   const Figures f = fly(fast.get(), front->intrinsics, front->baseToOptical(), front_request, frames, corridor_y, x0, x1);
   std::printf("front %dx%d depth+rgb%s, culling+LOD: %.1f fps, %.0f triangles/frame, %.1f chunks/frame\n",
               front->intrinsics.width_px, front->intrinsics.height_px, instance ? "+instance" : "", f.fps,
@@ -297,6 +349,14 @@ int main(int argc, char** argv) {
                 left->intrinsics.width_px, left->intrinsics.height_px, side_request.full_detail ? ", full detail" : "+LOD",
                 s.fps, s.triangles_per_frame);
     std::printf("  side phases: %s\n  side CPU/frame: %s\n", phaseText(s.phases).c_str(), cpuText(s).c_str());
+    const int n = std::max(3, frames / 15);
+    double before_ms = 0.0, after_ms = 0.0;
+    const double before_total = datasetFrames(fast.get(), *left, n, corridor_y, x0, x1, false, &before_ms);
+    const double after_total = datasetFrames(fast.get(), *left, n, corridor_y, x0, x1, true, &after_ms);
+    std::printf("side dataset frame (render + fruit visibility + COCO writer), render thread: %.0f ms with "
+                "two visibility passes and synchronous PNG writing; %.0f ms with the frame reused and the "
+                "background writer (%.0f / %.0f ms per frame including the writer's drain)\n",
+                before_ms, after_ms, before_total, after_total);
   }
   std::printf("render: %.1f fps\n", f.fps);
   return 0;

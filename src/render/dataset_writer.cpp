@@ -6,6 +6,11 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <condition_variable>
+#include <deque>
+#include <iostream>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -24,6 +29,7 @@ namespace fs = std::filesystem;
 std::string DatasetWriterParams::validate() const {
   if (min_visible_px < 1) return "min_visible_px must be >= 1";
   if (flush_every_frames < 1) return "flush_every_frames must be >= 1";
+  if (max_queued_frames < 0) return "max_queued_frames must be >= 0";
   for (const auto& c : categories) {
     if (c.empty()) return "category names must not be empty";
   }
@@ -64,6 +70,20 @@ struct PartPixels {
   std::size_t end = 0;             // column-major index just past the last pixel of the part
 };
 
+// One frame handed to the writer: everything addFrame was given, owned.
+struct Job {
+  std::string camera_name;
+  std::int64_t stamp_ns = 0;
+  PinholeCameraParams camera;
+  Eigen::Isometry3d world_T_optical = Eigen::Isometry3d::Identity();
+  RenderedFrame frame;
+  std::unordered_map<PartId, double> visible_fraction;
+};
+
+std::string stemOf(const std::string& camera_name, std::int64_t stamp_ns) {
+  return camera_name + "_" + std::to_string(stamp_ns);
+}
+
 }  // namespace
 
 struct DatasetWriter::Impl {
@@ -72,10 +92,68 @@ struct DatasetWriter::Impl {
   DatasetWriterParams params;
   std::vector<std::string> categories;
   nlohmann::json images = nlohmann::json::array();
-  nlohmann::json annotations = nlohmann::json::array();
+  // Each annotation serialised once, when its frame is written: a frame of a canopy holds
+  // thousands of them with long RLE arrays, and rebuilding and re-serialising the whole tree at
+  // every flush cost more than encoding the PNGs.
+  std::vector<std::string> annotations;
   nlohmann::json poses = nlohmann::json::array();
   std::size_t next_annotation_id = 1;
   int frames_since_flush = 0;
+
+  // Background writer. The fields above are touched only by the thread writing frames (the
+  // worker, or the caller when synchronous or after waitIdle under `mutex`).
+  std::mutex mutex;
+  std::condition_variable work_ready, space_or_idle;
+  std::deque<Job> queue;
+  bool busy = false;     // the worker is writing a job
+  bool stopping = false;
+  bool closed = false;
+  std::string error;     // first failure not yet reported, + a count of later ones
+  int later_errors = 0;
+  std::thread worker;
+
+  void recordError(const std::string& what) {
+    if (error.empty()) {
+      error = what;
+    } else {
+      ++later_errors;
+    }
+  }
+  // Throws (and clears) the pending failure. Needs `mutex` held.
+  void throwPendingError() {
+    if (error.empty()) return;
+    std::string what = error;
+    if (later_errors > 0) what += " (and " + std::to_string(later_errors) + " later failures)";
+    error.clear();
+    later_errors = 0;
+    throw std::runtime_error(what);
+  }
+  void waitIdle(std::unique_lock<std::mutex>& lock) {
+    space_or_idle.wait(lock, [this] { return queue.empty() && !busy; });
+  }
+  void run() {
+    std::unique_lock<std::mutex> lock(mutex);
+    for (;;) {
+      work_ready.wait(lock, [this] { return stopping || !queue.empty(); });
+      if (queue.empty()) return;  // stopping, and every job written
+      Job job = std::move(queue.front());
+      queue.pop_front();
+      busy = true;
+      lock.unlock();
+      std::string failure;
+      try {
+        write(job);
+      } catch (const std::exception& e) {
+        failure = e.what();
+      }
+      lock.lock();
+      if (!failure.empty()) recordError(failure);
+      busy = false;
+      space_or_idle.notify_all();
+    }
+  }
+
+  void write(const Job& job);
 
   int categoryId(const std::string& name) {
     auto it = std::find(categories.begin(), categories.end(), name);
@@ -93,12 +171,20 @@ struct DatasetWriter::Impl {
       const bool plant_organ = (name == "leaf" || name == "branch" || name == "trunk");
       cats.push_back({{"id", i + 1}, {"name", name}, {"supercategory", plant_organ ? "plant" : "fruit"}});
     }
-    nlohmann::json coco = {{"info", {{"description", "agri_fly synthetic dataset"}, {"version", "1"}}},
-                           {"licenses", nlohmann::json::array()},
-                           {"images", images},
-                           {"annotations", annotations},
-                           {"categories", cats}};
-    writeFileAtomically(dir + "/annotations.json", coco.dump());
+    // The bytes nlohmann::json::dump() gives for the whole object (keys in sorted order, no spaces).
+    const nlohmann::json info = {{"description", "agri_fly synthetic dataset"}, {"version", "1"}};
+    std::size_t size = 256;
+    for (const std::string& a : annotations) size += a.size() + 1;
+    std::string coco;
+    coco.reserve(size);
+    coco += "{\"annotations\":[";
+    for (std::size_t i = 0; i < annotations.size(); ++i) {
+      if (i > 0) coco += ',';
+      coco += annotations[i];
+    }
+    coco += "],\"categories\":" + cats.dump() + ",\"images\":" + images.dump() + ",\"info\":" + info.dump() +
+            ",\"licenses\":[]}";
+    writeFileAtomically(dir + "/annotations.json", coco);
     writeFileAtomically(dir + "/camera_poses.json", nlohmann::json({{"frames", poses}}).dump(1));
     frames_since_flush = 0;
   }
@@ -120,30 +206,95 @@ DatasetWriter::DatasetWriter(std::string dir, CategoryResolver resolver, const D
       throw std::runtime_error("dataset: cannot create directory " + dir + sub + ": " + ec.message());
     }
   }
+  if (params.max_queued_frames > 0) impl_->worker = std::thread([this] { impl_->run(); });
 }
 
 DatasetWriter::~DatasetWriter() {
   try {
-    if (impl_ && !impl_->images.empty()) impl_->flush();
-  } catch (...) {
+    close();
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << std::endl;  // reported: a destructor must not throw
   }
 }
 
-std::size_t DatasetWriter::frameCount() const { return impl_->images.size(); }
-std::size_t DatasetWriter::annotationCount() const { return impl_->annotations.size(); }
-void DatasetWriter::flush() { impl_->flush(); }
+void DatasetWriter::close() {
+  Impl& d = *impl_;
+  std::unique_lock<std::mutex> lock(d.mutex);
+  if (!d.closed) {
+    d.waitIdle(lock);
+    d.closed = true;
+    d.stopping = true;
+    d.work_ready.notify_all();
+    if (d.worker.joinable()) {
+      lock.unlock();
+      d.worker.join();
+      lock.lock();
+    }
+    if (!d.images.empty()) {
+      try {
+        d.flush();
+      } catch (const std::exception& e) {
+        d.recordError(e.what());
+      }
+    }
+  }
+  d.throwPendingError();
+}
+
+std::size_t DatasetWriter::frameCount() const {
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  impl_->waitIdle(lock);
+  return impl_->images.size();
+}
+
+std::size_t DatasetWriter::annotationCount() const {
+  std::unique_lock<std::mutex> lock(impl_->mutex);
+  impl_->waitIdle(lock);
+  return impl_->annotations.size();
+}
+
+void DatasetWriter::flush() {
+  Impl& d = *impl_;
+  std::unique_lock<std::mutex> lock(d.mutex);
+  d.waitIdle(lock);
+  d.throwPendingError();
+  d.flush();
+}
 
 std::string DatasetWriter::addFrame(const std::string& camera_name, std::int64_t stamp_ns,
                                     const PinholeCameraParams& camera, const Eigen::Isometry3d& world_T_optical,
-                                    const RenderedFrame& frame,
-                                    const std::unordered_map<PartId, double>& visible_fraction) {
-  const int w = frame.width_px, h = frame.height_px;
-  const std::size_t n = static_cast<std::size_t>(w) * h;
+                                    RenderedFrame frame, std::unordered_map<PartId, double> visible_fraction) {
+  const std::size_t n = static_cast<std::size_t>(frame.width_px) * frame.height_px;
   if (frame.rgb.size() != n * 3 || frame.instance.size() != n) {
     throw std::runtime_error("dataset: frame of camera '" + camera_name + "' needs rgb and instance images");
   }
   Impl& d = *impl_;
-  const std::string stem = camera_name + "_" + std::to_string(stamp_ns);
+  Job job{camera_name, stamp_ns, camera, world_T_optical, std::move(frame), std::move(visible_fraction)};
+  const std::string rgb_rel = "images/" + stemOf(camera_name, stamp_ns) + ".png";
+  std::unique_lock<std::mutex> lock(d.mutex);
+  if (d.closed) throw std::runtime_error("dataset: addFrame after close()");
+  d.throwPendingError();
+  if (d.params.max_queued_frames == 0) {
+    d.write(job);  // synchronous: failures propagate from here
+    return rgb_rel;
+  }
+  d.space_or_idle.wait(lock, [&d] { return d.queue.size() < static_cast<std::size_t>(d.params.max_queued_frames); });
+  d.queue.push_back(std::move(job));
+  d.work_ready.notify_one();
+  return rgb_rel;
+}
+
+void DatasetWriter::Impl::write(const Job& job) {
+  const RenderedFrame& frame = job.frame;
+  const std::string& camera_name = job.camera_name;
+  const std::int64_t stamp_ns = job.stamp_ns;
+  const PinholeCameraParams& camera = job.camera;
+  const Eigen::Isometry3d& world_T_optical = job.world_T_optical;
+  const std::unordered_map<PartId, double>& visible_fraction = job.visible_fraction;
+  const int w = frame.width_px, h = frame.height_px;
+  const std::size_t n = static_cast<std::size_t>(w) * h;
+  Impl& d = *this;
+  const std::string stem = stemOf(camera_name, stamp_ns);
   const std::string rgb_rel = "images/" + stem + ".png";
 
   // Images first: if any fails, the JSON never references a missing file.
@@ -176,14 +327,20 @@ std::string DatasetWriter::addFrame(const std::string& camera_name, std::int64_t
   // One column-major sweep builds every part's bbox, area and RLE at once.
   std::unordered_map<PartId, PartPixels> parts;
   std::unordered_map<PartId, std::string> category_of;
+  PartId last_id = kNoPart;
+  PartPixels* last = nullptr;
   for (int u = 0; u < w; ++u) {
     for (int v = 0; v < h; ++v) {
       const PartId id = frame.instance[frame.index(u, v)];
       if (id == kNoPart) continue;
-      auto cat = category_of.find(id);
-      if (cat == category_of.end()) cat = category_of.emplace(id, d.resolver(id)).first;
-      if (cat->second.empty()) continue;
-      PartPixels& p = parts[id];
+      if (id != last_id) {  // parts come in runs down a column: look up once per run
+        last_id = id;
+        auto cat = category_of.find(id);
+        if (cat == category_of.end()) cat = category_of.emplace(id, d.resolver(id)).first;
+        last = cat->second.empty() ? nullptr : &parts[id];  // unordered_map references survive rehashing
+      }
+      if (!last) continue;
+      PartPixels& p = *last;
       const std::size_t i = static_cast<std::size_t>(u) * h + v;
       ++p.count;
       p.min_u = std::min(p.min_u, u);
@@ -224,7 +381,7 @@ std::string DatasetWriter::addFrame(const std::string& camera_name, std::int64_t
       p.rle.push_back(static_cast<std::uint32_t>(n - p.end));
       a["segmentation"] = {{"size", {h, w}}, {"counts", p.rle}};
     }
-    d.annotations.push_back(std::move(a));
+    d.annotations.push_back(a.dump());
   }
 
   const Eigen::Quaterniond q(world_T_optical.linear());
@@ -244,7 +401,6 @@ std::string DatasetWriter::addFrame(const std::string& camera_name, std::int64_t
                      {"pose", pose},
                      {"intrinsics", intrinsics}});
   if (++d.frames_since_flush >= d.params.flush_every_frames) d.flush();
-  return rgb_rel;
 }
 
 }  // namespace agri_fly

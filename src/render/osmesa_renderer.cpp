@@ -123,12 +123,19 @@ GLuint linkProgram(bool masked) {
 // A spatial cell of a mesh: a contiguous index range culled on its own, so a tree beside or
 // above the camera costs only its part in view, and given its own level of detail, so the far
 // side of a tree beside the camera is not drawn at full detail.
-struct GpuCell {
-  Eigen::AlignedBox3f bounds;     // of its triangles
-  Eigen::AlignedBox3f grid_box;   // its cube of the cull_cell_size_m grid (same at every LOD); empty: no grid
+struct IndexRange {
   GLsizei first_index = 0;
   GLsizei index_count = 0;
-  GLuint first_vertex = 0, last_vertex = 0;  // the cell's vertex range (for glDrawRangeElements)
+  GLuint first_vertex = 0, last_vertex = 0;  // the range's vertices (for glDrawRangeElements)
+};
+
+// Inside a cell, triangles are grouped by part type, each group with contiguous indices and
+// vertices, so that a pass drawing only some types (visibility of fruit without occluders) draws
+// only their triangles instead of shading everything and discarding fragments.
+struct GpuCell : IndexRange {
+  Eigen::AlignedBox3f bounds;     // of its triangles
+  Eigen::AlignedBox3f grid_box;   // its cube of the cull_cell_size_m grid (same at every LOD); empty: no grid
+  std::array<IndexRange, kPartTypeCount> by_type;
 };
 
 struct GpuMesh {
@@ -293,7 +300,13 @@ struct OsmesaRenderer::Impl {
   std::map<std::pair<int, int>, Framebuffer> framebuffers;
   std::vector<std::uint8_t> rgba_scratch;
   std::vector<PartType> part_types;
+  // False once setPartTypes changed the types of uploaded meshes: their per-type groups are stale,
+  // and type-masked passes fall back to discarding in the fragment shader.
+  bool type_groups_valid = true;
   std::vector<Draw> draws;
+
+  // As the masked fragment shader sees it: ids outside the table are kStructure.
+  PartType partType(PartId id) const { return id < part_types.size() ? part_types[id] : PartType::kStructure; }
   // GL 4.5 / ARB_clip_control, which libOSMesa does not export as a symbol.
   void (*clip_control)(GLenum origin, GLenum depth) = nullptr;
 
@@ -413,7 +426,10 @@ struct OsmesaRenderer::Impl {
       by_cell[key].push_back(t);
     }
     GpuMesh g;
-    for (const auto& kv : by_cell) {
+    for (auto& kv : by_cell) {
+      std::stable_sort(kv.second.begin(), kv.second.end(), [&](std::size_t a, std::size_t b) {
+        return partType(mesh.triangle_part_ids[a]) < partType(mesh.triangle_part_ids[b]);
+      });
       GpuCell c;
       if (cell > 0.0f) {
         const Eigen::Vector3f lo(kv.first[0] * cell, kv.first[1] * cell, kv.first[2] * cell);
@@ -424,10 +440,18 @@ struct OsmesaRenderer::Impl {
       c.first_index = static_cast<GLsizei>(indices.size());
       for (std::size_t t : kv.second) {
         const PartId part = mesh.triangle_part_ids[t];
+        IndexRange& group = c.by_type[static_cast<int>(partType(part))];
+        if (group.index_count == 0) {
+          group.first_index = static_cast<GLsizei>(indices.size());
+          group.first_vertex = static_cast<GLuint>(vertices.size());
+        }
         for (int k = 0; k < 3; ++k) {
           indices.push_back(emit(mesh.triangles[t][k], part));
           c.bounds.extend(mesh.vertices_m[mesh.triangles[t][k]]);
         }
+        group.index_count += 3;
+        // A vertex belongs to one part, so to one type: the group's vertices are contiguous.
+        group.last_vertex = static_cast<GLuint>(vertices.size()) - 1;
       }
       c.index_count = static_cast<GLsizei>(indices.size()) - c.first_index;
       c.last_vertex = static_cast<GLuint>(vertices.size()) - 1;
@@ -579,6 +603,7 @@ void OsmesaRenderer::setPartTypes(const std::vector<PartType>& type_by_part_id) 
   glBindTexture(GL_TEXTURE_BUFFER, impl_->part_type_texture);
   glTexBuffer(GL_TEXTURE_BUFFER, GL_R8UI, impl_->part_type_buffer);
   impl_->part_type_count = static_cast<GLsizei>(type_by_part_id.size());
+  if (!impl_->chunks.empty() && type_by_part_id != impl_->part_types) impl_->type_groups_valid = false;
   impl_->part_types = type_by_part_id;
   checkGl("part type upload");
 }
@@ -629,7 +654,10 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   clear_s = seconds_since(t);
 
   const bool masked = request.part_type_mask != 0xFFFFFFFFu;
-  const GLuint program = masked ? d.masked_program : d.program;
+  // Masked passes draw only the masked types' triangle groups; the discarding program is needed
+  // only when the groups are stale.
+  const bool draw_groups = masked && d.type_groups_valid;
+  const GLuint program = (masked && !draw_groups) ? d.masked_program : d.program;
   glUseProgram(program);
   const Eigen::Isometry3d optical_T_world = world_T_optical.inverse();
   const Eigen::Matrix4f view = optical_T_world.matrix().cast<float>();
@@ -642,7 +670,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   glUniform3fv(glGetUniformLocation(program, "u_camera_w"), 1, camera_w.data());
   glUniform1f(glGetUniformLocation(program, "u_ambient"), d.params.ambient);
   glUniform1f(glGetUniformLocation(program, "u_diffuse"), d.params.diffuse);
-  if (masked) {
+  if (masked && !draw_groups) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_BUFFER, d.part_type_texture);
     glUniform1i(glGetUniformLocation(program, "u_part_types"), 0);
@@ -729,19 +757,33 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   // the other and one core idles during binning).
   const auto flush_every = static_cast<std::size_t>(d.params.raster_flush_triangles);
   std::size_t next_flush = flush_every;
+  auto drawRange = [&frame](const IndexRange& r) {
+    if (r.index_count == 0) return;
+    glDrawRangeElements(GL_TRIANGLES, r.first_vertex, r.last_vertex, r.index_count, GL_UNSIGNED_INT,
+                        reinterpret_cast<void*>(static_cast<std::size_t>(r.first_index) * sizeof(std::uint32_t)));
+    frame.stats.triangles_drawn += static_cast<std::size_t>(r.index_count / 3);
+  };
+  auto drawCell = [&](const GpuCell& cell) {
+    if (!draw_groups) {
+      drawRange(cell);
+      return;
+    }
+    for (int type = 0; type < kPartTypeCount; ++type) {
+      if ((request.part_type_mask >> type) & 1u) drawRange(cell.by_type[type]);
+    }
+  };
   for (const Draw& draw : draws) {
     if (draw.mesh->vao != bound_vao) {
       glBindVertexArray(draw.mesh->vao);
       bound_vao = draw.mesh->vao;
     }
-    if (!draw.cell) {
+    if (draw.cell) {
+      drawCell(*draw.cell);
+    } else if (draw_groups) {
+      for (const GpuCell& cell : draw.mesh->cells) drawCell(cell);
+    } else {
       glDrawElements(GL_TRIANGLES, draw.mesh->index_count, GL_UNSIGNED_INT, nullptr);
       frame.stats.triangles_drawn += draw.mesh->triangle_count;
-    } else {
-      const GpuCell& cell = *draw.cell;
-      glDrawRangeElements(GL_TRIANGLES, cell.first_vertex, cell.last_vertex, cell.index_count, GL_UNSIGNED_INT,
-                          reinterpret_cast<void*>(static_cast<std::size_t>(cell.first_index) * sizeof(std::uint32_t)));
-      frame.stats.triangles_drawn += static_cast<std::size_t>(cell.index_count / 3);
     }
     if (flush_every > 0 && frame.stats.triangles_drawn >= next_flush) {
       glFlush();

@@ -32,12 +32,18 @@ struct Accumulator {
 
 std::unordered_map<PartId, Accumulator> accumulate(const RenderedFrame& f) {
   std::unordered_map<PartId, Accumulator> out;
+  PartId last_id = kNoPart;
+  Accumulator* last = nullptr;  // parts come in runs along a row: one lookup per run
   for (int v = 0; v < f.height_px; ++v) {
     for (int u = 0; u < f.width_px; ++u) {
       const std::size_t i = f.index(u, v);
       const PartId id = f.instance[i];
       if (id == kNoPart) continue;
-      out[id].add(u, v, f.depth_m.empty() ? std::numeric_limits<float>::quiet_NaN() : f.depth_m[i]);
+      if (id != last_id) {
+        last_id = id;
+        last = &out[id];  // unordered_map references survive rehashing
+      }
+      last->add(u, v, f.depth_m.empty() ? std::numeric_limits<float>::quiet_NaN() : f.depth_m[i]);
     }
   }
   return out;
@@ -77,20 +83,37 @@ std::vector<PartVisibility> measureVisibility(const RenderedFrame& full, const R
   return out;
 }
 
-std::vector<PartVisibility> computeVisibility(OsmesaRenderer* renderer, const PinholeCameraParams& camera,
-                                              const Eigen::Isometry3d& world_T_optical, std::uint32_t target_type_mask) {
-  // Depth validity must not hide parts: measure depth over the whole view distance.
+namespace {
+// Depth validity must not hide parts: measure depth over the whole view distance.
+PinholeCameraParams wideDepth(const PinholeCameraParams& camera) {
   PinholeCameraParams wide = camera;
   wide.near_m = camera.clip_near_m;
   wide.far_m = camera.view_distance_m;
-  RenderRequest everything;
-  everything.rgb = false;
-  everything.full_detail = true;  // labels come from the geometry the scene's ray caster sees
-  RenderRequest alone = everything;
-  alone.part_type_mask = target_type_mask;
-  const RenderedFrame full = renderer->render(wide, world_T_optical, everything);
-  const RenderedFrame isolated = renderer->render(wide, world_T_optical, alone);
-  return measureVisibility(full, isolated);
+  return wide;
+}
+
+RenderRequest instancePass(std::uint32_t type_mask) {
+  RenderRequest r;
+  r.rgb = false;
+  r.full_detail = true;  // labels come from the geometry the scene's ray caster sees
+  r.part_type_mask = type_mask;
+  return r;
+}
+}  // namespace
+
+std::vector<PartVisibility> computeVisibility(OsmesaRenderer* renderer, const PinholeCameraParams& camera,
+                                              const Eigen::Isometry3d& world_T_optical, std::uint32_t target_type_mask) {
+  const RenderedFrame full = renderer->render(wideDepth(camera), world_T_optical, instancePass(0xFFFFFFFFu));
+  return computeVisibility(renderer, camera, world_T_optical, target_type_mask, full);
+}
+
+std::vector<PartVisibility> computeVisibility(OsmesaRenderer* renderer, const PinholeCameraParams& camera,
+                                              const Eigen::Isometry3d& world_T_optical, std::uint32_t target_type_mask,
+                                              const RenderedFrame& full) {
+  if (full.width_px != camera.width_px || full.height_px != camera.height_px) {
+    throw std::invalid_argument("visibility: the given frame is not of camera '" + camera.name + "'");
+  }
+  return measureVisibility(full, renderer->render(wideDepth(camera), world_T_optical, instancePass(target_type_mask)));
 }
 
 }  // namespace agri_fly

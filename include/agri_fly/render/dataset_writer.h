@@ -3,7 +3,9 @@
 // data), an instance PNG (part id = R + 256 G + 65536 B, as COCO panoptic) and, for the whole set,
 // COCO-style annotations.json (bbox, area, RLE segmentation, iscrowd = 0, attributes visibility and
 // part_id) plus camera_poses.json. Every file is written to a temporary name and renamed, so an
-// error never leaves a half-written file behind.
+// error never leaves a half-written file behind. Encoding and writing run on a background thread
+// (bounded queue, frames in submission order) so that the render thread does not wait for PNG
+// compression; the files are the same bytes as when written synchronously.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
@@ -29,6 +31,9 @@ struct DatasetWriterParams {
   bool write_segmentation = true;  ///< uncompressed COCO RLE per annotation
   /// annotations.json is rewritten every this many frames (and on flush / destruction).
   int flush_every_frames = 10;
+  /// Frames waiting for the background writer; addFrame blocks while the queue is full (nothing
+  /// is dropped). 0: encode and write synchronously in addFrame.
+  int max_queued_frames = 4;
 
   std::string validate() const;
 };
@@ -40,21 +45,30 @@ class DatasetWriter {
 
   /// Creates `dir`, dir/images, dir/depth, dir/instance. Throws std::runtime_error if it cannot.
   DatasetWriter(std::string dir, CategoryResolver resolver, const DatasetWriterParams& params = DatasetWriterParams());
-  ~DatasetWriter();  ///< flushes (errors are swallowed; call flush() to see them)
+  /// close(); an error it reports is printed to stderr (a destructor cannot throw: call close()
+  /// to receive it as an exception).
+  ~DatasetWriter();
   DatasetWriter(const DatasetWriter&) = delete;
   DatasetWriter& operator=(const DatasetWriter&) = delete;
 
   /// Adds one frame taken by `camera_name` at `stamp_ns` (sim time) from `world_T_optical`.
   /// `frame` needs rgb and instance (depth optional); `visible_fraction` maps part ids to their
-  /// visible fraction (from computeVisibility) and may be empty. Returns the RGB image's path
-  /// relative to the dataset dir. Throws std::runtime_error on a write failure.
+  /// visible fraction (from computeVisibility) and may be empty. Both are taken by value: move
+  /// them in to avoid a copy. Returns the RGB image's path relative to the dataset dir (written
+  /// later when asynchronous). Throws std::runtime_error on a frame without rgb or instance, and
+  /// on a write failure: of this frame when synchronous, else of an earlier frame whose
+  /// background write failed (each failure is reported once, by the next addFrame, flush or close).
   std::string addFrame(const std::string& camera_name, std::int64_t stamp_ns, const PinholeCameraParams& camera,
-                       const Eigen::Isometry3d& world_T_optical, const RenderedFrame& frame,
-                       const std::unordered_map<PartId, double>& visible_fraction);
-  /// Writes annotations.json and camera_poses.json now.
+                       const Eigen::Isometry3d& world_T_optical, RenderedFrame frame,
+                       std::unordered_map<PartId, double> visible_fraction);
+  /// Waits for the queued frames, then writes annotations.json and camera_poses.json now.
+  /// Throws std::runtime_error on a failure (of this write or of a queued frame's).
   void flush();
-  std::size_t frameCount() const;
-  std::size_t annotationCount() const;
+  /// Waits for the queued frames, writes the JSON files if any frame was added and stops the
+  /// background thread; later addFrame calls throw. Throws like flush. Idempotent.
+  void close();
+  std::size_t frameCount() const;       ///< frames written (waits for the queued ones)
+  std::size_t annotationCount() const;  ///< annotations written (waits for the queued frames)
 
  private:
   struct Impl;

@@ -35,4 +35,14 @@ std::vector<PartVisibility> measureVisibility(const RenderedFrame& full, const R
 std::vector<PartVisibility> computeVisibility(OsmesaRenderer* renderer, const PinholeCameraParams& camera,
                                               const Eigen::Isometry3d& world_T_optical, std::uint32_t target_type_mask);
 
+/// The same from a frame already rendered: `full` must be this camera's full-detail render
+/// (RenderRequest::full_detail, every part type) at `world_T_optical`, with an instance image;
+/// only the isolated pass is rendered. Visible pixel counts and boxes equal computeVisibility's
+/// (the rasterisation is the same); mean depths use `full`'s depth where it is valid (NaN outside
+/// the camera's [near_m, far_m]), falling back to the isolated pass's. Throws
+/// std::invalid_argument if `full` does not match the camera.
+std::vector<PartVisibility> computeVisibility(OsmesaRenderer* renderer, const PinholeCameraParams& camera,
+                                              const Eigen::Isometry3d& world_T_optical, std::uint32_t target_type_mask,
+                                              const RenderedFrame& full);
+
 }  // namespace agri_fly

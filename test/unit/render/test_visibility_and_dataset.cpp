@@ -74,6 +74,24 @@ std::map<PartId, std::pair<int, int>> bruteVisibility(const TestScene& s, const 
   return out;
 }
 
+// A random canopy: 20 fruit spheres, 60 leaf quads and a trunk in front of a camera at the origin.
+TestScene randomCanopy(std::uint64_t seed) {
+  Random rng(seed);
+  TestScene s;
+  for (int i = 0; i < 20; ++i) {
+    s.add(test::uvSphere(Eigen::Vector3f(rng.uniform(4, 7), rng.uniform(-2, 2), rng.uniform(0.3, 2.3)),
+                         rng.uniform(0.05, 0.2), 12, 0),
+          PartType::kFruit);
+  }
+  for (int i = 0; i < 60; ++i) {
+    const Eigen::Vector3f n(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
+    s.add(leafQuad(Eigen::Vector3f(rng.uniform(2, 6), rng.uniform(-2, 2), rng.uniform(0.3, 2.3)), n, rng.uniform(0.1, 0.3)),
+          PartType::kLeaf);
+  }
+  s.add(test::box({3.5f, -0.1f, 0}, {3.7f, 0.1f, 2.5f}, 0), PartType::kTrunk);
+  return s;
+}
+
 TEST(Visibility, FruitBehindALeafIsReportedOccluded) {
   TestScene s;
   const PartId half_hidden = s.add(test::uvSphere({4, 0.0f, 1}, 0.3f, 32, 0), PartType::kFruit);
@@ -104,19 +122,7 @@ TEST(Visibility, FruitBehindALeafIsReportedOccluded) {
 }
 
 TEST(Visibility, RandomCanopyMatchesBruteForceRayCasting) {
-  Random rng(2024);
-  TestScene s;
-  for (int i = 0; i < 20; ++i) {
-    s.add(test::uvSphere(Eigen::Vector3f(rng.uniform(4, 7), rng.uniform(-2, 2), rng.uniform(0.3, 2.3)),
-                         rng.uniform(0.05, 0.2), 12, 0),
-          PartType::kFruit);
-  }
-  for (int i = 0; i < 60; ++i) {
-    const Eigen::Vector3f n(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(-1, 1));
-    s.add(leafQuad(Eigen::Vector3f(rng.uniform(2, 6), rng.uniform(-2, 2), rng.uniform(0.3, 2.3)), n, rng.uniform(0.1, 0.3)),
-          PartType::kLeaf);
-  }
-  s.add(test::box({3.5f, -0.1f, 0}, {3.7f, 0.1f, 2.5f}, 0), PartType::kTrunk);
+  const TestScene s = randomCanopy(2024);
   OsmesaRenderer r;
   s.upload(&r);
   const PinholeCameraParams c = camera(160, 120);
@@ -135,6 +141,78 @@ TEST(Visibility, RandomCanopyMatchesBruteForceRayCasting) {
   }
   // The scene is dense enough that the test exercises occlusion, not just open view.
   EXPECT_GT(occluded + partly, 3);
+}
+
+TEST(Visibility, TypeMaskedPassDrawsOnlyThoseTrianglesAndMatchesTheDiscardingPass) {
+  const TestScene s = randomCanopy(7);
+  // Types known before upload: per-type triangle groups. Types set after upload (TestScene::upload):
+  // the groups are stale and the pass discards other types in the fragment shader instead.
+  // No thinned LODs: they too need the types at upload, and would differ between the two.
+  RendererParams params;
+  params.thinned_lods.clear();
+  OsmesaRenderer grouped(params), discarding(params);
+  grouped.setPartTypes(s.types);
+  for (const auto& m : s.meshes) grouped.addMesh(m);
+  s.upload(&discarding);
+  std::size_t fruit_triangles = 0, all_triangles = 0;
+  for (const auto& m : s.meshes) {
+    all_triangles += m.triangleCount();
+    if (s.types[m.triangle_part_ids[0]] == PartType::kFruit) fruit_triangles += m.triangleCount();
+  }
+  const PinholeCameraParams c = camera(160, 120);
+  RenderRequest fruit_only;
+  fruit_only.rgb = false;
+  fruit_only.part_type_mask = RenderRequest::maskOf(PartType::kFruit);
+  // From far enough that every mesh is in view: the drawn counts are exact.
+  const auto pose = lookAt({-8, 0, 1.3}, {5, 0, 1.2});
+  const RenderedFrame a = grouped.render(c, pose, fruit_only), b = discarding.render(c, pose, fruit_only);
+  EXPECT_EQ(a.stats.triangles_drawn, fruit_triangles);
+  EXPECT_EQ(b.stats.triangles_drawn, all_triangles);
+  EXPECT_EQ(a.instance, b.instance);
+  EXPECT_EQ(a.depth_m.size(), b.depth_m.size());
+  for (std::size_t i = 0; i < a.depth_m.size(); ++i) {
+    ASSERT_TRUE(a.depth_m[i] == b.depth_m[i] || (std::isnan(a.depth_m[i]) && std::isnan(b.depth_m[i]))) << i;
+  }
+  int fruit_px = 0;
+  for (PartId id : a.instance) {
+    if (id == kNoPart) continue;
+    ++fruit_px;
+    EXPECT_EQ(s.types[id], PartType::kFruit);
+  }
+  EXPECT_GT(fruit_px, 50);
+  // Unmasked, both draw everything alike.
+  EXPECT_EQ(grouped.render(c, pose).instance, discarding.render(c, pose).instance);
+}
+
+TEST(Visibility, FromAnAlreadyRenderedFrameEqualsTheTwoPassMeasurement) {
+  const TestScene s = randomCanopy(2024);
+  OsmesaRenderer r;
+  r.setPartTypes(s.types);
+  for (const auto& m : s.meshes) r.addMesh(m);
+  PinholeCameraParams c = camera(160, 120);
+  c.near_m = 0.3;
+  c.far_m = 5.0;  // depth validity shorter than the canopy: counts must not depend on it
+  const auto pose = lookAt({0, 0, 1.3}, {5, 0, 1.2});
+  const std::uint32_t fruit = RenderRequest::maskOf(PartType::kFruit);
+  RenderRequest dataset_frame;
+  dataset_frame.full_detail = true;
+  const RenderedFrame frame = r.render(c, pose, dataset_frame);
+  const auto two_pass = computeVisibility(&r, c, pose, fruit);
+  const auto one_pass = computeVisibility(&r, c, pose, fruit, frame);
+  ASSERT_EQ(one_pass.size(), two_pass.size());
+  int partly = 0;
+  for (std::size_t i = 0; i < one_pass.size(); ++i) {
+    const PartVisibility &a = one_pass[i], &b = two_pass[i];
+    EXPECT_EQ(a.part_id, b.part_id);
+    EXPECT_EQ(a.visible_px, b.visible_px);
+    EXPECT_EQ(a.unoccluded_px, b.unoccluded_px);
+    EXPECT_EQ(a.visible_fraction, b.visible_fraction);
+    EXPECT_EQ(a.bbox_min_u, b.bbox_min_u);
+    EXPECT_EQ(a.bbox_max_v, b.bbox_max_v);
+    partly += a.visible_fraction > 0.05 && a.visible_fraction < 0.95;
+  }
+  EXPECT_GT(partly, 0);
+  EXPECT_THROW(computeVisibility(&r, camera(80, 60), pose, fruit, frame), std::invalid_argument);
 }
 
 std::string tempDir(const std::string& name) {
@@ -248,6 +326,88 @@ TEST(DatasetWriter, WritesCocoAnnotationsConsistentWithTheImages) {
   ASSERT_EQ(poses["frames"].size(), 2u);
   EXPECT_NEAR(poses["frames"][0]["pose"]["position_m"][2].get<double>(), 1.0, 1e-12);
   EXPECT_NEAR(poses["frames"][0]["intrinsics"]["fx"].get<double>(), c.fx_px, 1e-12);
+  std::filesystem::remove_all(dir);
+}
+
+std::map<std::string, std::string> filesUnder(const std::string& dir) {
+  std::map<std::string, std::string> out;  // relative path -> bytes
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    out[std::filesystem::relative(e.path(), dir).string()] =
+        std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  }
+  return out;
+}
+
+TEST(DatasetWriter, BackgroundWriterWritesExactlyTheFilesOfTheSynchronousOne) {
+  const TestScene s = randomCanopy(11);
+  OsmesaRenderer r;
+  s.upload(&r);
+  const PinholeCameraParams c = camera(96, 72);
+  auto category = [&s](PartId id) -> std::string {
+    return s.types.at(id) == PartType::kFruit ? "almond" : s.types.at(id) == PartType::kLeaf ? "leaf" : "";
+  };
+  DatasetWriterParams sync_params, async_params;
+  sync_params.max_queued_frames = 0;
+  async_params.max_queued_frames = 2;  // smaller than the frame count: addFrame has to wait
+  async_params.flush_every_frames = sync_params.flush_every_frames = 3;
+  const std::string sync_dir = tempDir("sync"), async_dir = tempDir("async");
+  {
+    DatasetWriter sync_writer(sync_dir, category, sync_params), async_writer(async_dir, category, async_params);
+    for (int k = 0; k < 7; ++k) {
+      const auto pose = lookAt({0.2 * k, 0.1 * k, 1.3}, {5, 0, 1.2});
+      RenderedFrame frame = r.render(c, pose);
+      std::unordered_map<PartId, double> fractions;
+      for (const auto& p : computeVisibility(&r, c, pose, RenderRequest::maskOf(PartType::kFruit), frame)) {
+        fractions[p.part_id] = p.visible_fraction;
+      }
+      const std::int64_t stamp = 1000000 * (k + 1);
+      const std::string written = sync_writer.addFrame("left", stamp, c, pose, frame, fractions);
+      EXPECT_EQ(async_writer.addFrame("left", stamp, c, pose, std::move(frame), std::move(fractions)), written);
+    }
+    EXPECT_EQ(async_writer.frameCount(), 7u);  // waits for the queue
+    EXPECT_EQ(async_writer.annotationCount(), sync_writer.annotationCount());
+    EXPECT_GT(async_writer.annotationCount(), 20u);
+  }  // both close: the JSON is rewritten once more
+  const auto sync_files = filesUnder(sync_dir), async_files = filesUnder(async_dir);
+  EXPECT_EQ(sync_files.size(), 7u * 3u + 2u);  // rgb, depth, instance per frame + 2 JSON
+  ASSERT_EQ(sync_files.size(), async_files.size());
+  for (const auto& kv : sync_files) {
+    ASSERT_TRUE(async_files.count(kv.first)) << kv.first;
+    EXPECT_TRUE(async_files.at(kv.first) == kv.second) << kv.first << " differs";
+  }
+  std::filesystem::remove_all(sync_dir);
+  std::filesystem::remove_all(async_dir);
+}
+
+TEST(DatasetWriter, ABackgroundWriteFailureIsReportedByTheNextCall) {
+  const std::string dir = tempDir("async_fail");
+  RenderedFrame frame;
+  frame.width_px = 8;
+  frame.height_px = 6;
+  frame.rgb.assign(8 * 6 * 3, 100);
+  frame.instance.assign(8 * 6, 1);
+  DatasetWriter w(dir, [](PartId) { return std::string("leaf"); });
+  w.addFrame("c", 1, PinholeCameraParams(), Eigen::Isometry3d::Identity(), frame, {});
+  w.flush();
+  std::filesystem::remove_all(dir + "/images");  // the next frame's RGB PNG cannot be written
+  w.addFrame("c", 2, PinholeCameraParams(), Eigen::Isometry3d::Identity(), frame, {});
+  try {
+    w.flush();
+    ADD_FAILURE() << "the failed write was not reported";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("c_2.png"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(w.frameCount(), 1u);  // the failed frame is not in the annotations
+  EXPECT_NO_THROW(w.flush());     // reported once
+  std::filesystem::create_directories(dir + "/images");
+  w.addFrame("c", 3, PinholeCameraParams(), Eigen::Isometry3d::Identity(), frame, {});
+  w.close();
+  EXPECT_EQ(w.frameCount(), 2u);
+  EXPECT_THROW(w.addFrame("c", 4, PinholeCameraParams(), Eigen::Isometry3d::Identity(), frame, {}), std::runtime_error);
+  std::ifstream in(dir + "/annotations.json");
+  EXPECT_EQ(nlohmann::json::parse(in)["images"].size(), 2u);
   std::filesystem::remove_all(dir);
 }
 
