@@ -145,6 +145,7 @@ RendererConfig loadRendererConfig(const YamlReader& y) {
         ThinnedLodParams level;
         level.from_distance_m = static_cast<float>(t.getDouble("from_distance_m"));
         level.leaf_keep_fraction = static_cast<float>(t.getDouble("leaf_keep_fraction"));
+        level.octahedral_fruit = t.getBool("octahedral_fruit", level.octahedral_fruit);
         if (!(level.leaf_keep_fraction > 0.0f && level.leaf_keep_fraction <= 1.0f)) {
           t.fail("leaf_keep_fraction", "must be in (0, 1]");
         }

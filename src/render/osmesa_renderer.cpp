@@ -261,6 +261,78 @@ TriangleMesh thinLeaves(const TriangleMesh& mesh, const std::vector<PartType>& t
   return out;
 }
 
+TriangleMesh octahedralFruit(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id) {
+  auto isFruit = [&](PartId id) { return id < type_by_part_id.size() && type_by_part_id[id] == PartType::kFruit; };
+  struct Fruit {
+    Eigen::AlignedBox3f box;
+    Eigen::Vector3f color_sum = Eigen::Vector3f::Zero();
+    int corners = 0;
+  };
+  std::map<PartId, Fruit> fruits;  // ordered: the output does not depend on hashing
+  TriangleMesh out;
+  std::unordered_map<std::uint64_t, int> remap;  // (vertex, part) -> new index, as thinLeaves
+  for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+    const PartId id = mesh.triangle_part_ids[t];
+    if (isFruit(id)) {
+      Fruit& f = fruits[id];
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.triangles[t][k];
+        f.box.extend(mesh.vertices_m[v]);
+        const Rgb8 c = mesh.colors.empty() ? Rgb8{200, 200, 200} : mesh.colors[v];
+        f.color_sum += Eigen::Vector3f(c.r, c.g, c.b);
+        ++f.corners;
+      }
+      continue;
+    }
+    Eigen::Vector3i tri;
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.triangles[t][k];
+      const std::uint64_t key = (static_cast<std::uint64_t>(v) << 32) | id;
+      auto it = remap.find(key);
+      if (it == remap.end()) {
+        out.vertices_m.push_back(mesh.vertices_m[v]);
+        if (!mesh.normals.empty()) out.normals.push_back(mesh.normals[v]);
+        if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[v]);
+        it = remap.emplace(key, static_cast<int>(out.vertices_m.size()) - 1).first;
+      }
+      tri[k] = it->second;
+    }
+    out.triangles.push_back(tri);
+    out.triangle_part_ids.push_back(id);
+  }
+  const bool normals = !mesh.normals.empty() || mesh.vertices_m.empty();
+  const bool colors = !mesh.colors.empty() || mesh.vertices_m.empty();
+  for (const auto& kv : fruits) {
+    const Fruit& f = kv.second;
+    const Eigen::Vector3f center = f.box.center(), half = 0.65f * f.box.sizes();  // 1.3 x the half extents
+    const Eigen::Vector3f mean = f.color_sum / static_cast<float>(f.corners);
+    const Rgb8 color{static_cast<std::uint8_t>(std::lround(mean.x())), static_cast<std::uint8_t>(std::lround(mean.y())),
+                     static_cast<std::uint8_t>(std::lround(mean.z()))};
+    const int v0 = static_cast<int>(out.vertices_m.size());
+    for (int axis = 0; axis < 3; ++axis) {
+      for (float sign : {1.0f, -1.0f}) {  // v0 + 2 axis (+x, +y, +z), v0 + 2 axis + 1 (-x, -y, -z)
+        Eigen::Vector3f dir = Eigen::Vector3f::Zero();
+        dir[axis] = sign;
+        out.vertices_m.push_back(center + dir.cwiseProduct(half));
+        if (normals) out.normals.push_back(dir);
+        if (colors) out.colors.push_back(color);
+      }
+    }
+    // One triangle per octant (x, y, z signs), counter-clockwise from outside.
+    for (int sx = 0; sx < 2; ++sx) {
+      for (int sy = 0; sy < 2; ++sy) {
+        for (int sz = 0; sz < 2; ++sz) {
+          const int x = v0 + sx, y = v0 + 2 + sy, z = v0 + 4 + sz;
+          const bool flip = (sx + sy + sz) % 2 == 1;  // an odd number of negative axes mirrors the winding
+          out.triangles.emplace_back(x, flip ? z : y, flip ? y : z);
+          out.triangle_part_ids.push_back(kv.first);
+        }
+      }
+    }
+  }
+  return out;
+}
+
 std::string RendererParams::validate() const {
   std::ostringstream why;
   if (!sun_direction.allFinite() || sun_direction.norm() < 1e-6f) {
@@ -577,6 +649,7 @@ std::size_t OsmesaRenderer::addChunk(const Eigen::AlignedBox3f& bounds, const st
     // as little as leaf count (an almond's LOD0 is ~40 % branch triangles).
     const std::size_t source = lods.size() - 1;
     TriangleMesh thin = thinLeaves(lods[source], impl_->part_types, t.leaf_keep_fraction);
+    if (t.octahedral_fruit) thin = octahedralFruit(thin, impl_->part_types);
     if (thin.triangleCount() == lods[source].triangleCount()) {
       GpuMesh alias;
       alias.alias = true;

@@ -28,8 +28,11 @@ class RenderError : public std::runtime_error {
 /// centre to keep the canopy's covered area (leaf area / keep fraction). Kept leaves keep their
 /// ids; fruit, wood and everything else are untouched.
 struct ThinnedLodParams {
-  float from_distance_m = 10.0f;   ///< chunk distance (after lod_distance_scale) where it starts [m]
+  float from_distance_m = 10.0f;   ///< cell distance (after lod_distance_scale) where it starts [m]
   float leaf_keep_fraction = 0.3f; ///< in (0, 1]
+  /// Each fruit drawn as an octahedron over its extent (octahedralFruit): 8 triangles instead of
+  /// 20-80 for what is a few pixels at these distances.
+  bool octahedral_fruit = true;
 };
 
 struct RendererParams {
@@ -88,6 +91,13 @@ struct RenderStats {
 /// probability keep_fraction by a hash of their id, kept leaves scaled by 1/sqrt(keep_fraction)
 /// about their vertex centroid.
 TriangleMesh thinLeaves(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id, float keep_fraction);
+
+/// `mesh` with every fruit part (by `type_by_part_id`) replaced by an octahedron of 8 triangles
+/// centred on the fruit's bounding box, its vertices on the box's axes at 1.3 x the half extents
+/// (an octahedron of vertex radius 1.3 r covers about the pixels of a sphere of radius r, averaged
+/// over view directions), with the fruit's mean colour and radial normals. Ids are kept; other
+/// parts are untouched.
+TriangleMesh octahedralFruit(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id);
 
 /// Images of one frame, row-major from the top-left pixel. Empty vectors for images not requested.
 struct RenderedFrame {

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "agri_fly/common/random.h"
 #include "agri_fly/render/osmesa_renderer.h"
@@ -335,6 +337,80 @@ TEST(Renderer, LevelOfDetailSwitchesByDistanceAndKeepsIds) {
   EXPECT_GT(far_px, 10);
 }
 
+TEST(Renderer, LevelOfDetailIsChosenPerCellWithinAChunkAndKeepsIds) {
+  // One chunk: a row of 12 spheres 1.5 m apart along x, each well inside a 2 m grid cell, with a
+  // fine and a coarse LOD switching at 5 m. Seen along the row from beside its start, the spheres
+  // whose cell is nearer than 5 m are drawn fine and the others coarse; a per-chunk choice would
+  // draw the whole row fine (the chunk's nearest point is about 1 m away).
+  std::vector<TriangleMesh> lods(2);
+  std::vector<float> x_of_sphere;
+  for (int i = 0; i < 12; ++i) {
+    const float x = 1.2f + 1.5f * i;
+    x_of_sphere.push_back(x);
+    lods[0].append(test::uvSphere({x, 0.7f, 1.0f}, 0.3f, 24, 100 + i));
+    lods[1].append(test::uvSphere({x, 0.7f, 1.0f}, 0.3f, 8, 100 + i));
+  }
+  const std::size_t fine = test::uvSphere({0, 0, 0}, 0.3f, 24, 1).triangleCount();
+  const std::size_t coarse = test::uvSphere({0, 0, 0}, 0.3f, 8, 1).triangleCount();
+  RendererParams params;
+  params.thinned_lods.clear();
+  OsmesaRenderer r(params);
+  r.addChunk(lods[0].bounds(), lods, {5.0f, 1e9f});
+  PinholeCameraParams c = camera(160, 120, 60.0);
+  c.view_distance_m = 40.0;
+  const Eigen::Vector3d eye(-2.0, -1.0, 1.0);
+  const auto pose = lookAt(eye, {9, 0.7, 1});
+  const RenderedFrame f = r.render(c, pose);
+  // Truth: the distance from the eye to each sphere's 2 m grid cube (x, y, z cells of its centre).
+  std::size_t expected = 0, fine_spheres = 0;
+  for (float x : x_of_sphere) {
+    const Eigen::Vector3f lo(2.0f * std::floor(x / 2.0f), 0.0f, 0.0f);
+    const Eigen::AlignedBox3f cube(lo, lo + Eigen::Vector3f(2, 2, 2));
+    const bool near = cube.exteriorDistance(eye.cast<float>()) <= 5.0f;
+    expected += near ? fine : coarse;
+    fine_spheres += near;
+  }
+  EXPECT_EQ(f.stats.triangles_drawn, expected);
+  EXPECT_GT(fine_spheres, 1u);
+  EXPECT_LT(fine_spheres, 12u);
+  std::set<PartId> seen;
+  for (PartId id : f.instance) {
+    if (id == kNoPart) continue;
+    EXPECT_TRUE(id >= 100 && id < 112) << id;
+    seen.insert(id);
+  }
+  EXPECT_GE(seen.size(), 6u);  // near and far spheres are both in the image, with their ids
+  // Without level of detail every sphere is fine, with the same ids where visible.
+  RenderRequest exact;
+  exact.full_detail = true;
+  EXPECT_EQ(r.render(c, pose, exact).stats.triangles_drawn, 12 * fine);
+}
+
+TEST(Renderer, FlushingWhileDrawingChangesNoPixel) {
+  Random rng(5);
+  TriangleMesh m;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector3f c(rng.uniform(2, 12), rng.uniform(-3, 3), rng.uniform(0, 3));
+    m.append(test::uvSphere(c, static_cast<float>(rng.uniform(0.05, 0.4)), 10, 1 + i));
+  }
+  RendererParams once, often;
+  once.raster_flush_triangles = 0;
+  often.raster_flush_triangles = 1;  // after every cell
+  OsmesaRenderer a(once), b(often);
+  a.addMesh(m);
+  b.addMesh(m);
+  const PinholeCameraParams c = camera(160, 120);
+  const auto pose = lookAt({0, 0, 1.5}, {8, 0, 1.5});
+  const RenderedFrame fa = a.render(c, pose), fb = b.render(c, pose);
+  EXPECT_EQ(fa.rgb, fb.rgb);
+  EXPECT_EQ(fa.instance, fb.instance);
+  ASSERT_EQ(fa.depth_m.size(), fb.depth_m.size());
+  for (std::size_t i = 0; i < fa.depth_m.size(); ++i) {
+    ASSERT_TRUE(fa.depth_m[i] == fb.depth_m[i] || (std::isnan(fa.depth_m[i]) && std::isnan(fb.depth_m[i]))) << i;
+  }
+  EXPECT_GT(fa.stats.triangles_drawn, 10000u);
+}
+
 TEST(Renderer, VerticesSharedAcrossPartsKeepEachTrianglesId) {
   // Two triangles of different parts sharing an edge's vertices.
   TriangleMesh m;
@@ -463,7 +539,7 @@ TEST(RendererLod, ThinnedLeavesKeepIdsFruitAndCoverWithFewerTriangles) {
   exact.full_detail = true;
   const RenderedFrame full = r.render(c, pose, exact);
   EXPECT_EQ(full.stats.triangles_drawn, crown.triangleCount());
-  EXPECT_EQ(far.stats.triangles_drawn, thin.triangleCount());
+  EXPECT_EQ(far.stats.triangles_drawn, octahedralFruit(thin, types).triangleCount());  // octahedral_fruit: true
   int covered_far = 0, covered_full = 0;
   for (std::size_t i = 0; i < far.instance.size(); ++i) {
     covered_far += far.instance[i] != kNoPart;
@@ -475,6 +551,72 @@ TEST(RendererLod, ThinnedLeavesKeepIdsFruitAndCoverWithFewerTriangles) {
   // Area-preserving enlargement: the crown covers about as many pixels (overlaps differ).
   EXPECT_NEAR(static_cast<double>(covered_far) / covered_full, 1.0, 0.2);
   EXPECT_GT(covered_full, 2000);
+}
+
+TEST(RendererLod, OctahedralFruitKeepsIdsOtherPartsAndCoverage) {
+  Random rng(4);
+  TriangleMesh mesh;
+  std::vector<PartType> types{PartType::kGround};
+  std::size_t other_triangles = 0;
+  for (int i = 0; i < 30; ++i) {
+    const PartId id = static_cast<PartId>(types.size());
+    const bool fruit = i % 3 != 0;
+    types.push_back(fruit ? PartType::kFruit : PartType::kLeaf);
+    const Eigen::Vector3f c(rng.uniform(-1, 1), rng.uniform(-1, 1), rng.uniform(1, 3));
+    const TriangleMesh part = test::uvSphere(c, static_cast<float>(rng.uniform(0.03, 0.06)), 16, id);
+    if (!fruit) other_triangles += part.triangleCount();
+    mesh.append(part);
+  }
+  const TriangleMesh oct = octahedralFruit(mesh, types);
+  EXPECT_EQ(oct.validate(), "");
+  std::map<PartId, int> triangles_of;
+  for (PartId id : oct.triangle_part_ids) ++triangles_of[id];
+  EXPECT_EQ(triangles_of.size(), 30u);  // every part is still there, with its id
+  std::size_t others = 0;
+  for (const auto& kv : triangles_of) {
+    if (types[kv.first] == PartType::kFruit) {
+      EXPECT_EQ(kv.second, 8);
+    } else {
+      others += kv.second;
+    }
+  }
+  EXPECT_EQ(others, other_triangles);
+  // Outward winding: every face normal points away from its fruit's centre.
+  for (std::size_t t = 0; t < oct.triangleCount(); ++t) {
+    if (types[oct.triangle_part_ids[t]] != PartType::kFruit) continue;
+    const Eigen::Vector3f a = oct.vertices_m[oct.triangles[t][0]], b = oct.vertices_m[oct.triangles[t][1]],
+                          c = oct.vertices_m[oct.triangles[t][2]];
+    Eigen::AlignedBox3f box;
+    for (std::size_t k = 0; k < oct.triangleCount(); ++k) {
+      if (oct.triangle_part_ids[k] != oct.triangle_part_ids[t]) continue;
+      for (int j = 0; j < 3; ++j) box.extend(oct.vertices_m[oct.triangles[k][j]]);
+    }
+    EXPECT_GT((b - a).cross(c - a).dot((a + b + c) / 3.0f - box.center()), 0.0f);
+  }
+  // From afar the octahedra cover about the pixels of the spheres (averaged over the fruits).
+  RendererParams params;
+  params.thinned_lods.clear();
+  OsmesaRenderer spheres(params), octahedra(params);
+  spheres.addMesh(mesh);
+  octahedra.addMesh(oct);
+  PinholeCameraParams c;
+  c.width_px = 320;
+  c.height_px = 240;
+  c.setHorizontalFov(12.0);
+  c.view_distance_m = 60.0;
+  const auto pose = lookAt({-14, 0.3, 2}, {0, 0, 2});
+  std::map<PartId, int> px_sphere, px_oct;
+  for (PartId id : spheres.render(c, pose).instance) px_sphere[id] += 1;
+  for (PartId id : octahedra.render(c, pose).instance) px_oct[id] += 1;
+  double sphere_fruit = 0, oct_fruit = 0;
+  for (const auto& kv : px_sphere) {
+    if (kv.first != kNoPart && types[kv.first] == PartType::kFruit) sphere_fruit += kv.second;
+  }
+  for (const auto& kv : px_oct) {
+    if (kv.first != kNoPart && types[kv.first] == PartType::kFruit) oct_fruit += kv.second;
+  }
+  EXPECT_GT(sphere_fruit, 300);
+  EXPECT_NEAR(oct_fruit / sphere_fruit, 1.0, 0.2);
 }
 
 }  // namespace
