@@ -213,6 +213,42 @@ void checkGl(const char* where) {
 
 }  // namespace
 
+namespace {
+// Copies triangles of `mesh` into `out` one by one, each (vertex, part) pair once, with the
+// position `moved(part, vertex)` (identity by default): the common step of renderer-made LODs.
+class TriangleCopier {
+ public:
+  TriangleCopier(const TriangleMesh& mesh, TriangleMesh* out) : mesh_(mesh), out_(out) {}
+  template <class Move>
+  void copy(std::size_t t, Move&& moved) {
+    const PartId id = mesh_.triangle_part_ids[t];
+    Eigen::Vector3i tri;
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh_.triangles[t][k];
+      const std::uint64_t key = (static_cast<std::uint64_t>(v) << 32) | id;
+      auto it = remap_.find(key);
+      if (it == remap_.end()) {
+        out_->vertices_m.push_back(moved(id, mesh_.vertices_m[v]));
+        if (!mesh_.normals.empty()) out_->normals.push_back(mesh_.normals[v]);
+        if (!mesh_.colors.empty()) out_->colors.push_back(mesh_.colors[v]);
+        it = remap_.emplace(key, static_cast<int>(out_->vertices_m.size()) - 1).first;
+      }
+      tri[k] = it->second;
+    }
+    out_->triangles.push_back(tri);
+    out_->triangle_part_ids.push_back(id);
+  }
+  void copy(std::size_t t) {
+    copy(t, [](PartId, const Eigen::Vector3f& p) { return p; });
+  }
+
+ private:
+  const TriangleMesh& mesh_;
+  TriangleMesh* out_;
+  std::unordered_map<std::uint64_t, int> remap_;  // (vertex, part) -> index in out
+};
+}  // namespace
+
 TriangleMesh thinLeaves(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id, float keep_fraction) {
   auto isLeaf = [&](PartId id) { return id < type_by_part_id.size() && type_by_part_id[id] == PartType::kLeaf; };
   auto kept = [&](PartId id) {
@@ -231,32 +267,17 @@ TriangleMesh thinLeaves(const TriangleMesh& mesh, const std::vector<PartType>& t
   const float scale = 1.0f / std::sqrt(keep_fraction);
   TriangleMesh out;
   out.vertices_m.reserve(mesh.vertexCount());
-  std::unordered_map<std::uint64_t, int> remap;  // (vertex, part) -> new index
+  TriangleCopier copier(mesh, &out);
   for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
     const PartId id = mesh.triangle_part_ids[t];
     const bool leaf = isLeaf(id);
     if (leaf && !kept(id)) continue;
-    Eigen::Vector3i tri;
-    for (int k = 0; k < 3; ++k) {
-      const int v = mesh.triangles[t][k];
-      const std::uint64_t key = (static_cast<std::uint64_t>(v) << 32) | id;
-      auto it = remap.find(key);
-      if (it == remap.end()) {
-        Eigen::Vector3f p = mesh.vertices_m[v];
-        if (leaf) {
-          const auto& c = centroid[id];
-          const Eigen::Vector3f center = c.first / static_cast<float>(c.second);
-          p = center + scale * (p - center);
-        }
-        out.vertices_m.push_back(p);
-        if (!mesh.normals.empty()) out.normals.push_back(mesh.normals[v]);
-        if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[v]);
-        it = remap.emplace(key, static_cast<int>(out.vertices_m.size()) - 1).first;
-      }
-      tri[k] = it->second;
-    }
-    out.triangles.push_back(tri);
-    out.triangle_part_ids.push_back(id);
+    copier.copy(t, [&](PartId part, const Eigen::Vector3f& p) -> Eigen::Vector3f {
+      if (!leaf) return p;
+      const auto& c = centroid[part];
+      const Eigen::Vector3f center = c.first / static_cast<float>(c.second);
+      return center + scale * (p - center);
+    });
   }
   return out;
 }
@@ -270,7 +291,7 @@ TriangleMesh octahedralFruit(const TriangleMesh& mesh, const std::vector<PartTyp
   };
   std::map<PartId, Fruit> fruits;  // ordered: the output does not depend on hashing
   TriangleMesh out;
-  std::unordered_map<std::uint64_t, int> remap;  // (vertex, part) -> new index, as thinLeaves
+  TriangleCopier copier(mesh, &out);
   for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
     const PartId id = mesh.triangle_part_ids[t];
     if (isFruit(id)) {
@@ -284,21 +305,7 @@ TriangleMesh octahedralFruit(const TriangleMesh& mesh, const std::vector<PartTyp
       }
       continue;
     }
-    Eigen::Vector3i tri;
-    for (int k = 0; k < 3; ++k) {
-      const int v = mesh.triangles[t][k];
-      const std::uint64_t key = (static_cast<std::uint64_t>(v) << 32) | id;
-      auto it = remap.find(key);
-      if (it == remap.end()) {
-        out.vertices_m.push_back(mesh.vertices_m[v]);
-        if (!mesh.normals.empty()) out.normals.push_back(mesh.normals[v]);
-        if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[v]);
-        it = remap.emplace(key, static_cast<int>(out.vertices_m.size()) - 1).first;
-      }
-      tri[k] = it->second;
-    }
-    out.triangles.push_back(tri);
-    out.triangle_part_ids.push_back(id);
+    copier.copy(t);
   }
   const bool normals = !mesh.normals.empty() || mesh.vertices_m.empty();
   const bool colors = !mesh.colors.empty() || mesh.vertices_m.empty();
