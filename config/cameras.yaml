@@ -11,11 +11,12 @@ renderer:
   sky_color: [150, 195, 235]
   frustum_culling: true
   level_of_detail: true
-  lod_distance_scale: 1.5            # > 1: coarser LODs nearer (faster); 1.5 = front camera at ~25 fps on 2 cores
+  lod_distance_scale: 1.5            # > 1: coarser LODs nearer (faster); LODs are chosen per cull cell
   cull_cell_size_m: 2.0              # meshes are culled, and their LOD chosen, in cells of this size (0: whole chunks)
   raster_flush_triangles: 20000      # glFlush every this many triangles: rasterise near cells while far ones are binned
   # Renderer-made LODs beyond the scene's: a hashed subset of the leaves, enlarged to keep the
-  # canopy's cover (kept leaves keep their ids; fruit and wood untouched).
+  # canopy's cover, and (octahedral_fruit, default true) each fruit an 8-triangle octahedron;
+  # kept leaves and fruit keep their ids, wood is untouched.
   thinned_lods:
     - {from_distance_m: 8.0, leaf_keep_fraction: 0.3}
     - {from_distance_m: 16.0, leaf_keep_fraction: 0.1}

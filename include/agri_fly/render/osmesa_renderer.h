@@ -26,7 +26,7 @@ class RenderError : public std::runtime_error {
 /// A renderer-made level of detail: beyond from_distance_m, a chunk is drawn from a copy of its
 /// coarsest scene LOD in which only a deterministic subset of the leaves is kept, each enlarged about its
 /// centre to keep the canopy's covered area (leaf area / keep fraction). Kept leaves keep their
-/// ids; fruit, wood and everything else are untouched.
+/// ids; fruit is kept (as octahedra with octahedral_fruit), wood and everything else untouched.
 struct ThinnedLodParams {
   float from_distance_m = 10.0f;   ///< cell distance (after lod_distance_scale) where it starts [m]
   float leaf_keep_fraction = 0.3f; ///< in (0, 1]
@@ -42,7 +42,8 @@ struct RendererParams {
   Rgb8 sky_color{150, 195, 235};    ///< where nothing is hit
   bool frustum_culling = true;      ///< skip chunks outside the view frustum (its far plane is at view_distance_m along the axis)
   bool level_of_detail = true;      ///< false: always draw lods[0]
-  /// Meshes are split at upload into cubic cells of this side [m], each culled on its own (0: whole chunks).
+  /// Meshes are split at upload into cubic cells of this side [m], each culled and given its level
+  /// of detail on its own (0: whole chunks, LOD by chunk distance).
   float cull_cell_size_m = 2.0f;
   /// Chunk distances are multiplied by this before choosing a LOD: > 1 switches to coarser LODs
   /// nearer (a speed/quality knob that needs no scene rebuild).
