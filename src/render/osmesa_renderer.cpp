@@ -657,6 +657,7 @@ std::size_t OsmesaRenderer::addChunk(const Eigen::AlignedBox3f& bounds, const st
     const std::size_t source = lods.size() - 1;
     TriangleMesh thin = thinLeaves(lods[source], impl_->part_types, t.leaf_keep_fraction);
     if (t.octahedral_fruit) thin = octahedralFruit(thin, impl_->part_types);
+    if (thin.triangleCount() > 0) chunk.bounds.extend(thin.bounds());  // enlarged leaves reach out
     if (thin.triangleCount() == lods[source].triangleCount()) {
       GpuMesh alias;
       alias.alias = true;
@@ -807,9 +808,11 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
       const Eigen::Vector3f far_corner((c.x() - chunk.bounds.min().x() > chunk.bounds.max().x() - c.x()) ? chunk.bounds.min().x() : chunk.bounds.max().x(),
                                        (c.y() - chunk.bounds.min().y() > chunk.bounds.max().y() - c.y()) ? chunk.bounds.min().y() : chunk.bounds.max().y(),
                                        (c.z() - chunk.bounds.min().z() > chunk.bounds.max().z() - c.z()) ? chunk.bounds.min().z() : chunk.bounds.max().z());
-      const std::size_t first = d.levelAt(chunk, distance);
-      // + one cell diagonal: a cell's grid cube may reach beyond the chunk's bounds.
-      const std::size_t last = d.levelAt(chunk, (far_corner - c).norm() + std::sqrt(3.0) * d.params.cull_cell_size_m);
+      // A cell's grid cube contains a point of the chunk (its parts' centroids) but may reach up
+      // to one cube diagonal beyond the chunk's bounds, nearer or farther.
+      const double diagonal = std::sqrt(3.0) * d.params.cull_cell_size_m;
+      const std::size_t first = d.levelAt(chunk, std::max(0.0, distance - diagonal));
+      const std::size_t last = d.levelAt(chunk, (far_corner - c).norm() + diagonal);
       for (std::size_t level = first; level <= last; ++level) {
         const GpuMesh& mesh = d.levelMesh(chunk, level);
         if (mesh.index_count > 0 && !mesh.alias) addCells(mesh, level);

@@ -386,6 +386,22 @@ TEST(Renderer, LevelOfDetailIsChosenPerCellWithinAChunkAndKeepsIds) {
   EXPECT_EQ(r.render(c, pose, exact).stats.triangles_drawn, 12 * fine);
 }
 
+TEST(Renderer, ACellWhoseGridCubeIsNearerThanItsChunkIsStillDrawn) {
+  // The sphere's chunk box starts 0.4 m from the camera, but its 2 m grid cube contains the
+  // camera: the cell's LOD (by its cube) is the fine one, nearer than the chunk's own.
+  const std::vector<TriangleMesh> lods = {test::uvSphere({1.6f, 0.7f, 1.0f}, 0.3f, 24, 7),
+                                          test::uvSphere({1.6f, 0.7f, 1.0f}, 0.3f, 8, 7)};
+  RendererParams params;
+  params.thinned_lods.clear();
+  OsmesaRenderer r(params);
+  r.addChunk(lods[0].bounds(), lods, {0.2f, 1e9f});
+  const RenderedFrame f = r.render(camera(96, 72), lookAt({0.9, 0.7, 1.0}, {1.6, 0.7, 1.0}));
+  EXPECT_EQ(f.stats.triangles_drawn, lods[0].triangleCount());
+  int px = 0;
+  for (PartId id : f.instance) px += id == 7u;
+  EXPECT_GT(px, 1000);
+}
+
 TEST(Renderer, FlushingWhileDrawingChangesNoPixel) {
   Random rng(5);
   TriangleMesh m;
