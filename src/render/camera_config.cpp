@@ -138,12 +138,14 @@ RendererConfig loadRendererConfig(const YamlReader& y) {
     p.llvmpipe_threads = r.getInt("llvmpipe_threads", p.llvmpipe_threads);
     p.lod_distance_scale = static_cast<float>(r.getDouble("lod_distance_scale", p.lod_distance_scale));
     p.cull_cell_size_m = static_cast<float>(r.getDouble("cull_cell_size_m", p.cull_cell_size_m));
+    p.raster_flush_triangles = r.getInt("raster_flush_triangles", p.raster_flush_triangles);
     if (r.has("thinned_lods")) {
       p.thinned_lods.clear();
       for (const YamlReader& t : r.sequence("thinned_lods")) {
         ThinnedLodParams level;
         level.from_distance_m = static_cast<float>(t.getDouble("from_distance_m"));
         level.leaf_keep_fraction = static_cast<float>(t.getDouble("leaf_keep_fraction"));
+        level.octahedral_fruit = t.getBool("octahedral_fruit", level.octahedral_fruit);
         if (!(level.leaf_keep_fraction > 0.0f && level.leaf_keep_fraction <= 1.0f)) {
           t.fail("leaf_keep_fraction", "must be in (0, 1]");
         }

@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <ctime>
 #include <limits>
 #include <map>
 #include <sstream>
@@ -31,8 +33,9 @@ struct GpuVertex {
 static_assert(sizeof(GpuVertex) == 32, "packed vertex");
 
 // Lighting is per vertex (Gouraud): llvmpipe is bound by vertex and setup work under a canopy of
-// small leaf triangles, and three varyings (colour, depth, part) cost less than five. The side of
-// a face the camera sees is lit (leaves are seen from both sides).
+// small leaf triangles, and every varying costs triangle setup. Depth needs none: it comes from the
+// reversed-Z float depth buffer (see projectionMatrix). The side of a face the camera sees is lit
+// (leaves are seen from both sides).
 const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
@@ -45,11 +48,9 @@ uniform vec3 u_camera_w;
 uniform float u_ambient;
 uniform float u_diffuse;
 out vec3 v_color;
-out float v_depth;
 flat out uint v_part;
 void main() {
   vec4 p = u_world_to_optical * vec4(a_position, 1.0);
-  v_depth = p.z;
   vec3 n = a_normal;
   if (dot(n, u_camera_w - a_position) < 0.0) n = -n;
   float light = u_ambient + u_diffuse * max(dot(n, u_sun_w), 0.0);
@@ -63,7 +64,6 @@ void main() {
 // the discard lives in a separate program so that the normal pass keeps early depth testing.
 const char* kFragmentShaderBody = R"(
 in vec3 v_color;
-in float v_depth;
 flat in uint v_part;
 #ifdef MASKED
 uniform usamplerBuffer u_part_types;
@@ -72,7 +72,6 @@ uniform int u_part_type_count;
 #endif
 layout(location = 0) out vec4 o_color;
 layout(location = 1) out uint o_part;
-layout(location = 2) out float o_depth;
 void main() {
 #ifdef MASKED
   uint type = 6u;
@@ -81,7 +80,6 @@ void main() {
 #endif
   o_color = vec4(v_color, 1.0);
   o_part = v_part;
-  o_depth = v_depth;
 }
 )";
 
@@ -123,12 +121,21 @@ GLuint linkProgram(bool masked) {
 }
 
 // A spatial cell of a mesh: a contiguous index range culled on its own, so a tree beside or
-// above the camera costs only its part in view.
-struct GpuCell {
-  Eigen::AlignedBox3f bounds;
+// above the camera costs only its part in view, and given its own level of detail, so the far
+// side of a tree beside the camera is not drawn at full detail.
+struct IndexRange {
   GLsizei first_index = 0;
   GLsizei index_count = 0;
-  GLuint first_vertex = 0, last_vertex = 0;  // the cell's vertex range (for glDrawRangeElements)
+  GLuint first_vertex = 0, last_vertex = 0;  // the range's vertices (for glDrawRangeElements)
+};
+
+// Inside a cell, triangles are grouped by part type, each group with contiguous indices and
+// vertices, so that a pass drawing only some types (visibility of fruit without occluders) draws
+// only their triangles instead of shading everything and discarding fragments.
+struct GpuCell : IndexRange {
+  Eigen::AlignedBox3f bounds;     // of its triangles
+  Eigen::AlignedBox3f grid_box;   // its cube of the cull_cell_size_m grid (same at every LOD); empty: no grid
+  std::array<IndexRange, kPartTypeCount> by_type;
 };
 
 struct GpuMesh {
@@ -157,12 +164,23 @@ struct GpuChunk {
   std::vector<GpuMesh> thinned;  // one per RendererParams::thinned_lods entry (may be empty meshes)
 };
 
+struct Draw {
+  double distance;
+  const GpuMesh* mesh;
+  const GpuCell* cell;  // nullptr: the whole mesh
+};
+
 struct Framebuffer {
-  GLuint fbo = 0, color = 0, part = 0, depth_linear = 0, depth_buffer = 0;
+  GLuint fbo = 0, color = 0, part = 0, depth_buffer = 0;
 };
 
 // The projection that maps the optical frame to clip space so that GL's window coordinates equal
 // image coordinates + 0.5 (fragment centres sit on ROS pixel centres) with row 0 at the top.
+// Depth is reversed Z with a [0, 1] clip range (glClipControl): window depth
+// d = n (f - z) / (z (f - n)), 1 at the near clip n, 0 at the far clip f, so z = n f / (d (f - n) + n).
+// In a float depth buffer this keeps ~1e-7 relative precision at every distance (a standard
+// [-1, 1] mapping loses it near 1), which makes reading z back from the depth buffer exact to
+// well under 1 mm at 10 m and spares a colour attachment and a varying.
 Eigen::Matrix4f projectionMatrix(const PinholeCameraParams& c, double far_clip_m) {
   const double w = c.width_px, h = c.height_px, n = c.clip_near_m, f = far_clip_m;
   Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
@@ -170,10 +188,16 @@ Eigen::Matrix4f projectionMatrix(const PinholeCameraParams& c, double far_clip_m
   p(0, 2) = 2.0 * (c.cx_px + 0.5) / w - 1.0;
   p(1, 1) = 2.0 * c.fy_px / h;
   p(1, 2) = 2.0 * (c.cy_px + 0.5) / h - 1.0;
-  p(2, 2) = (f + n) / (f - n);
-  p(2, 3) = -2.0 * f * n / (f - n);
+  p(2, 2) = -n / (f - n);
+  p(2, 3) = n * f / (f - n);
   p(3, 2) = 1.0;
   return p.cast<float>();
+}
+
+double threadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
 std::string glErrorText(GLenum e) {
@@ -187,6 +211,42 @@ void checkGl(const char* where) {
   if (e != GL_NO_ERROR) throw RenderError(std::string("render: ") + where + ": " + glErrorText(e));
 }
 
+}  // namespace
+
+namespace {
+// Copies triangles of `mesh` into `out` one by one, each (vertex, part) pair once, with the
+// position `moved(part, vertex)` (identity by default): the common step of renderer-made LODs.
+class TriangleCopier {
+ public:
+  TriangleCopier(const TriangleMesh& mesh, TriangleMesh* out) : mesh_(mesh), out_(out) {}
+  template <class Move>
+  void copy(std::size_t t, Move&& moved) {
+    const PartId id = mesh_.triangle_part_ids[t];
+    Eigen::Vector3i tri;
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh_.triangles[t][k];
+      const std::uint64_t key = (static_cast<std::uint64_t>(v) << 32) | id;
+      auto it = remap_.find(key);
+      if (it == remap_.end()) {
+        out_->vertices_m.push_back(moved(id, mesh_.vertices_m[v]));
+        if (!mesh_.normals.empty()) out_->normals.push_back(mesh_.normals[v]);
+        if (!mesh_.colors.empty()) out_->colors.push_back(mesh_.colors[v]);
+        it = remap_.emplace(key, static_cast<int>(out_->vertices_m.size()) - 1).first;
+      }
+      tri[k] = it->second;
+    }
+    out_->triangles.push_back(tri);
+    out_->triangle_part_ids.push_back(id);
+  }
+  void copy(std::size_t t) {
+    copy(t, [](PartId, const Eigen::Vector3f& p) { return p; });
+  }
+
+ private:
+  const TriangleMesh& mesh_;
+  TriangleMesh* out_;
+  std::unordered_map<std::uint64_t, int> remap_;  // (vertex, part) -> index in out
+};
 }  // namespace
 
 TriangleMesh thinLeaves(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id, float keep_fraction) {
@@ -207,32 +267,75 @@ TriangleMesh thinLeaves(const TriangleMesh& mesh, const std::vector<PartType>& t
   const float scale = 1.0f / std::sqrt(keep_fraction);
   TriangleMesh out;
   out.vertices_m.reserve(mesh.vertexCount());
-  std::unordered_map<std::uint64_t, int> remap;  // (vertex, part) -> new index
+  TriangleCopier copier(mesh, &out);
   for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
     const PartId id = mesh.triangle_part_ids[t];
     const bool leaf = isLeaf(id);
     if (leaf && !kept(id)) continue;
-    Eigen::Vector3i tri;
-    for (int k = 0; k < 3; ++k) {
-      const int v = mesh.triangles[t][k];
-      const std::uint64_t key = (static_cast<std::uint64_t>(v) << 32) | id;
-      auto it = remap.find(key);
-      if (it == remap.end()) {
-        Eigen::Vector3f p = mesh.vertices_m[v];
-        if (leaf) {
-          const auto& c = centroid[id];
-          const Eigen::Vector3f center = c.first / static_cast<float>(c.second);
-          p = center + scale * (p - center);
-        }
-        out.vertices_m.push_back(p);
-        if (!mesh.normals.empty()) out.normals.push_back(mesh.normals[v]);
-        if (!mesh.colors.empty()) out.colors.push_back(mesh.colors[v]);
-        it = remap.emplace(key, static_cast<int>(out.vertices_m.size()) - 1).first;
+    copier.copy(t, [&](PartId part, const Eigen::Vector3f& p) -> Eigen::Vector3f {
+      if (!leaf) return p;
+      const auto& c = centroid[part];
+      const Eigen::Vector3f center = c.first / static_cast<float>(c.second);
+      return center + scale * (p - center);
+    });
+  }
+  return out;
+}
+
+TriangleMesh octahedralFruit(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id) {
+  auto isFruit = [&](PartId id) { return id < type_by_part_id.size() && type_by_part_id[id] == PartType::kFruit; };
+  struct Fruit {
+    Eigen::AlignedBox3f box;
+    Eigen::Vector3f color_sum = Eigen::Vector3f::Zero();
+    int corners = 0;
+  };
+  std::map<PartId, Fruit> fruits;  // ordered: the output does not depend on hashing
+  TriangleMesh out;
+  TriangleCopier copier(mesh, &out);
+  for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+    const PartId id = mesh.triangle_part_ids[t];
+    if (isFruit(id)) {
+      Fruit& f = fruits[id];
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.triangles[t][k];
+        f.box.extend(mesh.vertices_m[v]);
+        const Rgb8 c = mesh.colors.empty() ? Rgb8{200, 200, 200} : mesh.colors[v];
+        f.color_sum += Eigen::Vector3f(c.r, c.g, c.b);
+        ++f.corners;
       }
-      tri[k] = it->second;
+      continue;
     }
-    out.triangles.push_back(tri);
-    out.triangle_part_ids.push_back(id);
+    copier.copy(t);
+  }
+  const bool normals = !mesh.normals.empty() || mesh.vertices_m.empty();
+  const bool colors = !mesh.colors.empty() || mesh.vertices_m.empty();
+  for (const auto& kv : fruits) {
+    const Fruit& f = kv.second;
+    const Eigen::Vector3f center = f.box.center(), half = 0.65f * f.box.sizes();  // 1.3 x the half extents
+    const Eigen::Vector3f mean = f.color_sum / static_cast<float>(f.corners);
+    const Rgb8 color{static_cast<std::uint8_t>(std::lround(mean.x())), static_cast<std::uint8_t>(std::lround(mean.y())),
+                     static_cast<std::uint8_t>(std::lround(mean.z()))};
+    const int v0 = static_cast<int>(out.vertices_m.size());
+    for (int axis = 0; axis < 3; ++axis) {
+      for (float sign : {1.0f, -1.0f}) {  // v0 + 2 axis (+x, +y, +z), v0 + 2 axis + 1 (-x, -y, -z)
+        Eigen::Vector3f dir = Eigen::Vector3f::Zero();
+        dir[axis] = sign;
+        out.vertices_m.push_back(center + dir.cwiseProduct(half));
+        if (normals) out.normals.push_back(dir);
+        if (colors) out.colors.push_back(color);
+      }
+    }
+    // One triangle per octant (x, y, z signs), counter-clockwise from outside.
+    for (int sx = 0; sx < 2; ++sx) {
+      for (int sy = 0; sy < 2; ++sy) {
+        for (int sz = 0; sz < 2; ++sz) {
+          const int x = v0 + sx, y = v0 + 2 + sy, z = v0 + 4 + sz;
+          const bool flip = (sx + sy + sz) % 2 == 1;  // an odd number of negative axes mirrors the winding
+          out.triangles.emplace_back(x, flip ? z : y, flip ? y : z);
+          out.triangle_part_ids.push_back(kv.first);
+        }
+      }
+    }
   }
   return out;
 }
@@ -251,6 +354,8 @@ std::string RendererParams::validate() const {
     why << "cull_cell_size_m must be >= 0";
   } else if (llvmpipe_threads < 0) {
     why << "llvmpipe_threads must be >= 0";
+  } else if (raster_flush_triangles < 0) {
+    why << "raster_flush_triangles must be >= 0";
   }
   for (std::size_t i = 0; i < thinned_lods.size() && why.str().empty(); ++i) {
     const ThinnedLodParams& t = thinned_lods[i];
@@ -274,11 +379,35 @@ struct OsmesaRenderer::Impl {
   std::map<std::pair<int, int>, Framebuffer> framebuffers;
   std::vector<std::uint8_t> rgba_scratch;
   std::vector<PartType> part_types;
+  // False once setPartTypes changed the types of uploaded meshes: their per-type groups are stale,
+  // and type-masked passes fall back to discarding in the fragment shader.
+  bool type_groups_valid = true;
+  std::vector<Draw> draws;
+
+  // As the masked fragment shader sees it: ids outside the table are kStructure.
+  PartType partType(PartId id) const { return id < part_types.size() ? part_types[id] : PartType::kStructure; }
+  // GL 4.5 / ARB_clip_control, which libOSMesa does not export as a symbol.
+  void (*clip_control)(GLenum origin, GLenum depth) = nullptr;
 
   void makeCurrent() {
     if (!OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 4, 4)) {
       throw RenderError("render: OSMesaMakeCurrent failed");
     }
+  }
+
+  // The level of detail at `distance` [m, before lod_distance_scale]: 0..lods-1 are the scene's
+  // LODs, lods.size() + t the thinned LOD t. Never decreases with distance.
+  std::size_t levelAt(const GpuChunk& chunk, double distance) const {
+    const double lod_distance = distance * params.lod_distance_scale;
+    std::size_t level = 0;
+    while (level + 1 < chunk.lods.size() && lod_distance > chunk.lod_max_distance_m[level]) ++level;
+    for (std::size_t t = 0; t < chunk.thinned.size(); ++t) {
+      if (lod_distance >= params.thinned_lods[t].from_distance_m && !chunk.thinned[t].alias) level = chunk.lods.size() + t;
+    }
+    return level;
+  }
+  const GpuMesh& levelMesh(const GpuChunk& chunk, std::size_t level) const {
+    return level < chunk.lods.size() ? chunk.lods[level] : chunk.thinned[level - chunk.lods.size()];
   }
 
   Framebuffer& framebuffer(int w, int h) {
@@ -295,7 +424,6 @@ struct OsmesaRenderer::Impl {
     };
     makeTarget(&fb.color, GL_RGBA8, GL_COLOR_ATTACHMENT0);
     makeTarget(&fb.part, GL_R32UI, GL_COLOR_ATTACHMENT1);
-    makeTarget(&fb.depth_linear, GL_R32F, GL_COLOR_ATTACHMENT2);
     makeTarget(&fb.depth_buffer, GL_DEPTH_COMPONENT32F, GL_DEPTH_ATTACHMENT);
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE) {
@@ -336,30 +464,73 @@ struct OsmesaRenderer::Impl {
       in_cell.emplace(key, index);
       return index;
     };
-    // Triangles grouped by the cell of their centroid (stable order inside a cell).
+    // Triangles grouped by cell (stable order inside a cell). A small part (extent up to half a
+    // cell: leaves, fruit, twigs) goes whole to the cell of its triangle-corner centroid, which
+    // thinLeaves' scaling about that same centroid does not move: the part lands in the same cell
+    // at every LOD, so choosing LODs per cell never draws half a leaf, or a leaf twice. Larger
+    // parts are split by triangle centroid.
     const float cell = params.cull_cell_size_m;
+    auto keyOf = [cell](const Eigen::Vector3f& p) {
+      return std::array<int, 3>{static_cast<int>(std::floor(p.x() / cell)), static_cast<int>(std::floor(p.y() / cell)),
+                                static_cast<int>(std::floor(p.z() / cell))};
+    };
+    struct PartExtent {
+      Eigen::AlignedBox3f box;
+      Eigen::Vector3f corner_sum = Eigen::Vector3f::Zero();
+      int corners = 0;
+    };
+    std::unordered_map<PartId, PartExtent> parts;
+    if (cell > 0.0f) {
+      for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+        PartExtent& e = parts[mesh.triangle_part_ids[t]];
+        for (int k = 0; k < 3; ++k) {
+          e.box.extend(mesh.vertices_m[mesh.triangles[t][k]]);
+          e.corner_sum += mesh.vertices_m[mesh.triangles[t][k]];
+        }
+        e.corners += 3;
+      }
+    }
     std::map<std::array<int, 3>, std::vector<std::size_t>> by_cell;
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
       std::array<int, 3> key{0, 0, 0};
       if (cell > 0.0f) {
-        const Eigen::Vector3f c = (mesh.vertices_m[mesh.triangles[t][0]] + mesh.vertices_m[mesh.triangles[t][1]] +
-                                   mesh.vertices_m[mesh.triangles[t][2]]) / 3.0f;
-        for (int k = 0; k < 3; ++k) key[k] = static_cast<int>(std::floor(c[k] / cell));
+        const PartExtent& e = parts[mesh.triangle_part_ids[t]];
+        if (e.box.sizes().maxCoeff() <= 0.5f * cell) {
+          key = keyOf(e.corner_sum / static_cast<float>(e.corners));
+        } else {
+          key = keyOf((mesh.vertices_m[mesh.triangles[t][0]] + mesh.vertices_m[mesh.triangles[t][1]] +
+                       mesh.vertices_m[mesh.triangles[t][2]]) / 3.0f);
+        }
       }
       by_cell[key].push_back(t);
     }
     GpuMesh g;
-    for (const auto& kv : by_cell) {
+    for (auto& kv : by_cell) {
+      std::stable_sort(kv.second.begin(), kv.second.end(), [&](std::size_t a, std::size_t b) {
+        return partType(mesh.triangle_part_ids[a]) < partType(mesh.triangle_part_ids[b]);
+      });
       GpuCell c;
+      if (cell > 0.0f) {
+        const Eigen::Vector3f lo(kv.first[0] * cell, kv.first[1] * cell, kv.first[2] * cell);
+        c.grid_box = Eigen::AlignedBox3f(lo, lo + Eigen::Vector3f::Constant(cell));
+      }
       in_cell.clear();
       c.first_vertex = static_cast<GLuint>(vertices.size());
       c.first_index = static_cast<GLsizei>(indices.size());
       for (std::size_t t : kv.second) {
         const PartId part = mesh.triangle_part_ids[t];
+        IndexRange& group = c.by_type[static_cast<int>(partType(part))];
+        if (group.index_count == 0) {
+          group.first_index = static_cast<GLsizei>(indices.size());
+          group.first_vertex = static_cast<GLuint>(vertices.size());
+        }
         for (int k = 0; k < 3; ++k) {
           indices.push_back(emit(mesh.triangles[t][k], part));
           c.bounds.extend(mesh.vertices_m[mesh.triangles[t][k]]);
         }
+        group.index_count += 3;
+        // A vertex belongs to one part, so to one type: the group's vertices are contiguous.
+        group.last_vertex = static_cast<GLuint>(vertices.size()) - 1;
       }
       c.index_count = static_cast<GLsizei>(indices.size()) - c.first_index;
       c.last_vertex = static_cast<GLuint>(vertices.size()) - 1;
@@ -404,8 +575,8 @@ struct OsmesaRenderer::Impl {
     }
     for (auto& kv : framebuffers) {
       Framebuffer& fb = kv.second;
-      GLuint rbs[4] = {fb.color, fb.part, fb.depth_linear, fb.depth_buffer};
-      glDeleteRenderbuffers(4, rbs);
+      GLuint rbs[3] = {fb.color, fb.part, fb.depth_buffer};
+      glDeleteRenderbuffers(3, rbs);
       glDeleteFramebuffers(1, &fb.fbo);
     }
     if (part_type_texture) glDeleteTextures(1, &part_type_texture);
@@ -440,6 +611,11 @@ OsmesaRenderer::OsmesaRenderer(const RendererParams& params) : impl_(new Impl) {
     throw RenderError(s.str());
   }
   impl_->makeCurrent();
+  impl_->clip_control = reinterpret_cast<void (*)(GLenum, GLenum)>(OSMesaGetProcAddress("glClipControl"));
+  if (!impl_->clip_control) {
+    throw RenderError("render: the OpenGL context lacks glClipControl (GL 4.5 / ARB_clip_control, Mesa >= 17), "
+                      "needed for the reversed-Z depth buffer");
+  }
   impl_->program = linkProgram(false);
   impl_->masked_program = linkProgram(true);
   glGenBuffers(1, &impl_->part_type_buffer);
@@ -480,6 +656,8 @@ std::size_t OsmesaRenderer::addChunk(const Eigen::AlignedBox3f& bounds, const st
     // as little as leaf count (an almond's LOD0 is ~40 % branch triangles).
     const std::size_t source = lods.size() - 1;
     TriangleMesh thin = thinLeaves(lods[source], impl_->part_types, t.leaf_keep_fraction);
+    if (t.octahedral_fruit) thin = octahedralFruit(thin, impl_->part_types);
+    if (thin.triangleCount() > 0) chunk.bounds.extend(thin.bounds());  // enlarged leaves reach out
     if (thin.triangleCount() == lods[source].triangleCount()) {
       GpuMesh alias;
       alias.alias = true;
@@ -506,6 +684,7 @@ void OsmesaRenderer::setPartTypes(const std::vector<PartType>& type_by_part_id) 
   glBindTexture(GL_TEXTURE_BUFFER, impl_->part_type_texture);
   glTexBuffer(GL_TEXTURE_BUFFER, GL_R8UI, impl_->part_type_buffer);
   impl_->part_type_count = static_cast<GLsizei>(type_by_part_id.size());
+  if (!impl_->chunks.empty() && type_by_part_id != impl_->part_types) impl_->type_groups_valid = false;
   impl_->part_types = type_by_part_id;
   checkGl("part type upload");
 }
@@ -524,28 +703,42 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   if (!why.empty()) throw RenderError("render: camera '" + camera.name + "': " + why);
   if (!world_T_optical.matrix().allFinite()) throw RenderError("render: camera '" + camera.name + "': pose is not finite");
   Impl& d = *impl_;
+  using Clock = std::chrono::steady_clock;
+  auto seconds_since = [](Clock::time_point& t) {
+    const Clock::time_point now = Clock::now();
+    const double s = std::chrono::duration<double>(now - t).count();
+    t = now;
+    return s;
+  };
+  Clock::time_point t = Clock::now();
+  double clear_s = 0.0;
   d.makeCurrent();
   const int w = camera.width_px, h = camera.height_px;
   Framebuffer& fb = d.framebuffer(w, h);
   glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo);
-  const GLenum buffers[3] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1, GL_COLOR_ATTACHMENT2};
-  glDrawBuffers(3, buffers);
+  // Only the requested images are written (an unbound attachment costs llvmpipe nothing per fragment).
+  const GLenum buffers[2] = {request.rgb ? GLenum(GL_COLOR_ATTACHMENT0) : GLenum(GL_NONE),
+                             request.instance ? GLenum(GL_COLOR_ATTACHMENT1) : GLenum(GL_NONE)};
+  glDrawBuffers(2, buffers);
   glViewport(0, 0, w, h);
+  d.clip_control(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
   glEnable(GL_DEPTH_TEST);
-  glDepthFunc(GL_LESS);
+  glDepthFunc(GL_GREATER);  // reversed Z
   glDisable(GL_CULL_FACE);  // leaves are single-sided quads seen from both sides
   glDisable(GL_BLEND);
   const float sky[4] = {d.params.sky_color.r / 255.0f, d.params.sky_color.g / 255.0f, d.params.sky_color.b / 255.0f, 1.0f};
   const GLuint no_part[4] = {kNoPart, 0, 0, 0};
-  const float nan4[4] = {std::numeric_limits<float>::quiet_NaN(), 0, 0, 0};
-  const float far_depth = 1.0f;
-  glClearBufferfv(GL_COLOR, 0, sky);
-  glClearBufferuiv(GL_COLOR, 1, no_part);
-  glClearBufferfv(GL_COLOR, 2, nan4);
+  const float far_depth = 0.0f;  // reversed Z
+  if (request.rgb) glClearBufferfv(GL_COLOR, 0, sky);
+  if (request.instance) glClearBufferuiv(GL_COLOR, 1, no_part);
   glClearBufferfv(GL_DEPTH, 0, &far_depth);
+  clear_s = seconds_since(t);
 
   const bool masked = request.part_type_mask != 0xFFFFFFFFu;
-  const GLuint program = masked ? d.masked_program : d.program;
+  // Masked passes draw only the masked types' triangle groups; the discarding program is needed
+  // only when the groups are stale.
+  const bool draw_groups = masked && d.type_groups_valid;
+  const GLuint program = (masked && !draw_groups) ? d.masked_program : d.program;
   glUseProgram(program);
   const Eigen::Isometry3d optical_T_world = world_T_optical.inverse();
   const Eigen::Matrix4f view = optical_T_world.matrix().cast<float>();
@@ -558,7 +751,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   glUniform3fv(glGetUniformLocation(program, "u_camera_w"), 1, camera_w.data());
   glUniform1f(glGetUniformLocation(program, "u_ambient"), d.params.ambient);
   glUniform1f(glGetUniformLocation(program, "u_diffuse"), d.params.diffuse);
-  if (masked) {
+  if (masked && !draw_groups) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_BUFFER, d.part_type_texture);
     glUniform1i(glGetUniformLocation(program, "u_part_types"), 0);
@@ -587,60 +780,105 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   frame.width_px = w;
   frame.height_px = h;
   frame.stats.chunks_total = d.chunks.size();
-  struct Draw {
-    double distance;
-    const GpuMesh* mesh;
-    const GpuCell* cell;  // nullptr: the whole mesh
+  std::vector<Draw>& draws = d.draws;  // reused: no allocation per frame
+  draws.clear();
+  const bool lod = d.params.level_of_detail && !request.full_detail;
+  // Per-cell LODs need the cells' grid (cull_cell_size_m > 0) and are chosen among visible cells.
+  const bool lod_per_cell = lod && d.params.frustum_culling && d.params.cull_cell_size_m > 0.0f;
+  auto distanceTo = [&camera_w](const Eigen::AlignedBox3f& box) {
+    const Eigen::Vector3d c = camera_w.cast<double>();
+    return (c.cwiseMax(box.min().cast<double>()).cwiseMin(box.max().cast<double>()) - c).norm();
   };
-  std::vector<Draw> draws;
   for (const GpuChunk& chunk : d.chunks) {
-    const Eigen::Vector3d lo = chunk.bounds.min().cast<double>(), hi = chunk.bounds.max().cast<double>();
-    const Eigen::Vector3d nearest = camera_w.cast<double>().cwiseMax(lo).cwiseMin(hi);
-    const double distance = (nearest - camera_w.cast<double>()).norm();
     if (d.params.frustum_culling && boxOutside(planes, chunk.bounds)) continue;
-    const GpuMesh* chosen = &chunk.lods[0];
-    if (d.params.level_of_detail && !request.full_detail) {
-      const double lod_distance = distance * d.params.lod_distance_scale;
-      std::size_t lod = 0;
-      while (lod + 1 < chunk.lods.size() && lod_distance > chunk.lod_max_distance_m[lod]) ++lod;
-      chosen = &chunk.lods[lod];
-      for (std::size_t t = 0; t < chunk.thinned.size(); ++t) {
-        if (lod_distance >= d.params.thinned_lods[t].from_distance_m && !chunk.thinned[t].alias) chosen = &chunk.thinned[t];
+    const double distance = distanceTo(chunk.bounds);
+    bool drawn = false;
+    auto addCells = [&](const GpuMesh& mesh, std::size_t level) {
+      for (const GpuCell& cell : mesh.cells) {
+        if (lod_per_cell && d.levelAt(chunk, distanceTo(cell.grid_box)) != level) continue;
+        if (boxOutside(planes, cell.bounds)) continue;
+        draws.push_back({distanceTo(cell.bounds), &mesh, &cell});
+        drawn = true;
       }
+    };
+    if (lod_per_cell) {
+      // Levels only grow with distance, so the cells' levels lie between those of the chunk's
+      // nearest point and of its farthest corner.
+      const Eigen::Vector3f c = camera_w;
+      const Eigen::Vector3f far_corner((c.x() - chunk.bounds.min().x() > chunk.bounds.max().x() - c.x()) ? chunk.bounds.min().x() : chunk.bounds.max().x(),
+                                       (c.y() - chunk.bounds.min().y() > chunk.bounds.max().y() - c.y()) ? chunk.bounds.min().y() : chunk.bounds.max().y(),
+                                       (c.z() - chunk.bounds.min().z() > chunk.bounds.max().z() - c.z()) ? chunk.bounds.min().z() : chunk.bounds.max().z());
+      // A cell's grid cube contains a point of the chunk (its parts' centroids) but may reach up
+      // to one cube diagonal beyond the chunk's bounds, nearer or farther.
+      const double diagonal = std::sqrt(3.0) * d.params.cull_cell_size_m;
+      const std::size_t first = d.levelAt(chunk, std::max(0.0, distance - diagonal));
+      const std::size_t last = d.levelAt(chunk, (far_corner - c).norm() + diagonal);
+      for (std::size_t level = first; level <= last; ++level) {
+        const GpuMesh& mesh = d.levelMesh(chunk, level);
+        if (mesh.index_count > 0 && !mesh.alias) addCells(mesh, level);
+      }
+      frame.stats.chunks_drawn += drawn;
+      continue;
     }
-    const GpuMesh& mesh = *chosen;
+    const GpuMesh& mesh = lod ? d.levelMesh(chunk, d.levelAt(chunk, distance)) : chunk.lods[0];
     if (mesh.index_count == 0) continue;
     ++frame.stats.chunks_drawn;
     if (!d.params.frustum_culling) {
       draws.push_back({distance, &mesh, nullptr});
       continue;
     }
-    for (const GpuCell& cell : mesh.cells) {
-      if (boxOutside(planes, cell.bounds)) continue;
-      const Eigen::Vector3f near_point = camera_w.cwiseMax(cell.bounds.min()).cwiseMin(cell.bounds.max());
-      draws.push_back({(near_point - camera_w).norm(), &mesh, &cell});
-    }
+    addCells(mesh, 0);
   }
   // Front to back, so that early depth testing rejects most of the canopy's overdraw.
   std::stable_sort(draws.begin(), draws.end(), [](const Draw& a, const Draw& b) { return a.distance < b.distance; });
+  frame.stats.cull_s = seconds_since(t);
+  const double draw_cpu_start = threadCpuSeconds();
   GLuint bound_vao = 0;
+  // llvmpipe bins triangles on this thread and rasterises a binned scene on its own threads only
+  // when the scene is flushed: flushing every few thousand triangles lets the rasteriser work on
+  // the near cells while this thread bins the far ones (without it the two phases run one after
+  // the other and one core idles during binning).
+  const auto flush_every = static_cast<std::size_t>(d.params.raster_flush_triangles);
+  std::size_t next_flush = flush_every;
+  auto drawRange = [&frame](const IndexRange& r) {
+    if (r.index_count == 0) return;
+    glDrawRangeElements(GL_TRIANGLES, r.first_vertex, r.last_vertex, r.index_count, GL_UNSIGNED_INT,
+                        reinterpret_cast<void*>(static_cast<std::size_t>(r.first_index) * sizeof(std::uint32_t)));
+    frame.stats.triangles_drawn += static_cast<std::size_t>(r.index_count / 3);
+  };
+  auto drawCell = [&](const GpuCell& cell) {
+    if (!draw_groups) {
+      drawRange(cell);
+      return;
+    }
+    for (int type = 0; type < kPartTypeCount; ++type) {
+      if ((request.part_type_mask >> type) & 1u) drawRange(cell.by_type[type]);
+    }
+  };
   for (const Draw& draw : draws) {
     if (draw.mesh->vao != bound_vao) {
       glBindVertexArray(draw.mesh->vao);
       bound_vao = draw.mesh->vao;
     }
-    if (!draw.cell) {
+    if (draw.cell) {
+      drawCell(*draw.cell);
+    } else if (draw_groups) {
+      for (const GpuCell& cell : draw.mesh->cells) drawCell(cell);
+    } else {
       glDrawElements(GL_TRIANGLES, draw.mesh->index_count, GL_UNSIGNED_INT, nullptr);
       frame.stats.triangles_drawn += draw.mesh->triangle_count;
-    } else {
-      const GpuCell& cell = *draw.cell;
-      glDrawRangeElements(GL_TRIANGLES, cell.first_vertex, cell.last_vertex, cell.index_count, GL_UNSIGNED_INT,
-                          reinterpret_cast<void*>(static_cast<std::size_t>(cell.first_index) * sizeof(std::uint32_t)));
-      frame.stats.triangles_drawn += static_cast<std::size_t>(cell.index_count / 3);
+    }
+    if (flush_every > 0 && frame.stats.triangles_drawn >= next_flush) {
+      glFlush();
+      next_flush = frame.stats.triangles_drawn + flush_every;
     }
   }
   glBindVertexArray(0);
   checkGl("draw");
+  frame.stats.draw_s = clear_s + seconds_since(t);
+  frame.stats.draw_cpu_s = threadCpuSeconds() - draw_cpu_start;
+  glFinish();
+  frame.stats.finish_s = seconds_since(t);
 
   // GL row 0 is image row 0 because the projection flips y; no copy-flip needed. Each attachment
   // is read in its storage format (llvmpipe's fast path); RGBA -> RGB is packed here.
@@ -650,6 +888,18 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
     d.rgba_scratch.resize(n * 4);
     glReadBuffer(GL_COLOR_ATTACHMENT0);
     glReadPixels(0, 0, w, h, GL_RGBA, GL_UNSIGNED_BYTE, d.rgba_scratch.data());
+  }
+  if (request.instance) {
+    frame.instance.resize(n);
+    glReadBuffer(GL_COLOR_ATTACHMENT1);
+    glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, frame.instance.data());
+  }
+  if (request.depth) {
+    frame.depth_m.resize(n);
+    glReadPixels(0, 0, w, h, GL_DEPTH_COMPONENT, GL_FLOAT, frame.depth_m.data());
+  }
+  frame.stats.readback_s = seconds_since(t);
+  if (request.rgb) {
     frame.rgb.resize(n * 3);
     const std::uint8_t* src = d.rgba_scratch.data();
     std::uint8_t* dst = frame.rgb.data();
@@ -659,21 +909,20 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
       dst[2] = src[2];
     }
   }
-  if (request.instance) {
-    frame.instance.resize(n);
-    glReadBuffer(GL_COLOR_ATTACHMENT1);
-    glReadPixels(0, 0, w, h, GL_RED_INTEGER, GL_UNSIGNED_INT, frame.instance.data());
-  }
   if (request.depth) {
-    frame.depth_m.resize(n);
-    glReadBuffer(GL_COLOR_ATTACHMENT2);
-    glReadPixels(0, 0, w, h, GL_RED, GL_FLOAT, frame.depth_m.data());
-    const float near_m = static_cast<float>(camera.near_m), far_m = static_cast<float>(camera.far_m);
+    // Window depth -> z in one pass (see projectionMatrix), NaN outside [near_m, far_m] and where
+    // nothing was hit (d = 0, the cleared value, even when far_m = view distance). In double so
+    // that the only error is the buffer's own (~1e-7 relative).
+    const double n_clip = camera.clip_near_m, f_clip = camera.view_distance_m;
+    const double nf = n_clip * f_clip, f_minus_n = f_clip - n_clip;
+    const double near_m = camera.near_m, far_m = camera.far_m;
     const float nan = std::numeric_limits<float>::quiet_NaN();
-    for (float& z : frame.depth_m) {
-      if (!(z >= near_m && z <= far_m)) z = nan;
+    for (float& value : frame.depth_m) {
+      const double z = nf / (static_cast<double>(value) * f_minus_n + n_clip);
+      value = (value > 0.0f && z >= near_m && z <= far_m) ? static_cast<float>(z) : nan;
     }
   }
+  frame.stats.post_s = seconds_since(t);
   glBindFramebuffer(GL_FRAMEBUFFER, 0);
   checkGl("read back");
   return frame;

@@ -26,10 +26,13 @@ class RenderError : public std::runtime_error {
 /// A renderer-made level of detail: beyond from_distance_m, a chunk is drawn from a copy of its
 /// coarsest scene LOD in which only a deterministic subset of the leaves is kept, each enlarged about its
 /// centre to keep the canopy's covered area (leaf area / keep fraction). Kept leaves keep their
-/// ids; fruit, wood and everything else are untouched.
+/// ids; fruit is kept (as octahedra with octahedral_fruit), wood and everything else untouched.
 struct ThinnedLodParams {
-  float from_distance_m = 10.0f;   ///< chunk distance (after lod_distance_scale) where it starts [m]
+  float from_distance_m = 10.0f;   ///< cell distance (after lod_distance_scale) where it starts [m]
   float leaf_keep_fraction = 0.3f; ///< in (0, 1]
+  /// Each fruit drawn as an octahedron over its extent (octahedralFruit): 8 triangles instead of
+  /// 20-80 for what is a few pixels at these distances.
+  bool octahedral_fruit = true;
 };
 
 struct RendererParams {
@@ -39,13 +42,17 @@ struct RendererParams {
   Rgb8 sky_color{150, 195, 235};    ///< where nothing is hit
   bool frustum_culling = true;      ///< skip chunks outside the view frustum (its far plane is at view_distance_m along the axis)
   bool level_of_detail = true;      ///< false: always draw lods[0]
-  /// Meshes are split at upload into cubic cells of this side [m], each culled on its own (0: whole chunks).
+  /// Meshes are split at upload into cubic cells of this side [m], each culled and given its level
+  /// of detail on its own (0: whole chunks, LOD by chunk distance).
   float cull_cell_size_m = 2.0f;
   /// Chunk distances are multiplied by this before choosing a LOD: > 1 switches to coarser LODs
   /// nearer (a speed/quality knob that needs no scene rebuild).
   float lod_distance_scale = 1.0f;
   /// Ascending from_distance_m. Needs part types (setPartTypes) before addChunk to find leaves.
   std::vector<ThinnedLodParams> thinned_lods{{8.0f, 0.3f}, {16.0f, 0.1f}};
+  /// glFlush after every this many triangles of a frame (0: only at the end), so that llvmpipe's
+  /// rasteriser threads shade the first cells while the calling thread bins the next ones.
+  int raster_flush_triangles = 20000;
   int gl_major_version = 3;         ///< requested core-profile version (>= 3.3 needed)
   int gl_minor_version = 3;
   /// Exported as LP_NUM_THREADS (llvmpipe rasteriser threads) when that variable is unset; 0 leaves it.
@@ -70,12 +77,28 @@ struct RenderStats {
   std::size_t chunks_total = 0;
   std::size_t chunks_drawn = 0;
   std::size_t triangles_drawn = 0;  ///< sum over drawn chunks of the chosen LOD's triangle count
+  /// Wall time of the frame's phases [s], for benchmarks (never asserted: it depends on the machine).
+  /// In llvmpipe, draw calls run the vertex shader and bin triangles on the calling thread;
+  /// rasterisation and fragment shading run on the LP_NUM_THREADS threads until glFinish.
+  double cull_s = 0.0;      ///< culling, LOD choice, sorting
+  double draw_s = 0.0;      ///< glClear + draw calls (vertex work)
+  double draw_cpu_s = 0.0;  ///< CPU time of the calling thread in those draw calls [s] (insensitive to other load)
+  double finish_s = 0.0;    ///< glFinish (fragment work)
+  double readback_s = 0.0;  ///< glReadPixels of the requested attachments
+  double post_s = 0.0;      ///< RGBA -> RGB packing, depth range -> NaN
 };
 
 /// The thinned copy of `mesh` (see ThinnedLodParams): leaf parts (by `type_by_part_id`) kept with
 /// probability keep_fraction by a hash of their id, kept leaves scaled by 1/sqrt(keep_fraction)
 /// about their vertex centroid.
 TriangleMesh thinLeaves(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id, float keep_fraction);
+
+/// `mesh` with every fruit part (by `type_by_part_id`) replaced by an octahedron of 8 triangles
+/// centred on the fruit's bounding box, its vertices on the box's axes at 1.3 x the half extents
+/// (an octahedron of vertex radius 1.3 r covers about the pixels of a sphere of radius r, averaged
+/// over view directions), with the fruit's mean colour and radial normals. Ids are kept; other
+/// parts are untouched.
+TriangleMesh octahedralFruit(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id);
 
 /// Images of one frame, row-major from the top-left pixel. Empty vectors for images not requested.
 struct RenderedFrame {
