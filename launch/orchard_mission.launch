@@ -17,7 +17,7 @@
   <arg name="run_dir" default="$(env HOME)/.ros/agri_fly/runs/mission"/>
   <arg name="planner" default="depth_planner" doc="runs launch/planners/NAME.launch"/>
   <arg name="planner_launch" default="$(find agri_fly)/launch/planners/$(arg planner).launch"/>
-  <arg name="nodelets" default="false"/>
+  <arg name="nodelets" default="true" doc="sim, estimator and controller in one nodelet thread (false: separate processes, the same flight, slower)"/>
   <arg name="airframe" default="large_quad"/>
   <arg name="cameras_config" default="$(find agri_fly)/config/cameras.yaml"/>
   <arg name="sensors_config" default="$(find agri_fly)/config/sensors.yaml"/>

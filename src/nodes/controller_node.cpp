@@ -1,6 +1,6 @@
 // controller node: see controller_node.h.
-#include "startup_failure.h"
 #include "controller_node.h"
+#include "startup_failure.h"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "controller");

@@ -25,7 +25,6 @@
 #include <optional>
 #include <memory>
 
-#include "startup_failure.h"
 #include "agri_fly/common/polynomial_trajectory.h"
 #include "agri_fly/common/random.h"
 #include "agri_fly/common/rigid_body_state.h"
@@ -34,6 +33,7 @@
 #include "agri_fly/planning/planner_config.h"
 #include "lockstep_ready.h"
 #include "ros_conversions.h"
+#include "startup_failure.h"
 
 namespace agri_fly {
 namespace {

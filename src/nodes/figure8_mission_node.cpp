@@ -11,7 +11,6 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "startup_failure.h"
 #include "agri_fly/common/tick_clock.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/dynamics/airframe.h"
@@ -19,6 +18,7 @@
 #include "agri_fly/mission/flight_log.h"
 #include "lockstep_ready.h"
 #include "ros_conversions.h"
+#include "startup_failure.h"
 
 namespace agri_fly {
 namespace {

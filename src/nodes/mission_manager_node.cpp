@@ -12,7 +12,6 @@
 #include <nav_msgs/Odometry.h>
 #include <nav_msgs/Path.h>
 #include <ros/callback_queue.h>
-#include <ros/package.h>
 #include <ros/ros.h>
 #include <std_msgs/UInt32.h>
 
@@ -23,7 +22,6 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "startup_failure.h"
 #include "agri_fly/common/tick_clock.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/dynamics/airframe.h"
@@ -31,10 +29,10 @@
 #include "agri_fly/mission/mission_manager.h"
 #include "agri_fly/mission/mission_scene_check.h"
 #include "agri_fly/mission/mission_spec.h"
-#include "agri_fly/plants/plant_factory.h"
-#include "agri_fly/scene/scene.h"
 #include "lockstep_ready.h"
+#include "scene_param.h"
 #include "ros_conversions.h"
+#include "startup_failure.h"
 
 namespace agri_fly {
 namespace {
@@ -101,6 +99,19 @@ class MissionManagerNode {
   }
 
   bool finished() const { return written_; }
+
+  /// Writes the report once the mission is over and the ground truth up to its last tick is in
+  /// (it comes on its own connection and may lag the estimate; without the wait the tail of
+  /// ground_truth.csv would depend on timing). Call between callbacks.
+  void writeReportWhenDue() {
+    if (report_due_s_ < 0.0 || written_) return;
+    const bool truth_in = !truth_.empty() && truth_.back().stamp_s >= report_due_s_ - 1e-9 &&
+                          (clearance_sub_.getNumPublishers() == 0 || last_clearance_s_ >= report_due_s_ - 0.0101);
+    if (!truth_in && std::chrono::steady_clock::now() < report_deadline_) return;
+    if (!truth_in) ROS_WARN("mission_manager: ground truth up to %.3f s did not arrive; the log ends early", report_due_s_);
+    while (!truth_.empty() && truth_.back().stamp_s > report_due_s_ + 1e-9) truth_.pop_back();
+    writeReport(report_due_s_);
+  }
   int exitCode() const { return manager_.succeeded() ? 0 : 2; }
 
  private:
@@ -112,14 +123,9 @@ class MissionManagerNode {
   // With a `scene` parameter, waypoints off the ground or in the wood stop the mission before it
   // starts (ConfigError naming the mission file and the waypoint).
   void checkAgainstScene(const ros::NodeHandle& pnh) {
-    std::string scene_name;
-    if (!pnh.getParam("scene", scene_name) || scene_name.empty()) return;
-    const std::string package = ros::package::getPath("agri_fly");
-    std::string scenes_dir = package + "/scenes", models_dir = package + "/models";
-    pnh.getParam("scenes_dir", scenes_dir);
-    pnh.getParam("models_dir", models_dir);
-    const Scene scene = Scene::load(scene_name, scenes_dir, PlantFactory(models_dir));
-    const std::string problem = checkMissionInScene(spec_, scene, config_.scene_check);
+    const std::unique_ptr<Scene> scene = loadSceneParam(pnh);
+    if (!scene) return;
+    const std::string problem = checkMissionInScene(spec_, *scene, config_.scene_check);
     if (!problem.empty()) {
       const auto colon = problem.find(": ");
       throw ConfigError(ros_conversions::requiredParam(pnh, "mission"), problem.substr(0, colon), problem.substr(colon + 2));
@@ -127,6 +133,8 @@ class MissionManagerNode {
   }
 
   void onClearance(const agri_fly::Clearance::ConstPtr& msg) {
+    last_clearance_s_ = msg->header.stamp.toSec();
+    if (report_due_s_ >= 0.0 && last_clearance_s_ > report_due_s_ + 1e-9) return;  // after the mission
     if (!std::isfinite(msg->clearance_m) || msg->clearance_m >= min_clearance_m_) return;
     min_clearance_m_ = msg->clearance_m;
     min_clearance_stamp_s_ = msg->header.stamp.toSec();
@@ -199,7 +207,7 @@ class MissionManagerNode {
   }
 
   void processReadyTicks() {
-    while (!estimates_.empty() && !written_) {
+    while (!estimates_.empty() && report_due_s_ < 0.0) {
       const auto& [stamp_ns, msg] = *estimates_.begin();
       const double t = msg->header.stamp.toSec();
       if (!diagnosticsReady(t)) return;  // its planner answers will come (lockstep contract)
@@ -217,7 +225,10 @@ class MissionManagerNode {
       const MissionCommand c = manager_.tick(in);
       publish(c, msg->header.stamp);
       estimates_.erase(estimates_.begin());
-      if (manager_.finished()) writeReport(t);
+      if (manager_.finished()) {
+        report_due_s_ = t;
+        report_deadline_ = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      }
     }
   }
 
@@ -324,6 +335,9 @@ class MissionManagerNode {
   int consecutive_fallbacks_ = 0;
   bool seen_ok_ = false;
   bool written_ = false;
+  double report_due_s_ = -1.0;
+  double last_clearance_s_ = -1.0;  // the mission's last tick, once it is over [s]
+  std::chrono::steady_clock::time_point report_deadline_;
   std::string last_status_text_;
 };
 
@@ -335,7 +349,10 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh, pnh("~");
   try {
     agri_fly::MissionManagerNode node(nh, pnh);
-    while (ros::ok() && !node.finished()) ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.05));
+    while (ros::ok() && !node.finished()) {
+      ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.05));
+      node.writeReportWhenDue();
+    }
     return node.exitCode();
   } catch (const std::exception& e) {
     ROS_FATAL("mission_manager: %s", e.what());

@@ -32,6 +32,7 @@
 #include "agri_fly/scene/scene.h"
 #include "agri_fly/simulation/vehicle_simulator.h"
 #include "ros_conversions.h"
+#include "scene_param.h"
 
 namespace agri_fly {
 namespace sim_node {
@@ -212,20 +213,14 @@ class QuadcopterSimNode {
   // With a `scene` parameter the vehicle sphere is checked against the scene's trunks, branches
   // and structures (the ground is the dynamics' own contact model).
   void loadSceneForCollisions(const ros::NodeHandle& pnh) {
-    std::string scene;
-    if (!pnh.getParam("scene", scene) || scene.empty()) return;
-    const std::string package = ros::package::getPath("agri_fly");
-    std::string scenes_dir = package + "/scenes", models_dir = package + "/models";
-    pnh.getParam("scenes_dir", scenes_dir);
-    pnh.getParam("models_dir", models_dir);
-    const PlantFactory factory(models_dir);
-    scene_ = std::make_unique<Scene>(Scene::load(scene, scenes_dir, factory));
+    scene_ = loadSceneParam(pnh);
+    if (!scene_) return;
     sim_.setObstacleQuery([this](const Eigen::Vector3d& c, double r) -> std::optional<ObstacleContact> {
       const auto contact = scene_->sphereCollision(c.cast<float>(), static_cast<float>(r));
       if (!contact || contact->type == PartType::kGround) return std::nullopt;
       return ObstacleContact{contact->part_id, contact->plant_id, contact->type, contact->penetration_m};
     });
-    ROS_INFO("quadcopter_sim: collisions against scene '%s' (%zu plants)", scene.c_str(), scene_->plants().size());
+    ROS_INFO("quadcopter_sim: collisions against scene '%s' (%zu plants)", scene_->params().name.c_str(), scene_->plants().size());
   }
 
   bool running() const { return ros::ok() && !stop_requested_; }

@@ -1,6 +1,6 @@
 // quadcopter_sim as a stand-alone process (see quadcopter_sim.h).
-#include "startup_failure.h"
 #include "quadcopter_sim.h"
+#include "startup_failure.h"
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "quadcopter_sim");

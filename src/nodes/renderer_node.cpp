@@ -26,7 +26,6 @@
 #include <memory>
 #include <optional>
 
-#include "startup_failure.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/render/camera_config.h"
@@ -37,6 +36,7 @@
 #include "agri_fly/render/sensor_effects.h"
 #include "agri_fly/scene/scene.h"
 #include "ros_conversions.h"
+#include "startup_failure.h"
 
 namespace agri_fly {
 namespace {

@@ -15,13 +15,13 @@
 #include <chrono>
 #include <memory>
 
-#include "startup_failure.h"
 #include "agri_fly/common/config_error.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/scene/scene.h"
 #include "agri_fly/scene/scene_export.h"
 #include "ros_conversions.h"
+#include "startup_failure.h"
 
 namespace agri_fly {
 namespace {

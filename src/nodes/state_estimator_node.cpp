@@ -1,6 +1,6 @@
 // state_estimator node: see state_estimator_node.h and docs/estimator.md.
-#include "startup_failure.h"
 #include "state_estimator_node.h"
+#include "startup_failure.h"
 
 #include <memory>
 

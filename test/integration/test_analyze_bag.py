@@ -225,12 +225,17 @@ def test_waypoints_from_a_mission_file_into_an_existing_folder(tmp_path):
     out = tmp_path / "existing"
     out.mkdir()
     (out / "keep.txt").write_text("user file")
-    for mission in (REPO / "config/missions/almond_orchard.json", REPO / "config/missions/almond_orchard.csv"):
+    waypoints = [[12.0, 3.35, 2.0], [27.0, 3.35, 1.5], [42.0, -3.35, 2.5]]
+    json_mission = tmp_path / "row.json"
+    json_mission.write_text(json.dumps({"name": "row", "waypoints": [{"position": w} for w in waypoints]}))
+    csv_mission = tmp_path / "row.csv"  # the original Agri-fly format
+    csv_mission.write_text("# x,y,z\n" + "".join(",".join(str(v) for v in w) + "\n" for w in waypoints))
+    for mission in (json_mission, csv_mission):
         result = run(bag, "--out", out, "--mission", mission)
         assert result.returncode == 0, result.stderr
         s = json.loads((out / "summary.json").read_text())
         assert s["waypoints_source"] == str(mission)
-        assert s["waypoints"] == [[12.0, 3.35, 2.0], [27.0, 3.35, 2.0], [42.0, 3.35, 2.0], [55.0, 3.35, 2.0]]
+        assert s["waypoints"] == waypoints
     assert (out / "keep.txt").read_text() == "user file"
     assert not [p for p in out.iterdir() if p.name.startswith(".")], "temporary folder left behind"
 

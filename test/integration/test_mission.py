@@ -69,12 +69,15 @@ def test_orchard_mission_completes_and_its_bag_analyses(ros_env, tmp_path):
 
 def test_same_seed_same_mission_other_seed_differs(ros_env, tmp_path):
     digests = []
-    for name, seed in (("a", 3), ("b", 3), ("c", 4)):
-        result, report = mission(ros_env, tmp_path / name, *NAV, f"mission:={SHORT}", f"seed:={seed}")
+    # The vehicle as one nodelet (the default) and as separate processes fly the same flight.
+    for name, seed, nodelets in (("a", 3, "true"), ("b", 3, "true"), ("c", 4, "true"), ("d", 3, "false")):
+        result, report = mission(ros_env, tmp_path / name, *NAV, f"mission:={SHORT}", f"seed:={seed}",
+                                 f"nodelets:={nodelets}")
         assert report and report["success"], result.stdout[-4000:]
         digests.append(digest(tmp_path / name / "ground_truth.csv"))
     assert digests[0] == digests[1]
     assert digests[0] != digests[2]
+    assert digests[0] == digests[3]
 
 
 def test_planner_swap(ros_env, tmp_path):
