@@ -55,6 +55,8 @@
     <param name="scene" value="$(arg scene)"/>
   </node>
 
+  <!-- The planner flies at the mission's speeds (max_speed_mps, a waypoint's speed). -->
+  <param name="$(arg planner)/mission" value="$(arg mission)"/>
   <include file="$(arg planner_launch)">
     <arg name="planner" value="$(arg planner)"/>
     <arg name="seed" value="$(arg seed)"/>

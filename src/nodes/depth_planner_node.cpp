@@ -32,6 +32,7 @@
 #include "agri_fly/planning/depth_pyramid_planner.h"
 #include "agri_fly/planning/planner_config.h"
 #include "lockstep_ready.h"
+#include "agri_fly/mission/mission_spec.h"
 #include "ros_conversions.h"
 #include "startup_failure.h"
 
@@ -91,6 +92,14 @@ NodeSettings loadSettings(const YamlReader& r) {
 
 class DepthPlannerNode {
  public:
+  /// The mission the goals come from: its speeds bound the plans (a waypoint's own `speed`, else
+  /// the mission's max_speed_mps), per camera axis. Read from the same file as the mission
+  /// manager's, so the bound is known before any goal and the flight stays deterministic.
+  void setMission(const MissionSpec& mission) {
+    mission_ = mission;
+    planner_.setMaxSpeedPerAxis(mission.max_speed_mps);
+  }
+
   DepthPlannerNode(ros::NodeHandle nh, const DepthPyramidPlannerParams& params, const NodeSettings& settings,
                    const Eigen::Isometry3d& base_from_camera)
       : ready_(nh, "depth_planner"), planner_(params), settings_(settings), base_from_camera_(base_from_camera) {
@@ -133,13 +142,25 @@ class DepthPlannerNode {
     ack_pub_.publish(ack);
   }
 
+  void applyMissionSpeed() {
+    if (!mission_) return;
+    double speed = mission_->max_speed_mps;
+    for (const MissionWaypoint& w : mission_->waypoints) {
+      if ((w.position_m - goal_).norm() < 1e-6 && w.speed_mps > 0.0) speed = std::min(w.speed_mps, speed);
+    }
+    planner_.setMaxSpeedPerAxis(speed);
+  }
+
   // The goal in force for a frame: the newest one whose effective time is not after the frame.
   void selectGoal(std::uint64_t frame_stamp) {
     auto it = goals_.upper_bound(frame_stamp);
     if (it == goals_.begin()) return;  // nothing in force yet: keep the current goal state
     --it;
     has_goal_ = it->second.has_value();
-    if (has_goal_) goal_ = *it->second;
+    if (has_goal_) {
+      goal_ = *it->second;
+      applyMissionSpeed();
+    }
     goals_.erase(goals_.begin(), it);
     goals_.erase(goals_.begin());
   }
@@ -409,6 +430,7 @@ class DepthPlannerNode {
   CameraIntrinsics intrinsics_;
   bool has_info_ = false;
   bool has_goal_ = false;
+  std::optional<MissionSpec> mission_;
   Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
   std::map<std::uint64_t, std::optional<Eigen::Vector3d>> goals_;  // by effective stamp [ns]
   ros::Publisher ack_pub_;
@@ -490,6 +512,15 @@ int main(int argc, char** argv) {
   }
   const Eigen::Isometry3d base_from_camera = agri_fly::cameraExtrinsic(settings);
   agri_fly::DepthPlannerNode node(nh, params, settings, base_from_camera);
+  std::string mission_path;
+  if (pnh.getParam("mission", mission_path) && !mission_path.empty()) {
+    try {
+      node.setMission(agri_fly::loadMissionFile(mission_path));
+    } catch (const std::exception& e) {
+      ROS_FATAL("depth_planner: %s", e.what());
+      return agri_fly::startupFailure();
+    }
+  }
   ROS_INFO("depth_planner: budget %d candidates, radius %.3f m, latency %.3f s, seed %llu", params.max_candidates,
            params.vehicle_radius_m, settings.plan_latency_s, static_cast<unsigned long long>(settings.seed));
   ros::spin();

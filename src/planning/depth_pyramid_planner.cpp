@@ -338,6 +338,12 @@ std::string DepthPyramidPlannerParams::validate() const {
   return why.str();
 }
 
+void DepthPyramidPlanner::setMaxSpeedPerAxis(double max_speed_mps) {
+  if (!(max_speed_mps >= 0.0) || !std::isfinite(max_speed_mps))
+    throw std::invalid_argument("max speed per axis must be finite and >= 0, got " + std::to_string(max_speed_mps));
+  params_.max_speed_per_axis_mps = max_speed_mps;
+}
+
 DepthPyramidPlanner::DepthPyramidPlanner(const DepthPyramidPlannerParams& params) : params_(params) {
   const std::string why = params.validate();
   if (!why.empty()) throw std::invalid_argument("DepthPyramidPlannerParams: " + why);

@@ -173,6 +173,9 @@ class DepthPyramidPlanner {
   const std::vector<DepthPyramid>& pyramids() const { return pyramids_; }
   const std::vector<RecordedCandidate>& recordedCandidates() const { return recorded_; }
   const DepthPyramidPlannerParams& params() const { return params_; }
+  /// Changes the speed bound per camera-frame axis (e.g. the mission's speed for the current
+  /// waypoint) [m/s]; 0 = none. Throws std::invalid_argument for a negative or non-finite value.
+  void setMaxSpeedPerAxis(double max_speed_mps);
 
  private:
   bool sectionFree(const detail::Quintics& trajectory, double t1, double t2);

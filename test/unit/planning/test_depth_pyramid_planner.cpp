@@ -431,5 +431,30 @@ TEST(DepthPyramidPlanner, TransformedSegmentMapsEveryPoint) {
   }
 }
 
+// The mission's speed reaches the plans: after setMaxSpeedPerAxis(v) no axis of the chosen
+// trajectory is faster than v anywhere (dense sampling), and the unbounded plan is faster.
+TEST(DepthPyramidPlanner, SpeedBoundSetAtRunTimeHoldsEverywhere) {
+  const CameraIntrinsics k = makeCamera(64, 48);
+  const std::vector<float> open(k.width * k.height, 9.0f);  // a far wall: free space up to it
+  DepthPyramidPlanner planner(DepthPyramidPlannerParams{});
+  auto peakAxisSpeed = [&](const PlanResult& r) {
+    double peak = 0.0;
+    const double T = r.trajectory.duration();
+    for (int i = 0; i <= 400; ++i) peak = std::max(peak, r.trajectory.velocity(T * i / 400).cwiseAbs().maxCoeff());
+    return peak;
+  };
+  const Eigen::Vector3d goal(0, 0, 50);
+  const PlanResult fast = planner.plan(view(open, k), k, PlannerStartState{}, kGravityCam, goal, 4);
+  ASSERT_FALSE(fast.fallback) << fast.fallback_reason;
+  planner.setMaxSpeedPerAxis(1.2);
+  EXPECT_DOUBLE_EQ(planner.params().max_speed_per_axis_mps, 1.2);
+  const PlanResult slow = planner.plan(view(open, k), k, PlannerStartState{}, kGravityCam, goal, 4);
+  ASSERT_FALSE(slow.fallback) << slow.fallback_reason;
+  EXPECT_LE(peakAxisSpeed(slow), 1.2 + 1e-9);
+  EXPECT_GT(peakAxisSpeed(fast), 1.2);
+  EXPECT_THROW(planner.setMaxSpeedPerAxis(-1.0), std::invalid_argument);
+  EXPECT_THROW(planner.setMaxSpeedPerAxis(std::numeric_limits<double>::quiet_NaN()), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace agri_fly
