@@ -102,7 +102,7 @@ class DepthPlannerNode {
 
   DepthPlannerNode(ros::NodeHandle nh, const DepthPyramidPlannerParams& params, const NodeSettings& settings,
                    const Eigen::Isometry3d& base_from_camera)
-      : ready_(nh, "depth_planner"), planner_(params), settings_(settings), base_from_camera_(base_from_camera) {
+      : name_(nodeBaseName()), ready_(nh, name_), planner_(params), settings_(settings), base_from_camera_(base_from_camera) {
     const auto hints = ros::TransportHints().tcpNoDelay();
     trajectory_pub_ = nh.advertise<agri_fly::Trajectory>("trajectory", 10);
     diagnostics_pub_ = nh.advertise<agri_fly::PlannerDiagnostics>("planner/diagnostics", 10);
@@ -115,7 +115,15 @@ class DepthPlannerNode {
   }
 
  private:
-  LockstepReadyAnnouncer ready_;  // the simulator's start gate waits for "depth_planner"
+  // The node's name (e.g. "depth_planner"): the source of its trajectories and lockstep acks, which
+  // the launch's lockstep requirements name (`$(arg planner)`, `$(arg planner)/goal`).
+  static std::string nodeBaseName() {
+    const std::string full = ros::this_node::getName();
+    return full.substr(full.find_last_of('/') + 1);
+  }
+
+  std::string name_;
+  LockstepReadyAnnouncer ready_;  // the simulator's start gate waits for name_
   void onCameraInfo(const sensor_msgs::CameraInfo::ConstPtr& msg) {
     intrinsics_.fx = msg->K[0];
     intrinsics_.cx = msg->K[2];
@@ -138,7 +146,7 @@ class DepthPlannerNode {
     goals_[effective] = goal.allFinite() ? std::optional<Eigen::Vector3d>(goal) : std::nullopt;
     agri_fly::LockstepAck ack;
     ack.header.stamp = msg->header.stamp;
-    ack.source = "depth_planner/goal";
+    ack.source = name_ + "/goal";
     ack_pub_.publish(ack);
   }
 
@@ -196,7 +204,7 @@ class DepthPlannerNode {
       agri_fly::Trajectory none;
       none.header = d->second->header;
       none.header.frame_id = settings_.world_frame;
-      none.source = "depth_planner";
+      none.source = name_;
       trajectory_pub_.publish(none);
       agri_fly::PlannerDiagnostics diag;
       diag.header = d->second->header;
@@ -303,7 +311,7 @@ class DepthPlannerNode {
     if (settings_.yaw_toward_goal) segment.yaw_coefficients = yawTowardGoal(body, from_odometry, start_time, start_world, segment.duration_s);
     previous_ = PolynomialTrajectory(start_time, {segment});
     last_trajectory_msg_ =
-        ros_conversions::toTrajectoryMsg(previous_, stamp, settings_.world_frame, "depth_planner", result.fallback);
+        ros_conversions::toTrajectoryMsg(previous_, stamp, settings_.world_frame, name_, result.fallback);
     has_last_trajectory_msg_ = true;
     trajectory_pub_.publish(last_trajectory_msg_);
 

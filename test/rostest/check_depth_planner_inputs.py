@@ -28,7 +28,7 @@ class DepthPlannerInputs(unittest.TestCase):
         rospy.Subscriber("planner/markers", MarkerArray, markers.append)
         goal_acks = []
         rospy.Subscriber("lockstep/ack", LockstepAck,
-                         lambda m: goal_acks.append(m) if m.source == "depth_planner/goal" else None)
+                         lambda m: goal_acks.append(m) if m.source == "row_planner/goal" else None)
 
         def answered(stamp, timeout=30.0):
             """Waits for the trajectory and diagnostics answering the frame stamped `stamp`."""
@@ -97,6 +97,7 @@ class DepthPlannerInputs(unittest.TestCase):
                 img_pub.publish(image(t, enc)); time.sleep(0.1); odom_pub.publish(odom(t, 0.0))
             answered(t)
             assert trajs[-1].header.stamp == t, "trajectory stamp must be the frame's"
+            assert trajs[-1].source == "row_planner", "the source is the node's name (lockstep acks use it)"
             assert not trajs[-1].is_fallback, "frame %d (%s) fell back: %s" % (i, enc, diags[-1].fallback_reason)
             assert abs((trajs[-1].start_time - t).to_sec() - 0.02) < 1e-6
         seg = trajs[-1].segments[0]
