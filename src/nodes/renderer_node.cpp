@@ -58,6 +58,13 @@ struct NodeSettings {
   bool capture_from_mission = false;      // dataset frames only while mission/status says capture
 };
 
+/// "front, left, right, chase": for errors naming what is configured.
+std::string cameraNames(const RendererConfig& config) {
+  std::string names;
+  for (const auto& cam : config.cameras) names += (names.empty() ? "" : ", ") + cam.intrinsics.name;
+  return names;
+}
+
 std::string dirName(const std::string& path) {
   const auto slash = path.find_last_of('/');
   return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
@@ -88,10 +95,8 @@ NodeSettings loadSettings(const ros::NodeHandle& pnh) {
   }
   for (const std::string& name : only) {
     if (!s.config.find(name)) {
-      std::string names;
-      for (const auto& cam : s.config.cameras) names += (names.empty() ? "" : ", ") + cam.intrinsics.name;
       throw ConfigError("ROS parameter server", pnh.resolveName("cameras"),
-                        "unknown camera '" + name + "' (" + s.config_path + " has: " + names + ")");
+                        "unknown camera '" + name + "' (" + s.config_path + " has: " + cameraNames(s.config) + ")");
     }
   }
   s.config.cameras = std::move(served);
@@ -313,9 +318,12 @@ class RendererNode {
       std::unordered_map<PartId, double> fractions;
       for (const auto& v : vis) fractions[v.part_id] = v.visible_fraction;
       // Fruits annotated: what the writer annotates, fruit parts with enough pixels in the frame.
+      // Counted per run of equal ids, so the part's type is looked up once per run, not per pixel.
       std::unordered_map<PartId, int> fruit_px;
-      for (const PartId id : frame.instance) {
-        if (id != kNoPart && scene_->part(id).type == PartType::kFruit) ++fruit_px[id];
+      const std::vector<PartId>& ids = frame.instance;
+      for (std::size_t i = 0, run = 0; i < ids.size(); i += run) {
+        for (run = 1; i + run < ids.size() && ids[i + run] == ids[i];) ++run;
+        if (ids[i] != kNoPart && scene_->part(ids[i]).type == PartType::kFruit) fruit_px[ids[i]] += static_cast<int>(run);
       }
       dataset_->addFrame(c.intrinsics.name, static_cast<std::int64_t>(stamp.toNSec()), c.intrinsics, world_T_optical,
                          std::move(frame), std::move(fractions));
@@ -334,10 +342,8 @@ class RendererNode {
     const CameraConfig* c = s_.config.find(req.camera);
     res.header.frame_id = s_.world_frame;
     if (!c) {
-      std::string names;
-      for (const auto& cam : s_.config.cameras) names += (names.empty() ? "" : ", ") + cam.intrinsics.name;
       res.success = false;
-      res.message = "unknown camera '" + req.camera + "' (configured: " + names + ")";
+      res.message = "unknown camera '" + req.camera + "' (configured: " + cameraNames(s_.config) + ")";
       return true;
     }
     Eigen::Isometry3d world_T_optical;

@@ -111,7 +111,7 @@ def bad_mission(ros_env, tmp_path, text):
     bag = run / "mission.bag"
     if bag.exists():  # if the recorder got going, its bag was closed properly
         assert subprocess.run(["rosbag", "info", str(bag)], capture_output=True, env=ros_env).returncode == 0
-    assert not list(run.glob("*.active")) if run.exists() else True
+    assert not run.exists() or not list(run.glob("*.active"))  # no recorder's file left open
     return path, result.stdout + result.stderr
 
 
