@@ -68,7 +68,7 @@ if(NOT AGRI_FLY_CORE_ONLY)
   if(AGRI_FLY_TESTING)
     add_subdirectory(test)
   endif()
-  install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+  install(FILES nodelet_plugins.xml planner_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
   install(DIRECTORY launch config scenes models rviz scripts
           DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION} USE_SOURCE_PERMISSIONS)
   install(DIRECTORY include/agri_fly/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})

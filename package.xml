@@ -46,5 +46,6 @@
 
   <export>
     <nodelet plugin="${prefix}/nodelet_plugins.xml"/>
+    <agri_fly plugin="${prefix}/planner_plugins.xml"/>
   </export>
 </package>

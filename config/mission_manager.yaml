@@ -7,9 +7,19 @@ hover_s: 3.0                 # REFERENCE.md: hover 3 s before the waypoints
 plan_latency_s: 0.02         # take-off / landing trajectories start this long after their tick
 ground_height_m: 0.0
 landed_speed_mps: 0.15
-max_consecutive_fallbacks: 60      # planner frames in a row without a collision-free plan before aborting
+max_consecutive_fallbacks: 900     # planner frames in a row without a plan before aborting (30 s: a backstop;
+                                   # the built-in planner recovers, then reports 'exhausted')
+yaw_tolerance_deg: 15.0            # a waypoint with a yaw is reached when the heading is within this too
 estimator_ok_position_stddev_m: 1.5   # the estimate counts as usable below this position sigma
 estimator_diverged_position_stddev_m: 10.0
 frame_tick_s: 0.002          # depth frames fall on the 2 ms control grid (config/cameras.yaml tick_s)
 planner_rate_hz: 30.0        # the depth camera rate: each tick waits for the planner's diagnostics
                              # of the last frame at least 50 ms old (0: no planner, do not wait)
+
+# The route layer: goals inserted round row ends and through gaps, from the scene's layout (plant
+# positions and canopy widths, structures), never its leaves or branches (docs/mission.md).
+route: true
+route_clearance_m: 0.6             # route centre to a row or structure footprint (vehicle radius + margin) [m]
+route_preferred_clearance_m: 1.5   # nearer than this a route costs more (keeps to the middle of an alley) [m]
+route_acceptance_m: 1.0            # an inserted goal is passed within this [m]
+route_cell_m: 0.2                  # grid resolution [m]

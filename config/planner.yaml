@@ -6,8 +6,13 @@ planner:
   max_body_rate_radps: 20.0       # roll/pitch rate bound [rad/s]
   feasibility_min_section_s: 0.02 # recursive feasibility test stops below this [s]
   vehicle_radius_m: 0.174         # planning radius (physical 0.116 m) [m]
-  max_speed_per_axis_mps: 5.0     # |v| per camera-frame axis; 0 = no bound [m/s]
-  min_end_depth_m: 1.5            # sampled end point depth [m]
+  max_speed_per_axis_mps: 0.0     # |v| per camera-frame axis; 0 = no bound [m/s]
+  max_speed_mps: 2.0              # bound on the speed |v|; the node sets it from the mission [m/s]
+  adaptive_sampling: true         # end points drawn for the current state (speed x duration, free depth)
+  min_speed_fraction: 0.1         # end distance = fraction x speed bound x duration ...
+  max_speed_fraction: 0.7         # (0.6 holds the start speed, 0.533 peaks at the bound from rest)
+  min_end_range_m: 0.3            # ... but at least this [m]
+  min_end_depth_m: 1.5            # without adaptive_sampling: sampled end point depth [m]
   max_end_depth_m: 3.0
   min_duration_s: 2.0             # sampled duration [s]
   max_duration_s: 3.0
@@ -18,6 +23,8 @@ planner:
   fov_margin_px: 0
   pyramid_grid_stride_px: 0       # pyramids grown on stride x stride cells (block minima); 0 = auto (width / 160)
   near_field_margin_m: 0.3        # near the camera a section may leave the FOV by this much [m]
+  near_field_max_depth_m: 2.0     # ... but only down to this depth [m]
+  local_near_field: true          # near field proven by distance to image tiles, not the nearest pixel anywhere
   min_valid_pixel_fraction: 0.0
   goal_reach_distance_m: 1.5
   goal_sample_fraction: 0.25
@@ -40,6 +47,19 @@ node:
   camera_extrinsic: [0.1, 0.0, 0.0, 0.5, -0.5, 0.5, -0.5]  # fallback camera in base_link: x y z qw qx qy qz
   tf_timeout_s: 2.0
   marker_trajectory_samples: 30
+  planner_class: ""               # "" = the built-in replanner; else a pluginlib class of base agri_fly::Planner
+  goal_latency_s: 0.05            # a goal stamped t applies to frames >= t + this [s]
+  # Yaw policy: look where you fly.
   yaw_mode: goal                  # goal: turn the camera toward the goal; keep: publish no yaw
-  max_yaw_rate_radps: 1.0         # peak yaw rate of one plan [rad/s]
-  yaw_goal_min_distance_m: 0.5    # nearer than this (horizontally) the yaw is kept [m]
+  max_yaw_rate_radps: 1.0         # peak yaw rate of a turn [rad/s]
+  min_turn_duration_s: 0.6        # shortest yaw turn (bounds the yaw acceleration) [s]
+  yaw_goal_min_distance_m: 0.5    # nearer than this (horizontally): the waypoint's yaw, or keep [m]
+  turn_in_place_deg: 35.0         # goal this far off the camera axis: stop and turn first [deg]
+  turn_in_place_max_speed_mps: 0.3  # faster than this: brake before turning [m/s]
+  # Recovery when nothing is collision-free: brake, scan, back off along the flown path, give up.
+  recovery_brake_frames: 10
+  recovery_scan_frames: 45
+  recovery_scan_angle_deg: 35.0
+  recovery_back_off_m: 1.5
+  recovery_back_off_speed_mps: 0.5
+  recovery_max_attempts: 3

@@ -2,14 +2,15 @@
      a planner and the mission manager, in lockstep; ends by itself when the mission has written
      its report into run_dir.
        roslaunch agri_fly orchard_mission.launch [rviz:=true] [record:=true] [scene:=NAME|PATH]
-         [mission:=FILE] [seed:=N] [run_dir:=DIR] [planner:=depth_planner|straight_line] -->
+         [mission:=FILE] [seed:=N] [run_dir:=DIR] [planner:=depth_planner|straight_line]
+         [planner_class:=PKG/CLASS] [initial_position:=[x,y,z]] [initial_yaw:=RAD] -->
 <launch>
   <!-- Progress lines reach a piped terminal (scripts/run) as they happen. -->
   <env name="ROSCONSOLE_STDOUT_LINE_BUFFERED" value="1"/>
   <arg name="scene" default="almond_orchard" doc="a scene in scenes/ or a path to a scene file"/>
   <arg name="mission" default="$(find agri_fly)/config/missions/almond_orchard.json"/>
-  <arg name="initial_position" default="[-4.0, 3.35, 0.0]" doc="where the vehicle starts (world)"/>
-  <arg name="initial_yaw" default="0.0"/>
+  <arg name="initial_position" default="" doc="[x, y, z] where the vehicle starts (world); empty: the mission's start"/>
+  <arg name="initial_yaw" default="" doc="yaw at the start [rad]; empty: the mission's start"/>
   <arg name="seed" default="1"/>
   <arg name="rviz" default="false"/>
   <arg name="record" default="false" doc="rosbag of the flight in run_dir (cameras: record_cameras)"/>
@@ -17,6 +18,7 @@
   <arg name="run_dir" default="$(env HOME)/.ros/agri_fly/runs/mission"/>
   <arg name="planner" default="depth_planner" doc="runs launch/planners/NAME.launch"/>
   <arg name="planner_launch" default="$(find agri_fly)/launch/planners/$(arg planner).launch"/>
+  <arg name="planner_class" default="" doc="depth_planner only: a C++ planner plugin (base agri_fly::Planner) instead of the built-in one"/>
   <arg name="nodelets" default="true" doc="sim, estimator and controller in one nodelet thread (false: separate processes, the same flight, slower)"/>
   <arg name="airframe" default="large_quad"/>
   <arg name="cameras_config" default="$(find agri_fly)/config/cameras.yaml"/>
@@ -33,6 +35,7 @@
     <arg name="sensors_config" value="$(arg sensors_config)"/>
     <arg name="initial_position" value="$(arg initial_position)"/>
     <arg name="initial_yaw" value="$(arg initial_yaw)"/>
+    <arg name="mission" value="$(arg mission)"/>
     <arg name="scene" value="$(arg scene)"/>
     <arg name="sim_required" value="true"/>
     <arg name="start_gate" value="[controller, renderer, mission_manager, '$(arg planner)']"/>
@@ -57,6 +60,7 @@
 
   <!-- The planner flies at the mission's speeds (max_speed_mps, a waypoint's speed). -->
   <param name="$(arg planner)/mission" value="$(arg mission)"/>
+  <param name="$(arg planner)/planner_class" value="$(arg planner_class)"/>
   <include file="$(arg planner_launch)">
     <arg name="planner" value="$(arg planner)"/>
     <arg name="seed" value="$(arg seed)"/>

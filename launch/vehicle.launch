@@ -11,8 +11,9 @@
   <arg name="controller_config" default="$(find agri_fly)/config/controller.yaml"/>
   <arg name="estimator_config" default="$(find agri_fly)/config/estimator.yaml"/>
   <arg name="estimator" default="true" doc="fly on the state estimate; false: on ground truth"/>
-  <arg name="initial_position" default="[0.0, 0.0, 0.0]"/>
-  <arg name="initial_yaw" default="0.0"/>
+  <arg name="initial_position" default="" doc="[x, y, z] where the vehicle stands at t = 0; empty: the mission's start, else config/sim.yaml"/>
+  <arg name="initial_yaw" default="" doc="yaw at t = 0 [rad]; empty: the mission's start, else config/sim.yaml"/>
+  <arg name="mission" default="" doc="mission file whose start pose the simulator and the estimator take"/>
   <arg name="sim_required" default="false" doc="end the launch when the simulator exits"/>
   <arg name="lockstep_requirements" default="[]" doc="YAML list of periodic acknowledgements the simulator waits for"/>
   <arg name="scene" default="" doc="scene for collision checks (empty: ground only)"/>
@@ -31,8 +32,9 @@
       <param name="sensors_config" value="$(arg sensors_config)"/>
       <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
       <param name="seed" value="$(arg seed)"/>
-      <rosparam param="initial_position_m" subst_value="true">$(arg initial_position)</rosparam>
-      <param name="initial_yaw_rad" value="$(arg initial_yaw)"/>
+      <rosparam if="$(eval arg('initial_position') != '')" param="initial_position_m" subst_value="true">$(arg initial_position)</rosparam>
+      <param if="$(eval arg('initial_yaw') != '')" name="initial_yaw_rad" value="$(arg initial_yaw)"/>
+      <param name="mission" value="$(arg mission)"/>
       <rosparam param="lockstep_enabled" subst_value="true">$(arg lockstep)</rosparam>
       <param name="real_time_factor" value="$(arg real_time_factor)"/>
       <rosparam param="lockstep_requirements" subst_value="true">$(arg lockstep_requirements)</rosparam>
@@ -47,6 +49,9 @@
     </node>
     <node if="$(arg estimator)" pkg="agri_fly" type="state_estimator" name="state_estimator" output="screen">
       <param name="config" value="$(arg estimator_config)"/>
+      <rosparam if="$(eval arg('initial_position') != '')" param="initial_position_m" subst_value="true">$(arg initial_position)</rosparam>
+      <param if="$(eval arg('initial_yaw') != '')" name="initial_yaw_rad" value="$(arg initial_yaw)"/>
+      <param name="mission" value="$(arg mission)"/>
     </node>
   </group>
 
@@ -60,8 +65,12 @@
       <param name="quadcopter_sim/sensors_config" value="$(arg sensors_config)"/>
       <param name="quadcopter_sim/airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
       <param name="quadcopter_sim/seed" value="$(arg seed)"/>
-      <rosparam param="quadcopter_sim/initial_position_m" subst_value="true">$(arg initial_position)</rosparam>
-      <param name="quadcopter_sim/initial_yaw_rad" value="$(arg initial_yaw)"/>
+      <rosparam if="$(eval arg('initial_position') != '')" param="quadcopter_sim/initial_position_m" subst_value="true">$(arg initial_position)</rosparam>
+      <param if="$(eval arg('initial_yaw') != '')" name="quadcopter_sim/initial_yaw_rad" value="$(arg initial_yaw)"/>
+      <param name="quadcopter_sim/mission" value="$(arg mission)"/>
+      <rosparam if="$(eval arg('initial_position') != '')" param="state_estimator/initial_position_m" subst_value="true">$(arg initial_position)</rosparam>
+      <param if="$(eval arg('initial_yaw') != '')" name="state_estimator/initial_yaw_rad" value="$(arg initial_yaw)"/>
+      <param name="state_estimator/mission" value="$(arg mission)"/>
       <rosparam param="quadcopter_sim/lockstep_enabled" subst_value="true">$(arg lockstep)</rosparam>
       <param name="quadcopter_sim/real_time_factor" value="$(arg real_time_factor)"/>
       <rosparam param="quadcopter_sim/lockstep_requirements" subst_value="true">$(arg lockstep_requirements)</rosparam>

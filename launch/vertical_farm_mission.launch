@@ -3,6 +3,8 @@
        roslaunch agri_fly vertical_farm_mission.launch [rviz:=true] [record:=true] [seed:=N] [run_dir:=DIR] [planner:=NAME] -->
 <launch>
   <arg name="seed" default="1"/>
+  <arg name="initial_position" default="" doc="overrides the mission's start position"/>
+  <arg name="initial_yaw" default="" doc="overrides the mission's start yaw [rad]"/>
   <arg name="rviz" default="false"/>
   <arg name="record" default="false"/>
   <arg name="run_dir" default="$(env HOME)/.ros/agri_fly/runs/vertical_farm_aisle"/>
@@ -12,7 +14,8 @@
   <include file="$(find agri_fly)/launch/orchard_mission.launch">
     <arg name="scene" value="vertical_farm"/>
     <arg name="mission" value="$(find agri_fly)/config/missions/vertical_farm_aisle.json"/>
-    <arg name="initial_position" value="[-1.5,2.1,0.0]"/>
+    <arg name="initial_position" value="$(arg initial_position)"/>
+    <arg name="initial_yaw" value="$(arg initial_yaw)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="record" value="$(arg record)"/>

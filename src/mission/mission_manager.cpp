@@ -18,6 +18,19 @@ const char* missionPhaseName(MissionPhase phase) {
   return "unknown";
 }
 
+const char* missionEndCodeName(MissionEndCode code) {
+  switch (code) {
+    case MissionEndCode::kNone: return "none";
+    case MissionEndCode::kCompleted: return "completed";
+    case MissionEndCode::kCollision: return "collision";
+    case MissionEndCode::kEstimatorDiverged: return "estimator_diverged";
+    case MissionEndCode::kTimeLimit: return "time_limit";
+    case MissionEndCode::kPlannerExhausted: return "planner_exhausted";
+    case MissionEndCode::kPlannerFailure: return "planner_failure";
+  }
+  return "unknown";
+}
+
 std::string MissionManagerParams::validate() const {
   if (!(tick_rate_hz > 0.0)) return "tick_rate_hz: must be positive";
   if (!(estimator_settle_s >= 0.0) || !(spool_up_s >= 0.0) || !(hover_s >= 0.0)) return "durations must be >= 0";
@@ -25,6 +38,7 @@ std::string MissionManagerParams::validate() const {
   if (!(plan_latency_s >= 0.0)) return "plan_latency_s: must be >= 0";
   if (!(landed_speed_mps > 0.0)) return "landed_speed_mps: must be positive";
   if (max_consecutive_fallbacks < 1) return "max_consecutive_fallbacks: must be >= 1";
+  if (!(yaw_tolerance_rad > 0.0 && yaw_tolerance_rad <= M_PI)) return "yaw_tolerance_deg: must be in (0, 180]";
   return "";
 }
 
@@ -88,17 +102,28 @@ MissionCommand MissionManager::tick(const MissionInputs& in) {
   const bool airborne = phase_ == MissionPhase::kTakingOff || phase_ == MissionPhase::kFlying;
   // Abort rules, in order of severity.
   std::string abort;
-  if (in.collisions > 0 && phase_ != MissionPhase::kWaitingForEstimator)
+  MissionEndCode code = MissionEndCode::kNone;
+  if (in.collisions > 0 && phase_ != MissionPhase::kWaitingForEstimator) {
     abort = "collision" + (in.last_collision.empty() ? std::string() : " with " + in.last_collision);
-  else if (in.health == EstimatorHealth::kDiverged && phase_ != MissionPhase::kWaitingForEstimator)
+    code = MissionEndCode::kCollision;
+  } else if (in.health == EstimatorHealth::kDiverged && phase_ != MissionPhase::kWaitingForEstimator) {
     abort = "estimator diverged";
-  else if (start_s_ >= 0.0 && in.stamp_s - start_s_ > spec_.time_limit_s)
+    code = MissionEndCode::kEstimatorDiverged;
+  } else if (start_s_ >= 0.0 && in.stamp_s - start_s_ > spec_.time_limit_s) {
     abort = "time limit of " + std::to_string(static_cast<int>(spec_.time_limit_s)) + " s reached";
-  else if (phase_ == MissionPhase::kFlying && in.consecutive_planner_fallbacks >= params_.max_consecutive_fallbacks)
+    code = MissionEndCode::kTimeLimit;
+  } else if (phase_ == MissionPhase::kFlying && in.planner_exhausted) {
+    abort = "planner recovery exhausted: braked, scanned and backed off without finding a way on to waypoint " +
+            std::to_string(current_ + 1);
+    code = MissionEndCode::kPlannerExhausted;
+  } else if (phase_ == MissionPhase::kFlying && in.consecutive_planner_fallbacks >= params_.max_consecutive_fallbacks) {
     abort = "planner failure: no collision-free plan for " + std::to_string(in.consecutive_planner_fallbacks) +
             " frames";
+    code = MissionEndCode::kPlannerFailure;
+  }
   if (!abort.empty() && abort_reason_.empty()) {
     abort_reason_ = abort;
+    end_code_ = code;
     if (airborne && in.collisions == 0) {
       // A safe abort: stop and land where we are.
       landing_after_abort_ = true;
@@ -135,6 +160,11 @@ MissionCommand MissionManager::tick(const MissionInputs& in) {
       if (params_.hover_s > 0.0)
         segments.push_back(PolynomialTrajectory::quinticRestToRest(top, top, yaw, yaw, params_.hover_s));
       PolynomialTrajectory takeoff(t0, std::move(segments));
+      if (route_planner_) {
+        MissionRoute route = route_planner_->routeMission(spec_, top);
+        route_problem_ = route.problem;
+        legs_ = std::move(route.legs);
+      }
       takeoff_done_s_ = takeoff.endTime();
       c.trajectory = std::move(takeoff);
       phase_ = MissionPhase::kTakingOff;
@@ -150,7 +180,9 @@ MissionCommand MissionManager::tick(const MissionInputs& in) {
       [[fallthrough]];
     case MissionPhase::kFlying: {
       const MissionWaypoint& w = spec_.waypoints[current_];
-      const bool reached = (in.estimate.position_m - w.position_m).norm() < spec_.acceptance_radius_m;
+      bool reached = (in.estimate.position_m - w.position_m).norm() < spec_.acceptance_radius_m;
+      if (reached && w.yaw_rad)
+        reached = std::abs(std::remainder(yawOf(in.estimate.attitude) - *w.yaw_rad, 2.0 * M_PI)) < params_.yaw_tolerance_rad;
       if (reached && hold_until_s_ < 0.0) hold_until_s_ = in.stamp_s + w.hold_s;
       if (reached && in.stamp_s >= hold_until_s_) {
         ++waypoints_reached_;
@@ -164,6 +196,17 @@ MissionCommand MissionManager::tick(const MissionInputs& in) {
       }
       const MissionWaypoint& next = spec_.waypoints[current_];
       c.goal_m = next.position_m;
+      // Goals the route inserted before this waypoint (round a row end, through a gap), passed
+      // within their acceptance.
+      if (current_ < static_cast<int>(legs_.size())) {
+        std::vector<Eigen::Vector3d>& leg = legs_[current_];
+        const double accept = route_planner_ ? route_planner_->params().intermediate_acceptance_m : 1.0;
+        while (!leg.empty() && (in.estimate.position_m - leg.front()).norm() < accept) {
+          leg.erase(leg.begin());
+          ++intermediate_passed_;
+        }
+        if (!leg.empty()) c.goal_m = leg.front();
+      }
       c.goal_yaw_rad = next.yaw_rad;
       c.capture = next.capture;
       c.waypoint_index = current_;

@@ -16,6 +16,8 @@ std::string MissionSpec::validate() const {
   if (!(time_limit_s > 0.0)) return "time_limit_s: must be positive";
   if (!(landing_speed_mps > 0.0)) return "landing_speed_mps: must be positive";
   if (waypoints.empty()) return "waypoints: at least one is needed";
+  if (start && !start->position_m.allFinite()) return "start.position: must be finite";
+  if (start && !std::isfinite(start->yaw_rad)) return "start.yaw_deg: must be finite";
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
     const auto& w = waypoints[i];
     const std::string key = "waypoints[" + std::to_string(i) + "]";
@@ -57,7 +59,7 @@ MissionSpec parseMissionJson(const std::string& text, const std::string& origin)
   if (!root.is_object()) throw ConfigError(origin, "", "top level must be an object");
   MissionSpec m;
   static const char* known[] = {"name", "scene", "takeoff_altitude_m", "acceptance_radius_m", "max_speed_mps",
-                                "time_limit_s", "landing_speed_mps", "record_cameras", "waypoints"};
+                                "time_limit_s", "landing_speed_mps", "record_cameras", "waypoints", "start"};
   for (const auto& item : root.items()) {
     bool ok = false;
     for (const char* k : known) ok = ok || item.key() == k;
@@ -77,6 +79,20 @@ MissionSpec parseMissionJson(const std::string& text, const std::string& origin)
       if (!cams[i].is_string()) throw ConfigError(origin, "record_cameras[" + std::to_string(i) + "]", "expected a string");
       m.record_cameras.push_back(cams[i].get<std::string>());
     }
+  }
+  if (root.contains("start")) {
+    const auto& st = root["start"];
+    if (!st.is_object()) throw ConfigError(origin, "start", "expected {\"position\": [x, y, z], \"yaw_deg\": deg}");
+    for (const auto& item : st.items())
+      if (item.key() != "position" && item.key() != "yaw_deg")
+        throw ConfigError(origin, "start." + item.key(), "unknown key (position, yaw_deg)");
+    if (!st.contains("position")) throw ConfigError(origin, "start.position", "missing");
+    const auto& p = st["position"];
+    if (!p.is_array() || p.size() != 3) throw ConfigError(origin, "start.position", "expected [x, y, z]");
+    MissionStart start;
+    for (int a = 0; a < 3; ++a) start.position_m[a] = number(p[a], "", origin, "start.position[" + std::to_string(a) + "]");
+    start.yaw_rad = optionalNumber(st, "yaw_deg", 0.0, origin, "start") * M_PI / 180.0;
+    m.start = start;
   }
   if (!root.contains("waypoints")) throw ConfigError(origin, "waypoints", "missing");
   const auto& wps = root["waypoints"];
@@ -158,6 +174,27 @@ MissionSpec loadMissionFile(const std::string& path) {
     m.name = file.substr(0, file.find_last_of('.'));
   }
   return m;
+}
+
+MissionStart resolveStartPose(const MissionSpec* mission, const std::optional<Eigen::Vector3d>& position,
+                              const std::optional<double>& yaw, const MissionStart& fallback) {
+  MissionStart out = fallback;
+  if (mission && mission->start) {
+    out = *mission->start;
+  } else if (mission && !mission->waypoints.empty()) {
+    // No start given: on the ground under the first waypoint, facing the second (a grower's
+    // mission lists where to fly; the ground under its first point is in the open).
+    const std::vector<MissionWaypoint>& w = mission->waypoints;
+    out.position_m = Eigen::Vector3d(w[0].position_m.x(), w[0].position_m.y(), 0.0);
+    out.yaw_rad = 0.0;
+    if (w.size() > 1) {
+      const Eigen::Vector2d d = (w[1].position_m - w[0].position_m).head<2>();
+      if (d.norm() > 1e-6) out.yaw_rad = std::atan2(d.y(), d.x());
+    }
+  }
+  if (position) out.position_m = *position;
+  if (yaw) out.yaw_rad = *yaw;
+  return out;
 }
 
 }  // namespace agri_fly

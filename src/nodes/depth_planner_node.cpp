@@ -16,6 +16,9 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <pluginlib/class_loader.hpp>
+
+#include <boost/make_shared.hpp>
 
 #include <algorithm>
 #include <chrono>
@@ -31,6 +34,7 @@
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/planning/depth_pyramid_planner.h"
 #include "agri_fly/planning/planner_config.h"
+#include "agri_fly/planning/replanner.h"
 #include "lockstep_ready.h"
 #include "agri_fly/mission/mission_spec.h"
 #include "ros_conversions.h"
@@ -41,33 +45,20 @@ namespace {
 
 struct NodeSettings {
   std::uint64_t seed = 1;
-  double plan_latency_s = 0.02;
-  /// A goal stamped t applies to depth frames stamped >= t + goal_latency_s. In lockstep the
-  /// simulator waits for this node's acknowledgement of each goal before that time, so which frame
-  /// first uses a goal never depends on message timing.
-  double goal_latency_s = 0.05;
-  double divergence_threshold_m = 0.5;
   double wall_clock_cap_s = 0.0;
+  std::string planner_class;  ///< "" = the built-in Replanner; else a pluginlib class of base agri_fly::Planner
   std::string world_frame = "world", base_frame = "base_link", camera_frame = "camera_depth_optical_frame";
   std::vector<double> camera_extrinsic = {0.1, 0, 0, 0.5, -0.5, 0.5, -0.5};
   double tf_timeout_s = 2.0;
   int marker_trajectory_samples = 30;
-  bool yaw_toward_goal = true;      ///< yaw_mode "goal": turn the camera toward the goal; "keep": no yaw
-  double max_yaw_rate_radps = 1.0;  ///< peak yaw rate of one plan's yaw quintic [rad/s]
-  double yaw_goal_min_distance_m = 0.5;  ///< nearer (horizontally) than this: keep the yaw [m]
 };
 
 NodeSettings loadSettings(const YamlReader& r) {
   NodeSettings s;
   s.seed = static_cast<std::uint64_t>(r.getInt("seed", 1));
-  s.plan_latency_s = r.getDouble("plan_latency_s", s.plan_latency_s);
-  if (!(s.plan_latency_s >= 0)) r.fail("plan_latency_s", "must be >= 0");
-  s.goal_latency_s = r.getDouble("goal_latency_s", s.goal_latency_s);
-  if (!(s.goal_latency_s >= 0)) r.fail("goal_latency_s", "must be >= 0");
-  s.divergence_threshold_m = r.getDouble("divergence_threshold_m", s.divergence_threshold_m);
-  if (!(s.divergence_threshold_m > 0)) r.fail("divergence_threshold_m", "must be > 0");
   s.wall_clock_cap_s = r.getDouble("wall_clock_cap_s", s.wall_clock_cap_s);
   if (!(s.wall_clock_cap_s >= 0)) r.fail("wall_clock_cap_s", "must be >= 0 (0 = off)");
+  s.planner_class = r.getString("planner_class", s.planner_class);
   s.world_frame = r.getString("world_frame", s.world_frame);
   s.base_frame = r.getString("base_frame", s.base_frame);
   s.camera_frame = r.getString("camera_frame", s.camera_frame);
@@ -81,28 +72,13 @@ NodeSettings loadSettings(const YamlReader& r) {
   s.tf_timeout_s = r.getDouble("tf_timeout_s", s.tf_timeout_s);
   s.marker_trajectory_samples = r.getInt("marker_trajectory_samples", s.marker_trajectory_samples);
   if (s.marker_trajectory_samples < 2) r.fail("marker_trajectory_samples", "must be >= 2");
-  const std::string yaw_mode = r.getString("yaw_mode", "goal");
-  if (yaw_mode != "goal" && yaw_mode != "keep") r.fail("yaw_mode", "expected 'goal' or 'keep', got '" + yaw_mode + "'");
-  s.yaw_toward_goal = yaw_mode == "goal";
-  s.max_yaw_rate_radps = r.getDouble("max_yaw_rate_radps", s.max_yaw_rate_radps);
-  if (!(s.max_yaw_rate_radps > 0)) r.fail("max_yaw_rate_radps", "must be > 0");
-  s.yaw_goal_min_distance_m = r.getDouble("yaw_goal_min_distance_m", s.yaw_goal_min_distance_m);
   return s;
 }
 
 class DepthPlannerNode {
  public:
-  /// The mission the goals come from: its speeds bound the plans (a waypoint's own `speed`, else
-  /// the mission's max_speed_mps), per camera axis. Read from the same file as the mission
-  /// manager's, so the bound is known before any goal and the flight stays deterministic.
-  void setMission(const MissionSpec& mission) {
-    mission_ = mission;
-    planner_.setMaxSpeedPerAxis(mission.max_speed_mps);
-  }
-
-  DepthPlannerNode(ros::NodeHandle nh, const DepthPyramidPlannerParams& params, const NodeSettings& settings,
-                   const Eigen::Isometry3d& base_from_camera)
-      : name_(nodeBaseName()), ready_(nh, name_), planner_(params), settings_(settings), base_from_camera_(base_from_camera) {
+  DepthPlannerNode(ros::NodeHandle nh, Planner& planner, const NodeSettings& settings)
+      : name_(nodeBaseName()), ready_(nh, name_), planner_(planner), settings_(settings) {
     const auto hints = ros::TransportHints().tcpNoDelay();
     trajectory_pub_ = nh.advertise<agri_fly::Trajectory>("trajectory", 10);
     diagnostics_pub_ = nh.advertise<agri_fly::PlannerDiagnostics>("planner/diagnostics", 10);
@@ -135,42 +111,17 @@ class DepthPlannerNode {
   }
 
   // A goal with a non-finite position clears the goal (the planner then answers frames with empty
-  // trajectories: "no change").
+  // trajectories: "no change"). The planner applies it from stamp + goal latency on.
   void onGoal(const geometry_msgs::PoseStamped::ConstPtr& msg) {
     if (!msg->header.frame_id.empty() && msg->header.frame_id != settings_.world_frame)
-      ROS_WARN_THROTTLE(10, "depth_planner: goal in frame '%s', treated as '%s'", msg->header.frame_id.c_str(),
+      ROS_WARN_THROTTLE(10, "%s: goal in frame '%s', treated as '%s'", name_.c_str(), msg->header.frame_id.c_str(),
                         settings_.world_frame.c_str());
     const Eigen::Vector3d goal = ros_conversions::fromPoint(msg->pose.position);
-    const std::uint64_t effective =
-        msg->header.stamp.toNSec() + static_cast<std::uint64_t>(std::llround(settings_.goal_latency_s * 1e9));
-    goals_[effective] = goal.allFinite() ? std::optional<Eigen::Vector3d>(goal) : std::nullopt;
+    planner_.addGoal(msg->header.stamp.toNSec(), goal.allFinite() ? std::optional<Eigen::Vector3d>(goal) : std::nullopt);
     agri_fly::LockstepAck ack;
     ack.header.stamp = msg->header.stamp;
     ack.source = name_ + "/goal";
     ack_pub_.publish(ack);
-  }
-
-  void applyMissionSpeed() {
-    if (!mission_) return;
-    double speed = mission_->max_speed_mps;
-    for (const MissionWaypoint& w : mission_->waypoints) {
-      if ((w.position_m - goal_).norm() < 1e-6 && w.speed_mps > 0.0) speed = std::min(w.speed_mps, speed);
-    }
-    planner_.setMaxSpeedPerAxis(speed);
-  }
-
-  // The goal in force for a frame: the newest one whose effective time is not after the frame.
-  void selectGoal(std::uint64_t frame_stamp) {
-    auto it = goals_.upper_bound(frame_stamp);
-    if (it == goals_.begin()) return;  // nothing in force yet: keep the current goal state
-    --it;
-    has_goal_ = it->second.has_value();
-    if (has_goal_) {
-      goal_ = *it->second;
-      applyMissionSpeed();
-    }
-    goals_.erase(goals_.begin(), it);
-    goals_.erase(goals_.begin());
   }
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
@@ -197,32 +148,33 @@ class DepthPlannerNode {
   void tryPlan(std::uint64_t stamp) {
     auto d = depth_.find(stamp);
     if (d == depth_.end()) return;
-    selectGoal(stamp);
-    if (!has_goal_) {
-      // No goal: answer the frame with an empty trajectory ("no change"; the simulator waits for
-      // an answer to every frame in lockstep) and an empty diagnostics message.
-      agri_fly::Trajectory none;
-      none.header = d->second->header;
-      none.header.frame_id = settings_.world_frame;
-      none.source = name_;
-      trajectory_pub_.publish(none);
-      agri_fly::PlannerDiagnostics diag;
-      diag.header = d->second->header;
-      diagnostics_pub_.publish(diag);
-      markProcessed(stamp);
-      return;
-    }
     auto o = odometry_.find(stamp);
-    if (o == odometry_.end()) return;  // its odometry will come (lockstep contract)
-    plan(*d->second, *o->second);
-    markProcessed(stamp);
-  }
-
-  void markProcessed(std::uint64_t stamp) {
+    if (o == odometry_.end()) {
+      if (planner_.hasGoal(stamp)) return;  // its odometry will come (lockstep contract)
+      answerWithoutGoal(d->second->header);  // nothing to plan: no estimate needed
+    } else {
+      plan(*d->second, *o->second);
+    }
     has_processed_ = true;
     last_processed_ = stamp;
     depth_.erase(depth_.begin(), depth_.upper_bound(stamp));
     odometry_.erase(odometry_.begin(), odometry_.upper_bound(stamp));
+  }
+
+  // No goal: the frame is answered with an empty trajectory ("no change"; the simulator waits for
+  // an answer to every frame in lockstep) and an empty diagnostics message.
+  void answerWithoutGoal(const std_msgs::Header& frame_header) {
+    agri_fly::Trajectory none;
+    none.header = frame_header;
+    none.header.frame_id = settings_.world_frame;
+    none.source = name_;
+    last_trajectory_msg_ = none;
+    has_last_trajectory_msg_ = true;
+    trajectory_pub_.publish(none);
+    agri_fly::PlannerDiagnostics diag;
+    diag.header.stamp = frame_header.stamp;
+    diag.header.frame_id = settings_.world_frame;
+    diagnostics_pub_.publish(diag);
   }
 
   // Depth image -> float metres. Returns "" or why it cannot be used.
@@ -251,112 +203,60 @@ class DepthPlannerNode {
   void plan(const sensor_msgs::Image& img, const nav_msgs::Odometry& odom) {
     const auto wall_start = std::chrono::steady_clock::now();
     const ros::Time stamp = img.header.stamp;
-    const double start_time = stamp.toSec() + settings_.plan_latency_s;
-    const RigidBodyState body = ros_conversions::fromOdometry(odom);
-
-    // Start from our own reference (continuity), unless there is none or it left the vehicle.
-    PlannerStartState start_world;
-    bool from_odometry = true;
-    if (!previous_.empty()) {
-      const TrajectoryPoint ref = previous_.evaluate(start_time);
-      const Eigen::Vector3d predicted = body.position_m + body.velocity_mps * settings_.plan_latency_s;
-      if ((ref.position_m - predicted).norm() <= settings_.divergence_threshold_m) {
-        start_world.position_m = ref.position_m;
-        start_world.velocity_mps = ref.velocity_mps;
-        start_world.acceleration_mps2 = ref.acceleration_mps2;
-        from_odometry = false;
-      }
+    ReplannerFrame frame;
+    frame.stamp_ns = stamp.toNSec();
+    frame.body = ros_conversions::fromOdometry(odom);
+    frame.input_problem = convertDepth(img);
+    if (frame.input_problem.empty() && !has_info_) frame.input_problem = "no camera_info received on camera/depth/camera_info";
+    if (frame.input_problem.empty()) {
+      frame.depth.data = depth_m_.data();
+      frame.depth.width = static_cast<int>(img.width);
+      frame.depth.height = static_cast<int>(img.height);
     }
-    if (from_odometry) {
-      start_world.position_m = body.position_m + body.velocity_mps * settings_.plan_latency_s;
-      start_world.velocity_mps = body.velocity_mps;
-      start_world.acceleration_mps2.setZero();
-    }
-
-    // The planning frame: the camera at the depth frame's pose.
-    Eigen::Isometry3d world_from_body = Eigen::Isometry3d::Identity();
-    world_from_body.linear() = body.attitude.toRotationMatrix();
-    world_from_body.translation() = body.position_m;
-    const Eigen::Isometry3d world_from_camera = world_from_body * base_from_camera_;
-    const Eigen::Matrix3d Rwc = world_from_camera.linear();
-    const Eigen::Vector3d twc = world_from_camera.translation();
-    PlannerStartState start;
-    start.position_m = Rwc.transpose() * (start_world.position_m - twc);
-    start.velocity_mps = Rwc.transpose() * start_world.velocity_mps;
-    start.acceleration_mps2 = Rwc.transpose() * start_world.acceleration_mps2;
-    const Eigen::Vector3d gravity = Rwc.transpose() * Eigen::Vector3d(0, 0, -kGravity);
-    const Eigen::Vector3d goal = Rwc.transpose() * (goal_ - twc);
-
-    std::string input_problem = convertDepth(img);
-    if (input_problem.empty() && !has_info_) input_problem = "no camera_info received on camera/depth/camera_info";
-    DepthImageView view;
-    if (input_problem.empty()) {
-      view.data = depth_m_.data();
-      view.width = static_cast<int>(img.width);
-      view.height = static_cast<int>(img.height);
-    }
-    std::function<bool()> stop;
+    frame.intrinsics = intrinsics_;
     if (settings_.wall_clock_cap_s > 0) {
       const auto deadline = wall_start + std::chrono::duration<double>(settings_.wall_clock_cap_s);
-      stop = [deadline] { return std::chrono::steady_clock::now() >= deadline; };
+      frame.stop = [deadline] { return std::chrono::steady_clock::now() >= deadline; };
     }
-    // An unusable image still goes through plan(), which answers with the braking fallback.
-    PlanResult result = planner_.plan(view, intrinsics_, start, gravity, goal,
-                                      Random::deriveSeed(settings_.seed, stamp.toNSec()), nullptr, stop);
-    if (!input_problem.empty()) result.fallback_reason = input_problem;
-    if (result.fallback)
-      ROS_WARN_THROTTLE(2, "depth_planner: braking fallback at %.3f s: %s", stamp.toSec(), result.fallback_reason.c_str());
+    const ReplannerOutput out = planner_.plan(frame);
 
-    PolynomialSegment segment = transformedSegment(result.trajectory, Rwc, twc);
-    if (settings_.yaw_toward_goal) segment.yaw_coefficients = yawTowardGoal(body, from_odometry, start_time, start_world, segment.duration_s);
-    previous_ = PolynomialTrajectory(start_time, {segment});
-    last_trajectory_msg_ =
-        ros_conversions::toTrajectoryMsg(previous_, stamp, settings_.world_frame, name_, result.fallback);
-    has_last_trajectory_msg_ = true;
-    trajectory_pub_.publish(last_trajectory_msg_);
-
+    if (!out.has_goal) {
+      answerWithoutGoal(img.header);
+      return;
+    }
     agri_fly::PlannerDiagnostics diag;
     diag.header.stamp = stamp;
     diag.header.frame_id = settings_.world_frame;
+    if (out.fallback) {
+      // Expected under a canopy now and then; the mission counts them and the report says why.
+      ++fallbacks_;
+      ROS_DEBUG("%s: %s at %.3f s: %s", name_.c_str(), out.behaviour.c_str(), stamp.toSec(), out.reason.c_str());
+    }
+    last_trajectory_msg_ = ros_conversions::toTrajectoryMsg(out.trajectory, stamp, settings_.world_frame, name_, out.fallback);
+    has_last_trajectory_msg_ = true;
+    trajectory_pub_.publish(last_trajectory_msg_);
+
+    const PlanStatistics& st = out.plan.stats;
     diag.has_goal = true;
     diag.planned = true;
-    diag.is_fallback = result.fallback;
-    diag.fallback_reason = result.fallback_reason;
-    diag.started_from_odometry = from_odometry;
-    diag.candidates = result.stats.candidates;
-    diag.rejected_cost = result.stats.rejected_cost;
-    diag.rejected_input = result.stats.rejected_input;
-    diag.collision_checked = result.stats.collision_checked;
-    diag.rejected_collision = result.stats.rejected_collision;
-    diag.improved = result.stats.improved;
-    diag.pyramids = result.stats.pyramids;
-    diag.valid_pixels = result.stats.valid_pixels;
-    diag.chosen_cost = result.cost;
+    diag.is_fallback = out.fallback;
+    diag.fallback_reason = out.reason;
+    diag.behaviour = out.behaviour;
+    diag.started_from_odometry = out.started_from_odometry;
+    diag.candidates = st.candidates;
+    diag.rejected_cost = st.rejected_cost;
+    diag.rejected_input = st.rejected_input;
+    diag.rejected_speed = st.rejected_speed;
+    diag.collision_checked = st.collision_checked;
+    diag.rejected_collision = st.rejected_collision;
+    diag.improved = st.improved;
+    diag.pyramids = st.pyramids;
+    diag.valid_pixels = st.valid_pixels;
+    diag.chosen_cost = out.plan.cost;
     diag.compute_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
     diagnostics_pub_.publish(diag);
 
-    if (marker_pub_.getNumSubscribers() > 0) publishMarkers(stamp, world_from_camera, start, result);
-  }
-
-  // A yaw quintic from the current reference yaw (rate continuous) toward the goal's bearing, its
-  // turn limited so the peak rate (1.875 turn / T for a rest-ended quintic) stays below the bound.
-  std::vector<double> yawTowardGoal(const RigidBodyState& body, bool from_odometry, double start_time,
-                                    const PlannerStartState& start_world, double T) const {
-    const Eigen::Matrix3d R = body.attitude.toRotationMatrix();
-    double yaw0 = std::atan2(R(1, 0), R(0, 0)), rate0 = 0.0;
-    if (!from_odometry && !previous_.empty() && !previous_.segments().front().yaw_coefficients.empty()) {
-      const TrajectoryPoint ref = previous_.evaluate(start_time);
-      yaw0 = ref.yaw_rad;
-      rate0 = ref.yaw_rate_radps;
-    }
-    const Eigen::Vector2d to_goal = (goal_ - start_world.position_m).head<2>();
-    double turn = 0.0;
-    if (to_goal.norm() > settings_.yaw_goal_min_distance_m) {
-      turn = std::remainder(std::atan2(to_goal.y(), to_goal.x()) - yaw0, 2.0 * M_PI);
-      const double max_turn = settings_.max_yaw_rate_radps * T / 1.875;
-      turn = std::clamp(turn, -max_turn, max_turn);
-    }
-    return quinticCoefficients(yaw0, rate0, 0.0, yaw0 + turn, 0.0, 0.0, T);
+    if (marker_pub_.getNumSubscribers() > 0) publishMarkers(stamp, out.world_from_camera, out.start, out.plan);
   }
 
   void publishMarkers(const ros::Time& stamp, const Eigen::Isometry3d& world_from_camera, const PlannerStartState& start,
@@ -378,7 +278,9 @@ class DepthPlannerNode {
       return ros_conversions::toPoint(world_from_camera * Eigen::Vector3d((u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z));
     };
     const geometry_msgs::Point apex = ros_conversions::toPoint(world_from_camera.translation());
-    for (const DepthPyramid& p : planner_.pyramids()) {
+    const DepthPyramidPlanner* depth_planner = planner_.depthPlanner();
+    static const std::vector<DepthPyramid> kNoPyramids;
+    for (const DepthPyramid& p : depth_planner ? depth_planner->pyramids() : kNoPyramids) {
       const double z = p.base_depth_m;
       const geometry_msgs::Point c[4] = {corner(p.u_min - 0.5, p.v_min - 0.5, z), corner(p.u_max + 0.5, p.v_min - 0.5, z),
                                          corner(p.u_max + 0.5, p.v_max + 0.5, z), corner(p.u_min - 0.5, p.v_max + 0.5, z)};
@@ -416,7 +318,8 @@ class DepthPlannerNode {
     sampled.colors.clear();
     sampled.scale.x = 0.005;
     const geometry_msgs::Point from = ros_conversions::toPoint(world_from_camera * start.position_m);
-    for (const RecordedCandidate& c : planner_.recordedCandidates()) {
+    static const std::vector<RecordedCandidate> kNone;
+    for (const RecordedCandidate& c : depth_planner ? depth_planner->recordedCandidates() : kNone) {
       std_msgs::ColorRGBA col;
       col.a = 0.5f;
       col.r = c.stage < 2 ? 0.6f : (c.stage == 2 ? 1.0f : 0.0f);
@@ -432,22 +335,17 @@ class DepthPlannerNode {
     marker_pub_.publish(array);
   }
 
-  DepthPyramidPlanner planner_;
+  Planner& planner_;
   NodeSettings settings_;
-  Eigen::Isometry3d base_from_camera_;
   CameraIntrinsics intrinsics_;
   bool has_info_ = false;
-  bool has_goal_ = false;
-  std::optional<MissionSpec> mission_;
-  Eigen::Vector3d goal_ = Eigen::Vector3d::Zero();
-  std::map<std::uint64_t, std::optional<Eigen::Vector3d>> goals_;  // by effective stamp [ns]
+  int fallbacks_ = 0;
   ros::Publisher ack_pub_;
   std::map<std::uint64_t, sensor_msgs::Image::ConstPtr> depth_;
   std::map<std::uint64_t, nav_msgs::Odometry::ConstPtr> odometry_;
   bool has_processed_ = false;
   std::uint64_t last_processed_ = 0;
   std::vector<float> depth_m_;
-  PolynomialTrajectory previous_;
   agri_fly::Trajectory last_trajectory_msg_;
   bool has_last_trajectory_msg_ = false;
   ros::Publisher trajectory_pub_, diagnostics_pub_, marker_pub_;
@@ -484,19 +382,24 @@ Eigen::Isometry3d cameraExtrinsic(const NodeSettings& s) {
 int main(int argc, char** argv) {
   ros::init(argc, argv, "depth_planner");
   ros::NodeHandle nh, pnh("~");
+  const std::string me = ros::this_node::getName();
   std::string config;
   if (!pnh.getParam("config", config)) {
-    ROS_FATAL("depth_planner: private parameter ~config (path to config/planner.yaml) is not set");
+    ROS_FATAL("%s: private parameter ~config (path to config/planner.yaml) is not set", me.c_str());
     return agri_fly::startupFailure();
   }
   agri_fly::DepthPyramidPlannerParams params;
+  agri_fly::ReplannerParams replanner;
   agri_fly::NodeSettings settings;
   try {
     const agri_fly::YamlReader file = agri_fly::YamlReader::fromFile(config);
     params = agri_fly::loadDepthPyramidPlannerParams(file.child("planner"));
-    if (file.has("node")) settings = agri_fly::loadSettings(file.child("node"));
+    if (file.has("node")) {
+      settings = agri_fly::loadSettings(file.child("node"));
+      replanner = agri_fly::loadReplannerParams(file.child("node"));
+    }
   } catch (const agri_fly::ConfigError& e) {
-    ROS_FATAL("depth_planner: %s", e.what());
+    ROS_FATAL("%s: %s", me.c_str(), e.what());
     return agri_fly::startupFailure();
   }
   // Per-launch overrides of the seed and frames, so a mission file can set them.
@@ -504,33 +407,50 @@ int main(int argc, char** argv) {
   if (pnh.getParam("seed", seed)) settings.seed = static_cast<std::uint64_t>(seed);
   pnh.param("base_frame", settings.base_frame, settings.base_frame);
   pnh.param("camera_frame", settings.camera_frame, settings.camera_frame);
-  pnh.param("plan_latency_s", settings.plan_latency_s, settings.plan_latency_s);
+  pnh.param("plan_latency_s", replanner.plan_latency_s, replanner.plan_latency_s);
+  pnh.param("planner_class", settings.planner_class, settings.planner_class);
   // The mission launches size the planning sphere to the airframe they fly (collision radius x margin).
   if (pnh.getParam("vehicle_radius_m", params.vehicle_radius_m) && !(params.vehicle_radius_m > 0.0)) {
-    ROS_FATAL("depth_planner: ~vehicle_radius_m: must be positive, got %g", params.vehicle_radius_m);
+    ROS_FATAL("%s: ~vehicle_radius_m: must be positive, got %g", me.c_str(), params.vehicle_radius_m);
     return agri_fly::startupFailure();
   }
   std::vector<double> extrinsic;
   if (pnh.getParam("camera_extrinsic", extrinsic)) {
     if (extrinsic.size() != 7) {
-      ROS_FATAL("depth_planner: ~camera_extrinsic: expected [x, y, z, qw, qx, qy, qz], got %zu values", extrinsic.size());
+      ROS_FATAL("%s: ~camera_extrinsic: expected [x, y, z, qw, qx, qy, qz], got %zu values", me.c_str(), extrinsic.size());
       return agri_fly::startupFailure();
     }
     settings.camera_extrinsic = extrinsic;
   }
   const Eigen::Isometry3d base_from_camera = agri_fly::cameraExtrinsic(settings);
-  agri_fly::DepthPlannerNode node(nh, params, settings, base_from_camera);
+  // The planner: the built-in one, or a user's C++ class through pluginlib.
+  pluginlib::ClassLoader<agri_fly::Planner> loader("agri_fly", "agri_fly::Planner");
+  boost::shared_ptr<agri_fly::Planner> planner;
+  try {
+    if (settings.planner_class.empty()) planner = boost::make_shared<agri_fly::Replanner>();
+    else planner = loader.createInstance(settings.planner_class);
+    planner->configure(params, replanner, base_from_camera, settings.seed);
+  } catch (const pluginlib::PluginlibException& e) {
+    ROS_FATAL("%s: %s: planner_class: cannot load '%s': %s", me.c_str(), config.c_str(), settings.planner_class.c_str(),
+              e.what());
+    return agri_fly::startupFailure();
+  } catch (const std::exception& e) {
+    ROS_FATAL("%s: %s: %s", me.c_str(), config.c_str(), e.what());
+    return agri_fly::startupFailure();
+  }
   std::string mission_path;
   if (pnh.getParam("mission", mission_path) && !mission_path.empty()) {
     try {
-      node.setMission(agri_fly::loadMissionFile(mission_path));
+      planner->setMission(agri_fly::loadMissionFile(mission_path));
     } catch (const std::exception& e) {
-      ROS_FATAL("depth_planner: %s", e.what());
+      ROS_FATAL("%s: %s", me.c_str(), e.what());
       return agri_fly::startupFailure();
     }
   }
-  ROS_INFO("depth_planner: budget %d candidates, radius %.3f m, latency %.3f s, seed %llu", params.max_candidates,
-           params.vehicle_radius_m, settings.plan_latency_s, static_cast<unsigned long long>(settings.seed));
+  agri_fly::DepthPlannerNode node(nh, *planner, settings);
+  ROS_INFO("%s: %s, budget %d candidates, radius %.3f m, latency %.3f s, seed %llu", me.c_str(),
+           settings.planner_class.empty() ? "built-in replanner" : settings.planner_class.c_str(), params.max_candidates,
+           params.vehicle_radius_m, replanner.plan_latency_s, static_cast<unsigned long long>(settings.seed));
   ros::spin();
   return 0;
 }

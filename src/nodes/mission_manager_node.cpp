@@ -42,6 +42,8 @@ struct MissionNodeConfig {
   double ok_stddev_m = 1.5, diverged_stddev_m = 10.0, planner_rate_hz = 30.0;
   double frame_tick_s = 0.002;  ///< base tick of the depth-frame schedule (the control period)
   MissionSceneCheckParams scene_check;
+  bool route = true;  ///< insert goals round the rows from the scene's layout
+  RoutePlannerParams route_params;
 };
 
 MissionNodeConfig loadConfig(const YamlReader& r) {
@@ -56,12 +58,21 @@ MissionNodeConfig loadConfig(const YamlReader& r) {
   p.ground_height_m = r.getDouble("ground_height_m", p.ground_height_m);
   p.landed_speed_mps = r.getDouble("landed_speed_mps", p.landed_speed_mps);
   p.max_consecutive_fallbacks = r.getInt("max_consecutive_fallbacks", p.max_consecutive_fallbacks);
+  p.yaw_tolerance_rad = r.getDouble("yaw_tolerance_deg", p.yaw_tolerance_rad * 180.0 / M_PI) * M_PI / 180.0;
   c.ok_stddev_m = r.getDouble("estimator_ok_position_stddev_m", c.ok_stddev_m);
   c.diverged_stddev_m = r.getDouble("estimator_diverged_position_stddev_m", c.diverged_stddev_m);
   c.planner_rate_hz = r.getDouble("planner_rate_hz", c.planner_rate_hz);
   c.frame_tick_s = r.getDouble("frame_tick_s", c.frame_tick_s);
   c.scene_check.min_waypoint_clearance_m = r.getDouble("min_waypoint_clearance_m", c.scene_check.min_waypoint_clearance_m);
   if (!(c.scene_check.min_waypoint_clearance_m >= 0.0)) r.fail("min_waypoint_clearance_m", "must be >= 0");
+  c.route = r.getBool("route", c.route);
+  RoutePlannerParams& rp = c.route_params;
+  rp.cell_m = r.getDouble("route_cell_m", rp.cell_m);
+  rp.clearance_m = r.getDouble("route_clearance_m", rp.clearance_m);
+  rp.preferred_clearance_m = r.getDouble("route_preferred_clearance_m", rp.preferred_clearance_m);
+  rp.intermediate_acceptance_m = r.getDouble("route_acceptance_m", rp.intermediate_acceptance_m);
+  const std::string route_reason = rp.validate();
+  if (!route_reason.empty()) r.fail(route_reason.substr(0, route_reason.find(':')), route_reason.substr(route_reason.find(':') + 2));
   if (!(c.frame_tick_s > 0.0)) r.fail("frame_tick_s", "must be positive");
   const std::string reason = p.validate();
   if (!reason.empty()) {
@@ -125,7 +136,20 @@ class MissionManagerNode {
   void checkAgainstScene(const ros::NodeHandle& pnh) {
     const std::unique_ptr<Scene> scene = loadSceneParam(pnh);
     if (!scene) return;
-    const std::string problem = checkMissionInScene(spec_, *scene, config_.scene_check);
+    std::string problem = checkMissionInScene(spec_, *scene, config_.scene_check);
+    if (problem.empty() && config_.route) {
+      // The route round the rows from the layout; a mission with no route is refused up front.
+      std::vector<Eigen::Vector3d> inside;
+      for (const MissionWaypoint& w : spec_.waypoints) inside.push_back(w.position_m);
+      if (spec_.start) inside.push_back(spec_.start->position_m);
+      auto route = std::make_shared<RoutePlanner>(sceneLayout(*scene, config_.route_params.clearance_m, inside),
+                                                  config_.route_params);
+      if (spec_.start) {
+        const Eigen::Vector3d top = spec_.start->position_m + Eigen::Vector3d(0, 0, spec_.takeoff_altitude_m);
+        problem = route->routeMission(spec_, top).problem;
+      }
+      manager_.setRoutePlanner(route);
+    }
     if (!problem.empty()) {
       const auto colon = problem.find(": ");
       throw ConfigError(ros_conversions::requiredParam(pnh, "mission"), problem.substr(0, colon), problem.substr(colon + 2));
@@ -156,7 +180,7 @@ class MissionManagerNode {
   }
 
   void onDiagnostics(const agri_fly::PlannerDiagnostics::ConstPtr& msg) {
-    diagnostics_[msg->header.stamp.toNSec()] = msg->has_goal && msg->is_fallback;
+    diagnostics_[msg->header.stamp.toNSec()] = {msg->has_goal && msg->is_fallback, msg->behaviour};
     processReadyTicks();
   }
 
@@ -200,7 +224,11 @@ class MissionManagerNode {
     if (it == diagnostics_.end()) return false;
     // Count fallbacks over every frame up to this one, once each, in stamp order.
     for (auto d = diagnostics_.begin(); d != diagnostics_.end() && d->first <= stamp_ns;) {
-      consecutive_fallbacks_ = d->second ? consecutive_fallbacks_ + 1 : 0;
+      consecutive_fallbacks_ = d->second.fallback ? consecutive_fallbacks_ + 1 : 0;
+      if (d->second.fallback) ++fallback_frames_;
+      if (!d->second.behaviour.empty() && d->second.behaviour != "plan" && d->second.behaviour != "idle")
+        ++behaviour_frames_[d->second.behaviour];
+      planner_exhausted_ = planner_exhausted_ || d->second.behaviour == "exhausted";
       d = diagnostics_.erase(d);
     }
     return true;
@@ -222,6 +250,7 @@ class MissionManagerNode {
       in.collisions = collisions_;
       in.last_collision = last_collision_;
       in.consecutive_planner_fallbacks = consecutive_fallbacks_;
+      in.planner_exhausted = planner_exhausted_;
       const MissionCommand c = manager_.tick(in);
       publish(c, msg->header.stamp);
       estimates_.erase(estimates_.begin());
@@ -239,6 +268,10 @@ class MissionManagerNode {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     goal.pose.position = c.goal_m ? ros_conversions::toPoint(*c.goal_m) : ros_conversions::toPoint({nan, nan, nan});
     goal.pose.orientation.w = 1.0;
+    if (c.goal_yaw_rad) {
+      goal.pose.orientation.w = std::cos(0.5 * *c.goal_yaw_rad);
+      goal.pose.orientation.z = std::sin(0.5 * *c.goal_yaw_rad);
+    }
     goal_pub_.publish(goal);
     agri_fly::MissionStatus status;
     status.header.stamp = stamp;
@@ -274,6 +307,11 @@ class MissionManagerNode {
         {"mission", spec_.name},
         {"success", manager_.succeeded()},
         {"reason", manager_.succeeded() ? "landed" : manager_.abortReason()},
+        {"end_reason", missionEndCodeName(manager_.endCode())},
+        {"planner_fallback_frames", fallback_frames_},
+        {"route_goals_passed", manager_.intermediateGoalsPassed()},
+        {"route_problem", manager_.routeProblem()},
+        {"planner_behaviour_frames", behaviour_frames_},
         {"collisions", collisions_},
         {"waypoints_reached", manager_.waypointsReached()},
         {"waypoints_total", spec_.waypoints.size()},
@@ -322,7 +360,14 @@ class MissionManagerNode {
   nav_msgs::Path flown_path_;
   ros::Subscriber odometry_sub_, truth_sub_, diagnostics_sub_, collision_sub_, clearance_sub_, fruits_sub_;
   std::map<std::uint64_t, nav_msgs::Odometry::ConstPtr> estimates_;
-  std::map<std::uint64_t, bool> diagnostics_;  // frame stamp -> was a fallback
+  struct FrameAnswer {
+    bool fallback = false;
+    std::string behaviour;
+  };
+  std::map<std::uint64_t, FrameAnswer> diagnostics_;  // by frame stamp
+  int fallback_frames_ = 0;
+  std::map<std::string, int> behaviour_frames_;  // frames per recovery behaviour (brake, scan, ...)
+  bool planner_exhausted_ = false;
   std::vector<FlightSample> truth_;
   int collisions_ = 0;
   double min_clearance_m_ = std::numeric_limits<double>::infinity();

@@ -1,1 +1,1 @@
-agri_fly_add_node(quadcopter_sim SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/quadcopter_sim_node.cpp MODULES common simulation plants scene)
+agri_fly_add_node(quadcopter_sim SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/quadcopter_sim_node.cpp MODULES common simulation plants scene mission)

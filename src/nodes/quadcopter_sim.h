@@ -32,6 +32,7 @@
 #include "agri_fly/scene/scene.h"
 #include "agri_fly/simulation/vehicle_simulator.h"
 #include "ros_conversions.h"
+#include "start_pose_param.h"
 #include "scene_param.h"
 
 namespace agri_fly {
@@ -93,12 +94,10 @@ inline SimNodeConfig loadConfig(const ros::NodeHandle& pnh) {
   // Launch arguments override the file (seed:=, initial pose for scene-specific starts).
   int seed = -1;
   if (pnh.getParam("seed", seed) && seed >= 0) c.simulator.seed = static_cast<std::uint64_t>(seed);
-  std::vector<double> start;
-  if (pnh.getParam("initial_position_m", start)) {
-    if (start.size() != 3) throw ConfigError("ROS parameter server", pnh.resolveName("initial_position_m"), "expected 3 numbers");
-    c.simulator.initial_position_m = Eigen::Vector3d(start[0], start[1], start[2]);
-  }
-  pnh.getParam("initial_yaw_rad", c.simulator.initial_yaw_rad);
+  const MissionStart start =
+      loadStartPoseParams(pnh, MissionStart{c.simulator.initial_position_m, c.simulator.initial_yaw_rad});
+  c.simulator.initial_position_m = start.position_m;
+  c.simulator.initial_yaw_rad = start.yaw_rad;
   pnh.getParam("duration_s", c.duration_s);
   pnh.getParam("lockstep_enabled", c.lockstep);
   pnh.getParam("start_gate", c.start_gate);  // e.g. a test node that must be subscribed before t = 0

@@ -23,6 +23,7 @@
 #include "agri_fly/estimation/estimator_config.h"
 #include "agri_fly/estimation/imu_gps_estimator.h"
 #include "ros_conversions.h"
+#include "start_pose_param.h"
 
 namespace agri_fly {
 namespace estimator_node {
@@ -47,6 +48,13 @@ inline EstimatorNodeConfig loadNodeConfig(const ros::NodeHandle& pnh) {
   const YamlReader root = YamlReader::fromFile(path);
   EstimatorNodeConfig c;
   c.estimator = loadEstimatorParams(root);
+  // The estimate starts where the vehicle stands, whatever its heading (yaw is unobservable at rest).
+  if (pnh.hasParam("mission") || pnh.hasParam("initial_position_m") || pnh.hasParam("initial_yaw_rad")) {
+    const MissionStart start =
+        loadStartPoseParams(pnh, MissionStart{c.estimator.initial_position_m, c.estimator.initial_yaw_rad});
+    c.estimator.initial_position_m = start.position_m;
+    c.estimator.initial_yaw_rad = start.yaw_rad;
+  }
   if (root.has("node")) {
     const YamlReader n = root.child("node");
     for (const auto& key : n.keys())

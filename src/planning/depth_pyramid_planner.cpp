@@ -318,6 +318,15 @@ std::string DepthPyramidPlannerParams::validate() const {
     why << "central_fraction must be in (0, 1] (got " << central_fraction << ")";
   else if (!(max_speed_per_axis_mps >= 0) || !std::isfinite(max_speed_per_axis_mps))
     why << "max_speed_per_axis_mps must be finite and >= 0 (got " << max_speed_per_axis_mps << ")";
+  else if (!(max_speed_mps >= 0) || !std::isfinite(max_speed_mps))
+    why << "max_speed_mps must be finite and >= 0 (got " << max_speed_mps << ")";
+  else if (!(min_speed_fraction > 0 && min_speed_fraction <= max_speed_fraction) || !std::isfinite(max_speed_fraction))
+    why << "min_speed_fraction must be > 0 and <= max_speed_fraction (got " << min_speed_fraction << ", "
+        << max_speed_fraction << ")";
+  else if (!(min_end_range_m > 0) || !std::isfinite(min_end_range_m))
+    why << "min_end_range_m must be finite and > 0 (got " << min_end_range_m << ")";
+  else if (!(near_field_max_depth_m > 0) || !std::isfinite(near_field_max_depth_m))
+    why << "near_field_max_depth_m must be finite and > 0 (got " << near_field_max_depth_m << ")";
   else if (max_candidates < 0) why << "max_candidates must be >= 0 (got " << max_candidates << ")";
   else if (max_pyramids < 1) why << "max_pyramids must be >= 1 (got " << max_pyramids << ")";
   else if (fov_margin_px < 0) why << "fov_margin_px must be >= 0 (got " << fov_margin_px << ")";
@@ -342,6 +351,12 @@ void DepthPyramidPlanner::setMaxSpeedPerAxis(double max_speed_mps) {
   if (!(max_speed_mps >= 0.0) || !std::isfinite(max_speed_mps))
     throw std::invalid_argument("max speed per axis must be finite and >= 0, got " + std::to_string(max_speed_mps));
   params_.max_speed_per_axis_mps = max_speed_mps;
+}
+
+void DepthPyramidPlanner::setMaxSpeed(double max_speed_mps) {
+  if (!(max_speed_mps >= 0.0) || !std::isfinite(max_speed_mps))
+    throw std::invalid_argument("max speed must be finite and >= 0, got " + std::to_string(max_speed_mps));
+  params_.max_speed_mps = max_speed_mps;
 }
 
 DepthPyramidPlanner::DepthPyramidPlanner(const DepthPyramidPlannerParams& params) : params_(params) {
@@ -407,10 +422,103 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   min_depth_m_ = min_depth;
   // Every observed point has z >= min_depth, so anything shallower than min_depth - radius clears
   // them all; this is what lets a trajectory leave the pyramids' apex region.
-  near_field_depth_m_ = min_depth_m_ - params_.vehicle_radius_m;
+  // (capped: the allowance to leave the field of view is for the first stretch only).
+  near_field_depth_m_ = std::min(min_depth_m_ - params_.vehicle_radius_m, params_.near_field_max_depth_m);
   faceNormals(k, -0.5, k.width - 0.5, -0.5, k.height - 0.5, fov_normals_);
   fov_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, near_field_depth_m_);
+  near_tiles_.clear();
+  near_tile_ids_.clear();
+  if (params_.local_near_field && near_field_depth_m_ < params_.near_field_max_depth_m) buildNearTiles(k);
   return "";
+}
+
+void DepthPyramidPlanner::buildNearTiles(const CameraIntrinsics& k) {
+  constexpr int kTilesU = 16, kTilesV = 12;
+  const int cells_u = (grid_w_ + kTilesU - 1) / kTilesU, cells_v = (grid_h_ + kTilesV - 1) / kTilesV;
+  // A near-field point has z <= near_field_max_depth_m; its sphere reaches radius further.
+  const double reach = params_.near_field_max_depth_m + params_.vehicle_radius_m;
+  auto ray = [&k](double u, double v) { return Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0); };
+  for (int tv = 0; tv * cells_v < grid_h_; ++tv)
+    for (int tu = 0; tu * cells_u < grid_w_; ++tu) {
+      const int c0 = tu * cells_u, c1 = std::min(grid_w_, c0 + cells_u) - 1;
+      const int r0 = tv * cells_v, r1 = std::min(grid_h_, r0 + cells_v) - 1;
+      float dmin = std::numeric_limits<float>::infinity();
+      for (int r = r0; r <= r1; ++r)
+        for (int c = c0; c <= c1; ++c) dmin = std::min(dmin, depth_[static_cast<std::size_t>(r) * grid_w_ + c]);
+      if (!(dmin < reach)) continue;
+      // Pixel edges of the tile.
+      const double u0 = c0 * stride_ - 0.5, u1 = std::min((c1 + 1) * stride_, k.width) - 0.5;
+      const double v0 = r0 * stride_ - 0.5, v1 = std::min((r1 + 1) * stride_, k.height) - 0.5;
+      NearTile t;
+      t.axis = ray(0.5 * (u0 + u1), 0.5 * (v0 + v1)).normalized();
+      double cos_half = 1.0;
+      for (const Eigen::Vector3d& corner : {ray(u0, v0), ray(u1, v0), ray(u0, v1), ray(u1, v1)})
+        cos_half = std::min(cos_half, t.axis.dot(corner.normalized()));
+      // The pyramid of the tile lies inside this circular cone; a hair wider for rounding.
+      const double half = std::acos(std::clamp(cos_half, -1.0, 1.0)) + 1e-6;
+      t.cos_half_angle = std::cos(half);
+      t.sin_half_angle = std::sin(half);
+      t.depth_m = dmin;
+      // The shortest ray (z = 1) through the tile meets the principal point's nearest tile pixel.
+      t.range_m = dmin * ray(std::clamp(k.cx, u0, u1), std::clamp(k.cy, v0, v1)).norm();
+      near_tiles_.push_back(t);
+    }
+  near_tile_ids_.resize(near_tiles_.size());
+  for (std::size_t i = 0; i < near_tiles_.size(); ++i) near_tile_ids_[i] = static_cast<int>(i);
+}
+
+bool DepthPyramidPlanner::hullClearOfTiles(const double (&b)[3][6], const int* tiles, int count, int depth) const {
+  // A ball around the control points holds the hull, hence the curve.
+  Eigen::Vector3d lo(b[0][0], b[1][0], b[2][0]), hi = lo;
+  for (int k = 1; k < 6; ++k) {
+    const Eigen::Vector3d p(b[0][k], b[1][k], b[2][k]);
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Eigen::Vector3d c = 0.5 * (lo + hi);
+  double rho = 0;
+  for (int k = 0; k < 6; ++k) rho = std::max(rho, (Eigen::Vector3d(b[0][k], b[1][k], b[2][k]) - c).norm());
+  const double need = rho + params_.vehicle_radius_m;
+  const double c_norm = c.norm();
+  int failing[16 * 12];
+  int n_fail = 0;
+  for (int i = 0; i < count; ++i) {
+    const NearTile& t = near_tiles_[tiles[i]];
+    // Lower bounds on the distance from c to any observed point of the tile (or behind it).
+    if (t.depth_m - c.z() >= need) continue;
+    // Distance from c to the tile's points, all in the cone (axis, half-angle) at range >= R:
+    // with theta = angle(c, axis) - half-angle (clamped at 0), the nearest such point is at range
+    // R on the cone's surface (sqrt(R^2 + |c|^2 - 2 R |c| cos theta)) unless the foot of the
+    // perpendicular from c lies beyond R (then |c| sin theta).
+    double cos_d = 1.0, sin_d = 0.0;
+    if (c_norm > 0) {
+      const double cos_a = std::clamp(t.axis.dot(c) / c_norm, -1.0, 1.0), sin_a = std::sqrt(1.0 - cos_a * cos_a);
+      cos_d = cos_a * t.cos_half_angle + sin_a * t.sin_half_angle;  // cos(a - half)
+      sin_d = sin_a * t.cos_half_angle - cos_a * t.sin_half_angle;  // sin(a - half)
+      if (sin_d < 0) {  // c inside the cone
+        cos_d = 1.0;
+        sin_d = 0.0;
+      }
+    }
+    const double R = t.range_m;
+    const double distance = R >= c_norm * cos_d ? std::sqrt(std::max(0.0, R * R + c_norm * c_norm - 2 * R * c_norm * cos_d))
+                                                : c_norm * sin_d;
+    if (distance >= need) continue;
+    failing[n_fail++] = tiles[i];
+  }
+  if (n_fail == 0) return true;
+  if (depth == 0) return false;
+  double left[3][6], right[3][6];
+  for (int axis = 0; axis < 3; ++axis) {
+    double w[6];
+    std::copy(b[axis], b[axis] + 6, w);
+    for (int r = 0; r < 6; ++r) {
+      left[axis][r] = w[0];
+      right[axis][5 - r] = w[5 - r];
+      for (int k = 0; k < 5 - r; ++k) w[k] = 0.5 * (w[k] + w[k + 1]);
+    }
+  }
+  return hullClearOfTiles(left, failing, n_fail, depth - 1) && hullClearOfTiles(right, failing, n_fail, depth - 1);
 }
 
 bool DepthPyramidPlanner::buildPyramid(const Eigen::Vector3d& seed, DepthPyramid& out) const {
@@ -497,15 +605,31 @@ bool DepthPyramidPlanner::cellOf(double x, double y, double z, int& cu, int& cv)
 }
 
 bool DepthPyramidPlanner::sectionFree(const Quintics& q, double t1, double t2) {
+  if (sectionFreeWithNearField(q, t1, t2, near_field_depth_m_, false)) return true;
+  // The near field bounded by the nearest pixel anywhere is shallower than it may be: try the
+  // local one, proven against the tiles of observed points, down to its full depth.
+  if (!params_.local_near_field || !(near_field_depth_m_ < params_.near_field_max_depth_m)) return false;
+  const double z1 = evalQuintic(q.c[2], t1), z2 = evalQuintic(q.c[2], t2);
+  if (!(std::min(z1, z2) < params_.near_field_max_depth_m)) return false;
+  return sectionFreeWithNearField(q, t1, t2, params_.near_field_max_depth_m, true);
+}
+
+bool DepthPyramidPlanner::sectionFreeWithNearField(const Quintics& q, double t1, double t2, double nf, bool local) {
   SectionHull hull;
   const double* zc = q.c[2];
   const double z1 = evalQuintic(zc, t1), z2 = evalQuintic(zc, t2);
-  const double nf = near_field_depth_m_;
-  // Near field: shallower than every observed point minus the radius, and inside the field of
-  // view widened by near_field_margin_m (the start sits just behind the camera).
+  // Near field: inside the field of view widened by near_field_margin_m (the start sits just
+  // behind the camera), and shallower than every observed point minus the radius (global) or
+  // at least the radius from each observed point (local).
+  const PyramidPlanes near_planes =
+      local ? pyramidPlanes(fov_normals_, -params_.near_field_margin_m, nf) : fov_planes_;
+  auto near_free = [&](const SectionHull& h) {
+    if (!sectionInside(h, near_planes)) return false;
+    return !local || hullClearOfTiles(h.b, near_tile_ids_.data(), static_cast<int>(near_tile_ids_.size()), 4);
+  };
   if (std::max(z1, z2) <= nf) {
     sectionHull(q, t1, t2, hull);
-    return sectionInside(hull, fov_planes_);
+    return near_free(hull);
   }
   double ta = t1, tb = t2;
   if (std::min(z1, z2) < nf) {
@@ -518,8 +642,13 @@ bool DepthPyramidPlanner::sectionFree(const Quintics& q, double t1, double t2) {
       sectionHull(q, tc, t2, hull);
       tb = tc;
     }
-    if (!sectionInside(hull, fov_planes_)) return false;
+    if (!near_free(hull)) return false;
   }
+  return sectionInPyramids(q, ta, tb);
+}
+
+bool DepthPyramidPlanner::sectionInPyramids(const Quintics& q, double ta, double tb) {
+  SectionHull hull;
   sectionHull(q, ta, tb, hull);
   const int deep = hull.b[2][0] > hull.b[2][5] ? 0 : 5;
   const int n = static_cast<int>(pyramids_.size());
@@ -582,7 +711,9 @@ bool DepthPyramidPlanner::checkCollision(const MinJerkPrimitive& p) {
     // pyramid (their bases are at most that deep) nor in the near field, so it cannot be proven.
     const double ex = evalQuintic(q.c[0], T), ey = evalQuintic(q.c[1], T), ez = evalQuintic(q.c[2], T);
     int cu, cv;
-    if (ez > near_field_depth_m_ &&
+    const double near_limit = params_.local_near_field ? std::max(near_field_depth_m_, params_.near_field_max_depth_m)
+                                                       : near_field_depth_m_;
+    if (ez > near_limit &&
         (!cellOf(ex, ey, ez, cu, cv) || ez > depth_[static_cast<std::size_t>(cv) * grid_w_ + cu] - params_.vehicle_radius_m))
       return false;
   }
@@ -645,6 +776,12 @@ PlanResult DepthPyramidPlanner::plan(const DepthImageView& depth, const CameraIn
     goal_reachable = gu >= -0.5 && gu < k.width - 0.5 && gv >= -0.5 && gv < k.height - 0.5;
   }
   const double goal_fraction = goal_reachable ? params_.goal_sample_fraction : 0.0;
+  // A start faster than the bound (a gust, a lowered waypoint speed) must still find plans that
+  // slow down.
+  const double speed_bound =
+      params_.max_speed_mps > 0 ? std::max(params_.max_speed_mps, 1.001 * start.velocity_mps.norm()) : 0.0;
+  const double speed_reference = params_.max_speed_mps > 0 ? params_.max_speed_mps : params_.max_speed_per_axis_mps;
+  const bool adaptive = params_.adaptive_sampling && speed_reference > 0;
 
   MinJerkPrimitive candidate;
   double best_cost = std::numeric_limits<double>::infinity();
@@ -655,14 +792,30 @@ PlanResult DepthPyramidPlanner::plan(const DepthImageView& depth, const CameraIn
     if (stop && n % params_.stop_check_interval == 0 && stop()) break;
     ++st.candidates;
     Eigen::Vector3d end;
+    double T = 0;
     if (goal_fraction > 0 && uniform(0.0, 1.0) < goal_fraction) {
       end = goal + rng.gaussian3(params_.goal_sample_stddev_m);
     } else {
       const double u = uniform(u_lo, u_hi), v = uniform(v_lo, v_hi);
-      const double d = uniform(params_.min_end_depth_m, params_.max_end_depth_m);
-      end = Eigen::Vector3d((u - k.cx) * d * inv_fx, (v - k.cy) * d * inv_fy, d);
+      if (adaptive) {
+        T = uniform(params_.min_duration_s, params_.max_duration_s);
+        const Eigen::Vector3d ray((u - k.cx) * inv_fx, (v - k.cy) * inv_fy, 1.0);
+        const double range = std::max(params_.min_end_range_m,
+                                      uniform(params_.min_speed_fraction, params_.max_speed_fraction) * speed_reference * T);
+        double d = range / ray.norm();
+        // No deeper than the image shows free at that pixel (the end must fit in a pyramid).
+        int cu, cv;
+        if (cellOf(ray.x(), ray.y(), 1.0, cu, cv)) {
+          const double free_d = depth_[static_cast<std::size_t>(cv) * grid_w_ + cu] - params_.vehicle_radius_m - 0.05;
+          if (d > free_d) d = std::max(free_d, params_.min_end_range_m / ray.norm());
+        }
+        end = ray * d;
+      } else {
+        const double d = uniform(params_.min_end_depth_m, params_.max_end_depth_m);
+        end = Eigen::Vector3d((u - k.cx) * d * inv_fx, (v - k.cy) * d * inv_fy, d);
+      }
     }
-    const double T = uniform(params_.min_duration_s, params_.max_duration_s);
+    if (!(T > 0)) T = uniform(params_.min_duration_s, params_.max_duration_s);
     const bool record = static_cast<int>(recorded_.size()) < params_.recorded_candidates;
     const double c = J.evaluate(start.position_m, end, T);
     if (params_.prune_by_cost && !(c < best_cost)) {
@@ -675,8 +828,13 @@ PlanResult DepthPyramidPlanner::plan(const DepthImageView& depth, const CameraIn
     candidate.setGoalVelocity(zero);
     candidate.setGoalAcceleration(zero);
     candidate.generate(T);
-    if (candidate.checkInputFeasibility(params_.limits) != InputFeasibility::Feasible ||
-        (params_.max_speed_per_axis_mps > 0 && !candidate.velocityWithin(params_.max_speed_per_axis_mps))) {
+    if ((params_.max_speed_per_axis_mps > 0 && !candidate.velocityWithin(params_.max_speed_per_axis_mps)) ||
+        (speed_bound > 0 && !candidate.speedWithin(speed_bound))) {
+      ++st.rejected_speed;
+      if (record) recorded_.push_back({end, T, 1});
+      continue;
+    }
+    if (candidate.checkInputFeasibility(params_.limits) != InputFeasibility::Feasible) {
       ++st.rejected_input;
       if (record) recorded_.push_back({end, T, 1});
       continue;
@@ -702,8 +860,8 @@ PlanResult DepthPyramidPlanner::plan(const DepthImageView& depth, const CameraIn
   } else {
     result.trajectory = brakingTrajectory(start, gravity);
     std::ostringstream s;
-    s << "no collision-free candidate among " << st.candidates << " (" << st.rejected_input
-      << " not input-feasible, " << st.rejected_collision << " in collision)";
+    s << "no collision-free candidate among " << st.candidates << " (" << st.rejected_speed << " over the speed bound, "
+      << st.rejected_input << " not input-feasible, " << st.rejected_collision << " in collision)";
     result.fallback_reason = s.str();
   }
   return result;

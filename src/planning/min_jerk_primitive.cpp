@@ -348,6 +348,31 @@ bool MinJerkPrimitive::velocityWithin(double max_mps) const {
   return true;
 }
 
+namespace {
+// Proves |(bx(s), by(s), bz(s))| <= max on [0, 1] for three Bernstein quintics.
+bool bernsteinNormWithin(const double (&b)[3][6], double max_sq, int depth) {
+  double worst = 0;
+  for (int k = 0; k < 6; ++k) worst = std::max(worst, b[0][k] * b[0][k] + b[1][k] * b[1][k] + b[2][k] * b[2][k]);
+  if (worst <= max_sq) return true;
+  // The end control points lie on the curve: over the bound there is a definite no.
+  for (int k : {0, 5})
+    if (b[0][k] * b[0][k] + b[1][k] * b[1][k] + b[2][k] * b[2][k] > max_sq) return false;
+  if (depth == 0) return false;
+  double left[3][6], right[3][6];
+  for (int i = 0; i < 3; ++i) halve(b[i], left[i], right[i]);
+  return bernsteinNormWithin(left, max_sq, depth - 1) && bernsteinNormWithin(right, max_sq, depth - 1);
+}
+}  // namespace
+
+bool MinJerkPrimitive::speedWithin(double max_mps) const {
+  double b[3][6];
+  for (int i = 0; i < 3; ++i) {
+    const double v[6] = {v0_[i], a0_[i], 0.5 * gamma_[i], beta_[i] * (1.0 / 6.0), alpha_[i] * (1.0 / 24.0), 0.0};
+    quinticToBernstein(v, 0.0, duration_s_, b[i]);
+  }
+  return bernsteinNormWithin(b, max_mps * max_mps, 3);
+}
+
 bool MinJerkPrimitive::inHalfSpace(const Eigen::Vector3d& point, const Eigen::Vector3d& normal) const {
   return inHalfSpace(point, normal, 0.0, duration_s_);
 }

@@ -1,5 +1,7 @@
 #include "agri_fly/planning/planner_config.h"
 
+#include <cmath>
+
 #include "agri_fly/common/yaml_reader.h"
 
 namespace agri_fly {
@@ -13,6 +15,11 @@ DepthPyramidPlannerParams loadDepthPyramidPlannerParams(const YamlReader& r) {
   l.min_section_s = r.getDouble("feasibility_min_section_s", l.min_section_s);
   p.vehicle_radius_m = r.getDouble("vehicle_radius_m", p.vehicle_radius_m);
   p.max_speed_per_axis_mps = r.getDouble("max_speed_per_axis_mps", p.max_speed_per_axis_mps);
+  p.max_speed_mps = r.getDouble("max_speed_mps", p.max_speed_mps);
+  p.adaptive_sampling = r.getBool("adaptive_sampling", p.adaptive_sampling);
+  p.min_speed_fraction = r.getDouble("min_speed_fraction", p.min_speed_fraction);
+  p.max_speed_fraction = r.getDouble("max_speed_fraction", p.max_speed_fraction);
+  p.min_end_range_m = r.getDouble("min_end_range_m", p.min_end_range_m);
   p.min_end_depth_m = r.getDouble("min_end_depth_m", p.min_end_depth_m);
   p.max_end_depth_m = r.getDouble("max_end_depth_m", p.max_end_depth_m);
   p.min_duration_s = r.getDouble("min_duration_s", p.min_duration_s);
@@ -24,6 +31,8 @@ DepthPyramidPlannerParams loadDepthPyramidPlannerParams(const YamlReader& r) {
   p.fov_margin_px = r.getInt("fov_margin_px", p.fov_margin_px);
   p.pyramid_grid_stride_px = r.getInt("pyramid_grid_stride_px", p.pyramid_grid_stride_px);
   p.near_field_margin_m = r.getDouble("near_field_margin_m", p.near_field_margin_m);
+  p.near_field_max_depth_m = r.getDouble("near_field_max_depth_m", p.near_field_max_depth_m);
+  p.local_near_field = r.getBool("local_near_field", p.local_near_field);
   p.min_valid_pixel_fraction = r.getDouble("min_valid_pixel_fraction", p.min_valid_pixel_fraction);
   p.goal_reach_distance_m = r.getDouble("goal_reach_distance_m", p.goal_reach_distance_m);
   p.goal_sample_fraction = r.getDouble("goal_sample_fraction", p.goal_sample_fraction);
@@ -43,6 +52,32 @@ DepthPyramidPlannerParams loadDepthPyramidPlannerParams(const YamlReader& r) {
     }
     r.fail(field, why);
   }
+  return p;
+}
+
+ReplannerParams loadReplannerParams(const YamlReader& r) {
+  ReplannerParams p;
+  p.plan_latency_s = r.getDouble("plan_latency_s", p.plan_latency_s);
+  p.goal_latency_s = r.getDouble("goal_latency_s", p.goal_latency_s);
+  p.divergence_threshold_m = r.getDouble("divergence_threshold_m", p.divergence_threshold_m);
+  const std::string yaw_mode = r.getString("yaw_mode", "goal");
+  if (yaw_mode != "goal" && yaw_mode != "keep") r.fail("yaw_mode", "expected 'goal' or 'keep', got '" + yaw_mode + "'");
+  YawPolicyParams& y = p.yaw;
+  y.enabled = yaw_mode == "goal";
+  y.max_yaw_rate_radps = r.getDouble("max_yaw_rate_radps", y.max_yaw_rate_radps);
+  y.min_turn_duration_s = r.getDouble("min_turn_duration_s", y.min_turn_duration_s);
+  y.goal_min_distance_m = r.getDouble("yaw_goal_min_distance_m", y.goal_min_distance_m);
+  y.turn_in_place_rad = r.getDouble("turn_in_place_deg", y.turn_in_place_rad * 180.0 / M_PI) * M_PI / 180.0;
+  y.turn_in_place_max_speed_mps = r.getDouble("turn_in_place_max_speed_mps", y.turn_in_place_max_speed_mps);
+  RecoveryParams& c = p.recovery;
+  c.brake_frames = r.getInt("recovery_brake_frames", c.brake_frames);
+  c.scan_frames = r.getInt("recovery_scan_frames", c.scan_frames);
+  c.scan_angle_rad = r.getDouble("recovery_scan_angle_deg", c.scan_angle_rad * 180.0 / M_PI) * M_PI / 180.0;
+  c.back_off_distance_m = r.getDouble("recovery_back_off_m", c.back_off_distance_m);
+  c.back_off_speed_mps = r.getDouble("recovery_back_off_speed_mps", c.back_off_speed_mps);
+  c.max_attempts = r.getInt("recovery_max_attempts", c.max_attempts);
+  const std::string why = p.validate();
+  if (!why.empty()) r.fail(why.substr(0, why.find(':')), why.substr(why.find(':') + 2));
   return p;
 }
 

@@ -4,6 +4,7 @@
 // It runs on a fixed tick schedule and decides only from stamped inputs, so a mission replays
 // identically; the node publishes what each tick returns.
 #include <Eigen/Core>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,11 +12,24 @@
 #include "agri_fly/common/polynomial_trajectory.h"
 #include "agri_fly/common/rigid_body_state.h"
 #include "agri_fly/mission/mission_spec.h"
+#include "agri_fly/mission/route_planner.h"
 
 namespace agri_fly {
 
 enum class MissionPhase { kWaitingForEstimator, kTakingOff, kFlying, kLanding, kLanded, kAborted };
 const char* missionPhaseName(MissionPhase phase);
+
+/// Why a mission ended (report.json `end_reason`; docs/mission.md).
+enum class MissionEndCode {
+  kNone,               ///< still running
+  kCompleted,          ///< every waypoint reached, landed
+  kCollision,          ///< touched the scene
+  kEstimatorDiverged,
+  kTimeLimit,
+  kPlannerExhausted,   ///< the planner's recovery (brake, scan, back off) found no way on
+  kPlannerFailure,     ///< too many frames in a row without a plan (a planner without recovery)
+};
+const char* missionEndCodeName(MissionEndCode code);
 
 enum class EstimatorHealth { kInitialising, kOk, kDegraded, kDiverged };
 
@@ -30,6 +44,7 @@ struct MissionManagerParams {
   double landing_gear_height_m = 0.0;  ///< base_link height above the ground at rest
   double landed_speed_mps = 0.15;      ///< slower than this near the ground after the landing = landed
   int max_consecutive_fallbacks = 60;  ///< planner frames in a row without a plan before aborting (2 s at 30 Hz)
+  double yaw_tolerance_rad = 0.26;     ///< a waypoint with a yaw is reached within this of it too (15 deg)
 
   std::string validate() const;
 };
@@ -42,6 +57,7 @@ struct MissionInputs {
   int collisions = 0;                 ///< total collisions reported so far
   std::string last_collision;         ///< what was hit, for the abort reason
   int consecutive_planner_fallbacks = 0;
+  bool planner_exhausted = false;     ///< the planner says its recovery found no way on
 };
 
 /// What the mission does at one tick.
@@ -59,6 +75,15 @@ class MissionManager {
  public:
   MissionManager(const MissionSpec& spec, const MissionManagerParams& params);
 
+  /// Routes each leg round the rows (inserted goals) from the take-off point on; optional.
+  void setRoutePlanner(std::shared_ptr<const RoutePlanner> planner) { route_planner_ = std::move(planner); }
+  /// The goals inserted before each waypoint (empty until take-off, or without a route planner).
+  const std::vector<std::vector<Eigen::Vector3d>>& routeLegs() const { return legs_; }
+  /// Why the route could not be planned ("" when it was, or none was asked for).
+  const std::string& routeProblem() const { return route_problem_; }
+  /// Inserted goals passed so far.
+  int intermediateGoalsPassed() const { return intermediate_passed_; }
+
   /// Advances the state machine; call once per mission tick in time order.
   MissionCommand tick(const MissionInputs& in);
 
@@ -67,6 +92,8 @@ class MissionManager {
   bool succeeded() const { return phase_ == MissionPhase::kLanded && abort_reason_.empty(); }
   int waypointsReached() const { return waypoints_reached_; }
   const std::string& abortReason() const { return abort_reason_; }
+  /// Why the mission ended (kNone while it runs).
+  MissionEndCode endCode() const { return succeeded() ? MissionEndCode::kCompleted : end_code_; }
   double startTime() const { return start_s_; }
   const MissionSpec& spec() const { return spec_; }
 
@@ -87,6 +114,11 @@ class MissionManager {
   int waypoints_reached_ = 0;
   Eigen::Vector3d start_position_m_ = Eigen::Vector3d::Zero();
   std::string abort_reason_;
+  std::shared_ptr<const RoutePlanner> route_planner_;
+  std::vector<std::vector<Eigen::Vector3d>> legs_;
+  std::string route_problem_;
+  int intermediate_passed_ = 0;
+  MissionEndCode end_code_ = MissionEndCode::kNone;
   bool landing_after_abort_ = false;
 };
 

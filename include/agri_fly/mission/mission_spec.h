@@ -16,6 +16,12 @@ struct MissionWaypoint {
   bool capture = false;           ///< the data cameras record while flying to and holding here
 };
 
+/// Where the vehicle stands at t = 0 (the launch's initial_position / initial_yaw override it).
+struct MissionStart {
+  Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< world (ENU); z = the ground under the gear
+  double yaw_rad = 0.0;                                  ///< heading of the body x axis from east [rad]
+};
+
 struct MissionSpec {
   std::string name;
   std::string scene;                   ///< the scene it was made for ("" = any)
@@ -26,6 +32,7 @@ struct MissionSpec {
   double landing_speed_mps = 0.5;
   std::vector<std::string> record_cameras;  ///< data cameras that save frames ("left", "right")
   std::vector<MissionWaypoint> waypoints;
+  std::optional<MissionStart> start;   ///< none: the launch's initial pose
 
   /// "" if usable, else the reason naming the field (e.g. "waypoints[2].position_m: below the ground").
   std::string validate() const;
@@ -38,5 +45,11 @@ MissionSpec loadMissionFile(const std::string& path);
 MissionSpec parseMissionJson(const std::string& text, const std::string& origin);
 /// Parses the original Agri-fly CSV: one "x,y,z" waypoint per line (blank lines and # comments skipped).
 MissionSpec parseMissionCsv(const std::string& text, const std::string& origin);
+
+/// The pose the vehicle starts from: the overrides where given, else the mission's start, else
+/// (a mission without one) on the ground under its first waypoint facing the second, else (no
+/// mission) the fallback (position [m], yaw [rad]).
+MissionStart resolveStartPose(const MissionSpec* mission, const std::optional<Eigen::Vector3d>& position_override_m,
+                              const std::optional<double>& yaw_override_rad, const MissionStart& fallback);
 
 }  // namespace agri_fly

@@ -92,6 +92,20 @@ struct DepthPyramidPlannerParams {
   InputLimits limits;                  ///< thrust 5..30 m/s^2, body rate 20 rad/s, 20 ms sections
   double vehicle_radius_m = 0.174;     ///< planning radius (physical 0.116 m plus margin) [m]
   double max_speed_per_axis_mps = 5.0;  ///< |v| bound per camera-frame axis; 0 = no bound [m/s]
+  /// Bound on the speed |v| along the whole candidate; 0 = none [m/s]. A start faster than the
+  /// bound (a gust) raises it to the start speed for that plan, so braking plans stay feasible.
+  double max_speed_mps = 0.0;
+  /// true: end points are drawn for the state the plan starts in. The distance to the end is a
+  /// fraction [min_speed_fraction, max_speed_fraction] of speed_reference x duration (speed
+  /// reference: max_speed_mps, else max_speed_per_axis_mps), at least min_end_range_m, and no
+  /// deeper than the free depth the image shows at that pixel. false: the RAPPIDS law, end depth
+  /// uniform in [min_end_depth_m, max_end_depth_m].
+  bool adaptive_sampling = false;
+  /// A rest-ended quintic over d in T peaks at 1.875 d / T; from a start at speed v it keeps v
+  /// at d = 0.6 v T. 0.1-0.7 spans creeping, accelerating from rest and cruising at the bound.
+  double min_speed_fraction = 0.1;
+  double max_speed_fraction = 0.7;
+  double min_end_range_m = 0.3;        ///< shortest sampled distance to the end point [m]
   double min_end_depth_m = 1.5;        ///< sampled end point depth range [m]
   double max_end_depth_m = 3.0;
   double min_duration_s = 2.0;         ///< sampled duration range [s]
@@ -105,6 +119,15 @@ struct DepthPyramidPlannerParams {
   /// depth (conservative), which makes building them ~stride^2 cheaper. 0 = auto: width / 160.
   int pyramid_grid_stride_px = 0;
   double near_field_margin_m = 0.3;    ///< near the camera, how far outside the field of view a section may go [m]
+  /// The near field (where a section may leave the field of view by near_field_margin_m: space
+  /// the vehicle has just flown through) ends at this depth at the latest [m]. Deeper, every
+  /// section must be inside an inflated pyramid.
+  double near_field_max_depth_m = 2.0;
+  /// true: when the near field bounded by the nearest pixel of the whole image is too shallow, a
+  /// section up to near_field_max_depth_m is also proven free by its distance to every image tile
+  /// (16 x 12) of observed points (depth, range and angular bounds), so one near branch in a
+  /// corner does not stop the planner.
+  bool local_near_field = true;
   double min_valid_pixel_fraction = 0.0;  ///< below this fraction of valid pixels: fallback [0, 1]
   double goal_reach_distance_m = 1.5;  ///< goal nearer than this (or within the end depth range): sample at it [m]
   double goal_sample_fraction = 0.25;  ///< fraction of candidates drawn near a reachable goal [0, 1]
@@ -125,7 +148,8 @@ struct DepthPyramidPlannerParams {
 struct PlanStatistics {
   int candidates = 0;           ///< sampled
   int rejected_cost = 0;        ///< could not beat the best cost so far
-  int rejected_input = 0;       ///< not proven input-feasible (or over the speed bound)
+  int rejected_input = 0;       ///< not proven input-feasible (thrust, body rates)
+  int rejected_speed = 0;       ///< over the speed bound (max_speed_mps or max_speed_per_axis_mps)
   int collision_checked = 0;    ///< reached the collision check
   int rejected_collision = 0;   ///< not proven collision-free
   int collision_free = 0;       ///< proven collision-free
@@ -176,9 +200,21 @@ class DepthPyramidPlanner {
   /// Changes the speed bound per camera-frame axis (e.g. the mission's speed for the current
   /// waypoint) [m/s]; 0 = none. Throws std::invalid_argument for a negative or non-finite value.
   void setMaxSpeedPerAxis(double max_speed_mps);
+  /// Changes the bound on the speed |v| (max_speed_mps) [m/s]; 0 = none. Throws
+  /// std::invalid_argument for a negative or non-finite value.
+  void setMaxSpeed(double max_speed_mps);
 
  private:
   bool sectionFree(const detail::Quintics& trajectory, double t1, double t2);
+  /// The section with its part shallower than `near_depth_m` in the near field (local: proven by
+  /// the tile distance bounds) and the rest in an inflated pyramid.
+  bool sectionFreeWithNearField(const detail::Quintics& trajectory, double t1, double t2, double near_depth_m, bool local);
+  /// The pyramid part of a section (already split off the near field).
+  bool sectionInPyramids(const detail::Quintics& trajectory, double t1, double t2);
+  /// True when every point of the hull lies at least the radius from every observed point of
+  /// each near tile in `tiles` (indices into near_tiles_), subdividing up to `depth` times.
+  bool hullClearOfTiles(const double (&b)[3][6], const int* tiles, int count, int depth) const;
+  void buildNearTiles(const CameraIntrinsics& k);
   /// Grid cell of the pixel a camera-frame point [m] projects into; false outside the image.
   bool cellOf(double x, double y, double z, int& cu, int& cv) const;
   bool buildPyramid(const Eigen::Vector3d& seed_point_m, DepthPyramid& out) const;
@@ -193,6 +229,15 @@ class DepthPyramidPlanner {
   Eigen::Vector3d fov_normals_[4];
   detail::PyramidPlanes fov_planes_{};  ///< the near field: FOV widened by the margin, base at its depth
   int valid_pixels_ = 0;
+  /// An image tile of observed points for the local near field: every point in it lies in the
+  /// cone (axis, half-angle) at depth >= depth_m and range >= range_m.
+  struct NearTile {
+    Eigen::Vector3d axis;
+    double cos_half_angle, sin_half_angle;
+    double depth_m, range_m;
+  };
+  std::vector<NearTile> near_tiles_;  ///< only tiles a near-field sphere could reach
+  std::vector<int> near_tile_ids_;    ///< 0..near_tiles_.size()-1 (the first level of the recursion)
   std::vector<DepthPyramid> pyramids_;
   std::vector<detail::PyramidPlanes> planes_;  ///< pyramids_ inflated by the radius, same order
   int last_hit_ = 0;  ///< index of the pyramid that held the last section (tried first)

@@ -97,6 +97,10 @@ class MinJerkPrimitive {
   /// True if every velocity component stays within [-max_mps, max_mps] over the whole duration.
   /// Conservative like inHalfSpace (Bernstein hull of each component, bounded subdivision).
   bool velocityWithin(double max_mps) const;
+  /// True if the speed |v(t)| stays <= max_mps over the whole duration [m/s]. Conservative: the
+  /// velocity lies in the convex hull of its Bernstein control points and the norm is convex, so
+  /// the largest control-point norm bounds it (bounded subdivision where that is undecided).
+  bool speedWithin(double max_mps) const;
   bool inHalfSpace(const Eigen::Vector3d& point_m, const Eigen::Vector3d& normal, double t_begin_s,
                    double t_end_s) const;
 

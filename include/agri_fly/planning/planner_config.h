@@ -3,6 +3,7 @@
 #include <string>
 
 #include "agri_fly/planning/depth_pyramid_planner.h"
+#include "agri_fly/planning/replanner.h"
 
 namespace agri_fly {
 
@@ -11,5 +12,9 @@ class YamlReader;
 /// Reads the planner's params from `reader` (rooted at the `planner` map). Absent keys keep the
 /// documented defaults; malformed or out-of-range ones throw ConfigError naming file and key.
 DepthPyramidPlannerParams loadDepthPyramidPlannerParams(const YamlReader& reader);
+
+/// Reads the receding-horizon layer's params from `reader` (rooted at the `node` map of
+/// config/planner.yaml: latencies, yaw policy, recovery). Same error rules.
+ReplannerParams loadReplannerParams(const YamlReader& reader);
 
 }  // namespace agri_fly

@@ -168,3 +168,42 @@ TEST(MissionManager, LandingWithdrawsTheGoalOneTickBeforeItsTrajectory) {
   EXPECT_NEAR((end.position_m.head<2>() - Eigen::Vector2d(3, 0)).norm(), 0.0, 1e-9);
   EXPECT_LT(end.position_m.z(), 0.06);
 }
+
+TEST(MissionManager, ExhaustedPlannerRecoveryLandsWithItsCode) {
+  MissionManager mission(rowMission(), params());
+  const KinematicFlight flight = fly(mission, [](MissionInputs& in) { in.planner_exhausted = in.stamp_s > 9.0; });
+  EXPECT_EQ(mission.phase(), MissionPhase::kAborted);
+  EXPECT_EQ(mission.endCode(), MissionEndCode::kPlannerExhausted);
+  EXPECT_STREQ(missionEndCodeName(mission.endCode()), "planner_exhausted");
+  EXPECT_NE(mission.abortReason().find("waypoint 1"), std::string::npos) << mission.abortReason();
+  EXPECT_LT(flight.state.position_m.z(), 0.1);
+}
+
+TEST(MissionManager, EndCodesNameEveryEnding) {
+  MissionManager ok(rowMission(), params());
+  fly(ok, [](MissionInputs&) {});
+  EXPECT_EQ(ok.endCode(), MissionEndCode::kCompleted);
+  MissionManager hit(rowMission(), params());
+  fly(hit, [](MissionInputs& in) { in.collisions = in.stamp_s > 12.0 ? 1 : 0; });
+  EXPECT_EQ(hit.endCode(), MissionEndCode::kCollision);
+  MissionManager stuck(rowMission(), params());
+  fly(stuck, [](MissionInputs& in) { in.consecutive_planner_fallbacks = in.stamp_s > 9.0 ? 1000 : 0; });
+  EXPECT_EQ(stuck.endCode(), MissionEndCode::kPlannerFailure);
+}
+
+// A waypoint with a yaw is reached only once the heading is within the tolerance too.
+TEST(MissionManager, WaypointYawMustBeReached) {
+  MissionSpec m = rowMission();
+  m.waypoints.resize(1);
+  m.waypoints[0].yaw_rad = M_PI / 2;
+  MissionManager mission(m, params());
+  double turned_at = -1;
+  fly(mission, [&](MissionInputs& in) {
+    // The heading turns to the waypoint's yaw only from t = 30 s on.
+    const double yaw = in.stamp_s >= 30.0 ? M_PI / 2 : 0.0;
+    in.estimate.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
+    if (mission.waypointsReached() == 1 && turned_at < 0) turned_at = in.stamp_s;
+  });
+  EXPECT_TRUE(mission.succeeded()) << mission.abortReason();
+  EXPECT_GE(turned_at, 30.0);
+}

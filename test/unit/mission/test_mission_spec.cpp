@@ -56,3 +56,39 @@ TEST(MissionSpec, BadInputNamesTheKey) {
   EXPECT_EQ(keyOf(R"({"max_speed_mps": -2, "waypoints": [[1, 2, 3]]})"), "max_speed_mps: must be in (0, 10]");
   EXPECT_EQ(keyOf(R"({"waypionts": [[1, 2, 3]]})"), "waypionts: unknown key");
 }
+
+TEST(MissionSpec, StartPoseIsReadAndOverridable) {
+  const MissionSpec m = parseMissionJson(
+      R"({"start": {"position": [-4, 3.35, 0], "yaw_deg": 180}, "waypoints": [[1, 2, 1.5]]})", "m.json");
+  ASSERT_TRUE(m.start);
+  EXPECT_NEAR((m.start->position_m - Eigen::Vector3d(-4, 3.35, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(m.start->yaw_rad, M_PI, 1e-12);
+  const MissionStart fallback{Eigen::Vector3d(9, 9, 0), 0.5};
+  EXPECT_NEAR(resolveStartPose(&m, std::nullopt, std::nullopt, fallback).yaw_rad, M_PI, 1e-12);
+  const MissionStart overridden = resolveStartPose(&m, Eigen::Vector3d(1, 1, 0), 0.25, fallback);
+  EXPECT_NEAR(overridden.position_m.x(), 1.0, 1e-12);
+  EXPECT_NEAR(overridden.yaw_rad, 0.25, 1e-12);
+  EXPECT_NEAR(resolveStartPose(nullptr, std::nullopt, std::nullopt, fallback).position_m.x(), 9.0, 1e-12);
+  // Without a start: under the first waypoint, facing the second.
+  const MissionSpec bare = parseMissionJson(R"({"waypoints": [[1, 2, 1.5], [1, 7, 1.5]]})", "bare.json");
+  const MissionStart under = resolveStartPose(&bare, std::nullopt, std::nullopt, fallback);
+  EXPECT_NEAR((under.position_m - Eigen::Vector3d(1, 2, 0)).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(under.yaw_rad, M_PI / 2, 1e-12);
+  for (const char* bad : {R"({"start": [0, 0, 0], "waypoints": [[1, 2, 1.5]]})",
+                          R"({"start": {"position": [0, 0]}, "waypoints": [[1, 2, 1.5]]})",
+                          R"({"start": {"position": [0, 0, 0], "yaw": 1}, "waypoints": [[1, 2, 1.5]]})"}) {
+    try {
+      parseMissionJson(bad, "bad.json");
+      ADD_FAILURE() << bad;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("bad.json: start"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(MissionSpec, EveryShippedMissionHasAStart) {
+  for (const char* name : {"almond_orchard", "greenhouse_aisle", "vertical_farm_aisle", "vineyard_row", "walnut_demo"}) {
+    const MissionSpec m = loadMissionFile(std::string(AGRI_FLY_SOURCE_DIR) + "/config/missions/" + name + ".json");
+    EXPECT_TRUE(m.start) << name;
+  }
+}

@@ -9,36 +9,17 @@
 #include "agri_fly/common/polynomial_trajectory.h"
 #include "agri_fly/common/random.h"
 #include "agri_fly/planning/depth_pyramid_planner.h"
+#include "planning_test_support.h"
 
 namespace agri_fly {
 namespace {
 
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-CameraIntrinsics makeCamera(int w, int h, double hfov_deg = 87.0) {
-  CameraIntrinsics k;
-  k.width = w;
-  k.height = h;
-  k.fx = k.fy = 0.5 * w / std::tan(0.5 * hfov_deg * M_PI / 180.0);
-  k.cx = 0.5 * w - 0.5;
-  k.cy = 0.5 * h - 0.5;
-  return k;
-}
-
-DepthImageView view(const std::vector<float>& d, const CameraIntrinsics& k) {
-  DepthImageView v;
-  v.data = d.data();
-  v.width = k.width;
-  v.height = k.height;
-  return v;
-}
-
-Eigen::Vector3d backProject(const CameraIntrinsics& k, int u, int v, double z) {
-  return Eigen::Vector3d((u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z);
-}
-
-// Camera-frame gravity when the optical axis is horizontal (y points down).
-const Eigen::Vector3d kGravityCam(0, 9.80665, 0);
+using test::backProject;
+using test::kGravityCam;
+using test::makeCamera;
+using test::view;
 
 // --- Conservative collision checking against brute force ------------------------------------
 
