@@ -63,6 +63,10 @@ foreach(module ${AGRI_FLY_MODULES})
   endif()
 endforeach()
 
+if(AGRI_FLY_TESTING)
+  include(cmake/header_check.cmake)
+endif()
+
 if(NOT AGRI_FLY_CORE_ONLY)
   add_subdirectory(src/nodes)
   if(AGRI_FLY_TESTING)

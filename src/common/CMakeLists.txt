@@ -1,9 +1,13 @@
 agri_fly_add_module(common
   SOURCES yaml_reader.cpp polynomial_trajectory.cpp geodetic.cpp tick_clock.cpp part.cpp triangle_mesh.cpp
+          atomic_file.cpp pinhole_intrinsics.cpp
   DEPS Eigen3::Eigen yaml-cpp)
 
 agri_fly_add_gtest(test_common
   SOURCES ${PROJECT_SOURCE_DIR}/test/unit/common/test_yaml_reader.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/common/test_polynomial_trajectory.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/common/test_geodetic_and_ticks.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/common/test_atomic_file.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/common/test_rotation.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/common/test_pinhole_intrinsics.cpp
   DEPS agri_fly_common)

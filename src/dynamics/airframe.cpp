@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "agri_fly/common/config_error.h"
+#include "agri_fly/common/physical_constants.h"
 
 namespace agri_fly {
 
@@ -35,7 +36,7 @@ std::string AirframeParams::validate() const {
   if (!(linear_drag_N_per_mps >= 0.0) || !(angular_drag_Nm_per_radps >= 0.0)) return "drag must be >= 0";
   if (!(collision_radius_m > 0.0)) return "collision_radius must be positive";
   if (!(landing_gear_height_m >= 0.0)) return "landing_gear_height must be >= 0";
-  if (totalMaxThrust_N() <= mass_kg * 9.80665) return "rotors cannot lift the vehicle (max thrust <= weight)";
+  if (totalMaxThrust_N() <= mass_kg * kGravity) return "rotors cannot lift the vehicle (max thrust <= weight)";
   return "";
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "agri_fly/common/rotation.h"
+
 namespace agri_fly {
 
 std::string DynamicsParams::validate() const {
@@ -182,8 +184,7 @@ void QuadcopterDynamics::applyGroundContact() {
   state_.velocity_mps.setZero();
   state_.angular_velocity_radps.setZero();
   state_.acceleration_mps2.setZero();
-  const Eigen::Vector3d forward = state_.attitude * Eigen::Vector3d::UnitX();
-  const double yaw = std::atan2(forward.y(), forward.x());
+  const double yaw = yawOf(state_.attitude);
   state_.attitude = Eigen::Quaterniond(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()));
 }
 

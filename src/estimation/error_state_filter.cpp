@@ -4,15 +4,11 @@
 #include <cmath>
 
 #include "agri_fly/common/rigid_body_state.h"
+#include "agri_fly/common/rotation.h"
 
 namespace agri_fly {
 
 namespace {
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
-}
 bool nonNegativeFinite(double v) { return std::isfinite(v) && v >= 0.0; }
 }  // namespace
 

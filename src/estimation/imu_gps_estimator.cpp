@@ -5,15 +5,11 @@
 #include <cstdio>
 
 #include "agri_fly/common/rigid_body_state.h"
+#include "agri_fly/common/rotation.h"
 
 namespace agri_fly {
 
 namespace {
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
-  return m;
-}
 bool positiveFinite(double v) { return std::isfinite(v) && v > 0.0; }
 bool nonNegativeFinite(double v) { return std::isfinite(v) && v >= 0.0; }
 
@@ -28,16 +24,6 @@ Eigen::Quaterniond levelledAttitude(const Eigen::Vector3d& up_body, double yaw_r
                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
 }
 }  // namespace
-
-const char* estimatorHealthName(EstimatorHealth health) {
-  switch (health) {
-    case EstimatorHealth::kInitialising: return "initialising";
-    case EstimatorHealth::kOk: return "ok";
-    case EstimatorHealth::kDegraded: return "degraded";
-    case EstimatorHealth::kDiverged: return "diverged";
-  }
-  return "unknown";
-}
 
 std::string ImuGpsEstimatorParams::validate() const {
   const std::string filter_reason = filter.validate();

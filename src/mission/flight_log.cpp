@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -31,20 +30,6 @@ double pathLength_m(const std::vector<FlightSample>& samples) {
   for (std::size_t i = 1; i < samples.size(); ++i)
     length += (samples[i].state.position_m - samples[i - 1].state.position_m).norm();
   return length;
-}
-
-void writeFileAtomically(const std::string& path, const std::string& text) {
-  const std::filesystem::path target(path);
-  if (target.has_parent_path()) std::filesystem::create_directories(target.parent_path());
-  const std::string temp = path + ".tmp";
-  {
-    std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(path + ": cannot write");
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error(path + ": write failed");
-  }
-  std::filesystem::rename(temp, target);
 }
 
 void writeFlightCsv(const std::string& path, const std::vector<FlightSample>& samples) {

@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "agri_fly/common/rotation.h"
+
 namespace agri_fly {
 
 const char* missionPhaseName(MissionPhase phase) {
@@ -34,13 +36,6 @@ MissionManager::MissionManager(const MissionSpec& spec, const MissionManagerPara
   if (!a.empty()) throw std::invalid_argument("mission: " + a);
   if (!b.empty()) throw std::invalid_argument("mission manager: " + b);
 }
-
-namespace {
-double yawOf(const Eigen::Quaterniond& q) {
-  const Eigen::Vector3d forward = q * Eigen::Vector3d::UnitX();
-  return std::atan2(forward.y(), forward.x());
-}
-}  // namespace
 
 PolynomialTrajectory MissionManager::landingTrajectory(const RigidBodyState& from, double start_s) const {
   // Come to rest above where we are (Hermite from the current state), then descend at the

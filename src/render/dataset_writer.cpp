@@ -5,7 +5,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <cerrno>
 #include <condition_variable>
 #include <deque>
 #include <iostream>
@@ -13,12 +12,11 @@
 #include <thread>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <stdexcept>
 
+#include "agri_fly/common/atomic_file.h"
 #include "agri_fly/render/camera_model.h"
 #include "agri_fly/render/osmesa_renderer.h"
 
@@ -34,25 +32,6 @@ std::string DatasetWriterParams::validate() const {
     if (c.empty()) return "category names must not be empty";
   }
   return "";
-}
-
-void writeFileAtomically(const std::string& path, const std::string& bytes) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("dataset: cannot open " + tmp + ": " + std::strerror(errno));
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      std::remove(tmp.c_str());
-      throw std::runtime_error("dataset: cannot write " + tmp);
-    }
-  }
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(tmp.c_str());
-    throw std::runtime_error("dataset: cannot rename " + tmp + " to " + path + ": " + reason);
-  }
 }
 
 namespace {

@@ -3,6 +3,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "agri_fly/common/physical_constants.h"
+
 namespace agri_fly {
 
 /// Pose and twist of a rigid body. Frames follow REP 103: world is ENU, body is FLU.
@@ -13,8 +15,5 @@ struct RigidBodyState {
   Eigen::Vector3d angular_velocity_radps = Eigen::Vector3d::Zero();  ///< in body
   Eigen::Vector3d acceleration_mps2 = Eigen::Vector3d::Zero();   ///< in world (0 when unknown)
 };
-
-/// Standard gravity [m/s^2].
-constexpr double kGravity = 9.80665;
 
 }  // namespace agri_fly

@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "agri_fly/common/estimator_health.h"
 #include "agri_fly/common/geodetic.h"
 #include "agri_fly/estimation/error_state_filter.h"
 #include "agri_fly/sensors/gps_model.h"
@@ -63,11 +64,6 @@ struct ImuGpsEstimatorParams {
   /// "" if usable, else the reason (naming the field).
   std::string validate() const;
 };
-
-/// Health of the estimate, as reported in estimator/status.
-enum class EstimatorHealth : std::uint8_t { kInitialising = 0, kOk = 1, kDegraded = 2, kDiverged = 3 };
-/// "initialising", "ok", "degraded", "diverged".
-const char* estimatorHealthName(EstimatorHealth health);
 
 /// Counters and the latest innovations, for diagnostics and tests.
 struct EstimatorDiagnostics {

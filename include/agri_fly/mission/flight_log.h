@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "agri_fly/common/atomic_file.h"
 #include "agri_fly/common/polynomial_trajectory.h"
 #include "agri_fly/common/rigid_body_state.h"
 
@@ -35,8 +36,5 @@ double pathLength_m(const std::vector<FlightSample>& samples);
 void writeFlightCsv(const std::string& path, const std::vector<FlightSample>& samples);
 /// Reads a file written by writeFlightCsv. Throws ConfigError on a malformed line.
 std::vector<FlightSample> readFlightCsv(const std::string& path);
-
-/// Writes `text` to `path` atomically (temp file + rename); creates parent folders.
-void writeFileAtomically(const std::string& path, const std::string& text);
 
 }  // namespace agri_fly

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "agri_fly/common/estimator_health.h"
 #include "agri_fly/common/polynomial_trajectory.h"
 #include "agri_fly/common/rigid_body_state.h"
 #include "agri_fly/mission/mission_spec.h"
@@ -16,8 +17,6 @@ namespace agri_fly {
 
 enum class MissionPhase { kWaitingForEstimator, kTakingOff, kFlying, kLanding, kLanded, kAborted };
 const char* missionPhaseName(MissionPhase phase);
-
-enum class EstimatorHealth { kInitialising, kOk, kDegraded, kDiverged };
 
 struct MissionManagerParams {
   double tick_rate_hz = 10.0;          ///< decisions per second (on TickClock's schedule)

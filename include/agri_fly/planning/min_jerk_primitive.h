@@ -9,6 +9,8 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "agri_fly/common/physical_constants.h"
+
 namespace agri_fly {
 
 /// Outcome of the input-feasibility test, ordered as in Mueller et al.
@@ -108,7 +110,7 @@ class MinJerkPrimitive {
        acc_fixed_[3] = {false, false, false};
   double alpha_[3] = {0, 0, 0}, beta_[3] = {0, 0, 0}, gamma_[3] = {0, 0, 0};
   double duration_s_ = 0.0;
-  Eigen::Vector3d gravity_ = Eigen::Vector3d(0, 0, -9.80665);
+  Eigen::Vector3d gravity_ = Eigen::Vector3d(0, 0, -kGravity);
 };
 
 /// Helpers shared with the pyramid collision checker. A quintic in power basis c[0..5] restricted

@@ -75,8 +75,4 @@ class DatasetWriter {
   std::unique_ptr<Impl> impl_;
 };
 
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
-/// Throws std::runtime_error naming the path on failure.
-void writeFileAtomically(const std::string& path, const std::string& bytes);
-
 }  // namespace agri_fly

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "agri_fly/common/physical_constants.h"
 #include "agri_fly/common/random.h"
 #include "agri_fly/planning/depth_pyramid_planner.h"
 
@@ -188,7 +189,7 @@ CaseResult runCase(const CameraIntrinsics& k, double budget_ms, int scenes, std:
   std::vector<float> depth;
   std::vector<double> counts, pyramids, generated, checked;
   int fallbacks = 0;
-  const Eigen::Vector3d gravity(0, 9.80665, 0), goal(0, 0, 100);  // level camera, goal far ahead
+  const Eigen::Vector3d gravity(0, kGravity, 0), goal(0, 0, 100);  // level camera, goal far ahead
   for (int s = 0; s < scenes; ++s) {
     if (rendered) depth = rendered->frames[s % rendered->frames.size()];
     else if (orchard) orchardScene(rng, k, depth);
@@ -215,7 +216,7 @@ double collisionCheckNs(const CameraIntrinsics& k, int scenes, std::uint64_t see
   std::vector<MinJerkPrimitive> prims;
   double total_ns = 0, pyramids = 0;
   long checks = 0;
-  const Eigen::Vector3d g(0, 9.80665, 0);
+  const Eigen::Vector3d g(0, kGravity, 0);
   for (int s = 0; s < scenes; ++s) {
     syntheticScene(rng, k, depth);
     const PlannerStartState st = randomStart(rng);
@@ -263,7 +264,7 @@ void profileStages(const CameraIntrinsics& k, const RenderedFrames* rendered, bo
   DepthPyramidPlanner full(params);
   Random rng(seed);
   std::vector<float> depth;
-  const Eigen::Vector3d gravity(0, 9.80665, 0), goal(0, 0, 100), zero = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d gravity(0, kGravity, 0), goal(0, 0, 100), zero = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> ends(n);
   std::vector<double> durations(n);
   std::vector<MinJerkPrimitive> prims(n);
@@ -350,7 +351,7 @@ void primitiveThroughput(std::uint64_t seed, double& gen_cost_per_s, double& gen
     c.pf = Eigen::Vector3d(rng.symmetric(0.8 * z), rng.symmetric(0.5 * z), z);
     c.T = rng.uniform(2.0, 3.0);
   }
-  const Eigen::Vector3d g(0, 9.80665, 0), zero = Eigen::Vector3d::Zero();
+  const Eigen::Vector3d g(0, kGravity, 0), zero = Eigen::Vector3d::Zero();
   const InputLimits lim;
   MinJerkPrimitive p;
   double sink = 0;

@@ -7,16 +7,11 @@
 
 #include "agri_fly/common/random.h"
 #include "agri_fly/common/rigid_body_state.h"
+#include "agri_fly/common/rotation.h"
 #include "agri_fly/estimation/error_state_filter.h"
 
 namespace agri_fly {
 namespace {
-
-Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
-  Eigen::Matrix3d m;
-  m << 0, -v.z(), v.y(), v.z(), 0, -v.x(), -v.y(), v.x(), 0;
-  return m;
-}
 
 ErrorStateCovariance randomCovariance(Random& rng) {
   Eigen::Matrix<double, kErrorStateDim, kErrorStateDim> a;

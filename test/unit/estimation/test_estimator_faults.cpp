@@ -6,6 +6,7 @@
 #include <limits>
 #include <vector>
 
+#include "agri_fly/common/rotation.h"
 #include "agri_fly/estimation/imu_gps_estimator.h"
 #include "figure8_truth.h"
 
@@ -323,7 +324,7 @@ TEST(ImuGpsEstimator, StartInFlightAlignsFromFixesAfterTheTimeout) {
   const Eigen::Quaterniond q0 = truth.at(0.0).attitude;
   ImuGpsEstimatorParams params;
   // The operator knows the heading to within a few degrees.
-  params.initial_yaw_rad = std::atan2(q0.toRotationMatrix()(1, 0), q0.toRotationMatrix()(0, 0)) + 5.0 * kDeg;
+  params.initial_yaw_rad = yawOf(q0) + 5.0 * kDeg;
   ImuGpsEstimator estimator(params);
   double aligned_at = -1, worst_end = 0, worst_att_end = 0;
   simulate(setup, estimator, [&](const TickView& v) {
