@@ -65,9 +65,18 @@ def interpolate(t_source, values, t_query, max_gap_s):
     return out
 
 
-def polynomial(coefficients, tau):
-    """sum_k c[k] tau^k (ascending coefficients), vectorised over tau."""
-    return np.polyval(np.asarray(coefficients, dtype=float)[::-1], np.asarray(tau, dtype=float))
+def polynomial(coefficients, tau, derivative=0):
+    """sum_k c[k] tau^k (ascending coefficients), or its `derivative`-th derivative, vectorised over tau."""
+    descending = np.asarray(coefficients, dtype=float)[::-1]
+    if derivative > 0:
+        descending = np.polyder(descending, derivative) if len(descending) > derivative else np.zeros(1)
+    return np.polyval(descending, np.asarray(tau, dtype=float))
+
+
+def trajectory_from_msg(msg):
+    """A Trajectory from an agri_fly/Trajectory message (anything with its fields)."""
+    segments = [Segment(s.duration_s, list(s.x), list(s.y), list(s.z)) for s in msg.segments]
+    return Trajectory(msg.start_time.to_sec(), segments)
 
 
 def trajectory_problem(trajectory, join_tolerance_m=1e-6):
@@ -93,9 +102,10 @@ def trajectory_problem(trajectory, join_tolerance_m=1e-6):
     return ""
 
 
-def evaluate_trajectory(trajectory, t):
+def evaluate_trajectory(trajectory, t, derivative=0):
     """Positions (N, 3) at absolute times t, as PolynomialTrajectory::evaluate: the start point before
-    the start, the end point after the end, and a segment boundary belongs to the earlier segment."""
+    the start, the end point after the end, and a segment boundary belongs to the earlier segment.
+    derivative=1 gives velocities, 2 accelerations (of the segment in force, held as positions are)."""
     t = np.atleast_1d(np.asarray(t, dtype=float))
     durations = np.array([s.duration_s for s in trajectory.segments], dtype=float)
     ends = np.cumsum(durations)
@@ -107,7 +117,7 @@ def evaluate_trajectory(trajectory, t):
         mask = index == i
         if mask.any():
             for axis, c in enumerate((s.x, s.y, s.z)):
-                out[mask, axis] = polynomial(c, local[mask])
+                out[mask, axis] = polynomial(c, local[mask], derivative)
     return out
 
 

@@ -4,7 +4,9 @@ exactly one trajectory per frame with the frame's stamp (empty before a goal), s
 value not arrival order, and a braking fallback with a clear reason for a missing camera_info, a wrong
 encoding and an all-NaN image."""
 import math
+import os
 import struct
+import sys
 import time
 import unittest
 
@@ -15,6 +17,9 @@ from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import CameraInfo, Image
 from visualization_msgs.msg import MarkerArray
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "scripts"))
+import agri_fly_analysis as fa  # noqa: E402
 
 
 class DepthPlannerInputs(unittest.TestCase):
@@ -102,7 +107,7 @@ class DepthPlannerInputs(unittest.TestCase):
             assert abs((trajs[-1].start_time - t).to_sec() - 0.02) < 1e-6
         seg = trajs[-1].segments[0]
         T = seg.duration_s
-        end = [sum(c * T ** k for k, c in enumerate(ax)) for ax in (seg.x, seg.y, seg.z)]
+        end = [float(fa.polynomial(ax, T)) for ax in (seg.x, seg.y, seg.z)]
         start = [ax[0] for ax in (seg.x, seg.y, seg.z)]
         print("trajectory world start %s end %s over %.2f s" % (["%.2f" % v for v in start], ["%.2f" % v for v in end], T))
         assert abs(start[0]) < 0.05 and abs(start[2] - 1.5) < 0.05, "starts at the vehicle (reference continuity)"

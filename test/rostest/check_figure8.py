@@ -13,21 +13,13 @@ import rostest
 from agri_fly.msg import LockstepAck, Trajectory
 from nav_msgs.msg import Odometry
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", "..", "scripts"))
+import agri_fly_analysis as fa  # noqa: E402
+
 
 def evaluate(msg, t):
     """Position of an agri_fly/Trajectory at absolute time t (held before start and after end)."""
-    tau = t - msg.start_time.to_sec()
-    segments = msg.segments
-    if tau <= 0:
-        seg, tau = segments[0], 0.0
-    else:
-        index = 0
-        while index + 1 < len(segments) and tau > segments[index].duration_s:
-            tau -= segments[index].duration_s
-            index += 1
-        seg = segments[index]
-        tau = min(tau, seg.duration_s)
-    return [sum(c * tau ** k for k, c in enumerate(coeffs)) for coeffs in (seg.x, seg.y, seg.z)]
+    return list(fa.evaluate_trajectory(fa.trajectory_from_msg(msg), t)[0])
 
 
 class Figure8Tracking(unittest.TestCase):
