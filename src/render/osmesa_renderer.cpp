@@ -1,11 +1,8 @@
 #include "agri_fly/render/osmesa_renderer.h"
 
-#include "agri_fly/common/random.h"
-
-#define GL_GLEXT_PROTOTYPES
+// gl_program.h defines GL_GLEXT_PROTOTYPES, which must come before the first GL header.
+#include "gl_program.h"
 #include <GL/osmesa.h>
-#include <GL/gl.h>
-#include <GL/glext.h>
 
 #include <algorithm>
 #include <array>
@@ -18,107 +15,18 @@
 #include <sstream>
 #include <unordered_map>
 
+#include "culling.h"
+
 namespace agri_fly {
 
 namespace {
 
-// Interleaved vertex: 32 bytes. Vertices shared by triangles of different parts are split at
-// upload so that the flat part id attribute is exact for every triangle.
-struct GpuVertex {
-  float position[3];
-  float normal[3];
-  std::uint8_t color[4];
-  std::uint32_t part_id;
-};
-static_assert(sizeof(GpuVertex) == 32, "packed vertex");
-
-// Lighting is per vertex (Gouraud): llvmpipe is bound by vertex and setup work under a canopy of
-// small leaf triangles, and every varying costs triangle setup. Depth needs none: it comes from the
-// reversed-Z float depth buffer (see projectionMatrix). The side of a face the camera sees is lit
-// (leaves are seen from both sides).
-const char* kVertexShader = R"(#version 330 core
-layout(location = 0) in vec3 a_position;
-layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec4 a_color;
-layout(location = 3) in uint a_part;
-uniform mat4 u_world_to_optical;
-uniform mat4 u_projection;
-uniform vec3 u_sun_w;
-uniform vec3 u_camera_w;
-uniform float u_ambient;
-uniform float u_diffuse;
-out vec3 v_color;
-flat out uint v_part;
-void main() {
-  vec4 p = u_world_to_optical * vec4(a_position, 1.0);
-  vec3 n = a_normal;
-  if (dot(n, u_camera_w - a_position) < 0.0) n = -n;
-  float light = u_ambient + u_diffuse * max(dot(n, u_sun_w), 0.0);
-  v_color = min(a_color.rgb * light, vec3(1.0));
-  v_part = a_part;
-  gl_Position = u_projection * p;
-}
-)";
-
-// MASKED is defined for the pass that draws only some part types (visibility without occluders);
-// the discard lives in a separate program so that the normal pass keeps early depth testing.
-const char* kFragmentShaderBody = R"(
-in vec3 v_color;
-flat in uint v_part;
-#ifdef MASKED
-uniform usamplerBuffer u_part_types;
-uniform uint u_type_mask;
-uniform int u_part_type_count;
-#endif
-layout(location = 0) out vec4 o_color;
-layout(location = 1) out uint o_part;
-void main() {
-#ifdef MASKED
-  uint type = 6u;
-  if (int(v_part) < u_part_type_count) type = texelFetch(u_part_types, int(v_part)).r;
-  if (((u_type_mask >> type) & 1u) == 0u) discard;
-#endif
-  o_color = vec4(v_color, 1.0);
-  o_part = v_part;
-}
-)";
-
-GLuint compileShader(GLenum type, const std::string& source) {
-  GLuint shader = glCreateShader(type);
-  const char* text = source.c_str();
-  glShaderSource(shader, 1, &text, nullptr);
-  glCompileShader(shader);
-  GLint ok = 0;
-  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {0};
-    glGetShaderInfoLog(shader, sizeof(log) - 1, nullptr, log);
-    glDeleteShader(shader);
-    throw RenderError(std::string("render: shader compilation failed: ") + log);
-  }
-  return shader;
-}
-
-GLuint linkProgram(bool masked) {
-  GLuint vs = compileShader(GL_VERTEX_SHADER, kVertexShader);
-  GLuint fs = compileShader(GL_FRAGMENT_SHADER, std::string("#version 330 core\n") +
-                                                    (masked ? "#define MASKED 1\n" : "") + kFragmentShaderBody);
-  GLuint program = glCreateProgram();
-  glAttachShader(program, vs);
-  glAttachShader(program, fs);
-  glLinkProgram(program);
-  glDeleteShader(vs);
-  glDeleteShader(fs);
-  GLint ok = 0;
-  glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {0};
-    glGetProgramInfoLog(program, sizeof(log) - 1, nullptr, log);
-    glDeleteProgram(program);
-    throw RenderError(std::string("render: shader link failed: ") + log);
-  }
-  return program;
-}
+using render_cull::boxOutside;
+using render_cull::frustumPlanes;
+using render_gl::checkGl;
+using render_gl::GpuVertex;
+using render_gl::linkProgram;
+using render_gl::projectionMatrix;
 
 // A spatial cell of a mesh: a contiguous index range culled on its own, so a tree beside or
 // above the camera costs only its part in view, and given its own level of detail, so the far
@@ -146,17 +54,6 @@ struct GpuMesh {
   bool alias = false;  // a thinned level with no leaf to thin: draw the scene LOD instead
 };
 
-bool boxOutside(const std::vector<Eigen::Vector4d>& planes, const Eigen::AlignedBox3f& box) {
-  const Eigen::Vector3d lo = box.min().cast<double>(), hi = box.max().cast<double>();
-  for (const auto& p : planes) {
-    // The box corner farthest along the plane normal: if even it is outside, the box is.
-    const Eigen::Vector3d corner((p.x() >= 0) ? hi.x() : lo.x(), (p.y() >= 0) ? hi.y() : lo.y(),
-                                 (p.z() >= 0) ? hi.z() : lo.z());
-    if (p.head<3>().dot(corner) + p.w() < 0.0) return true;
-  }
-  return false;
-}
-
 struct GpuChunk {
   Eigen::AlignedBox3f bounds;
   std::vector<GpuMesh> lods;
@@ -174,171 +71,13 @@ struct Framebuffer {
   GLuint fbo = 0, color = 0, part = 0, depth_buffer = 0;
 };
 
-// The projection that maps the optical frame to clip space so that GL's window coordinates equal
-// image coordinates + 0.5 (fragment centres sit on ROS pixel centres) with row 0 at the top.
-// Depth is reversed Z with a [0, 1] clip range (glClipControl): window depth
-// d = n (f - z) / (z (f - n)), 1 at the near clip n, 0 at the far clip f, so z = n f / (d (f - n) + n).
-// In a float depth buffer this keeps ~1e-7 relative precision at every distance (a standard
-// [-1, 1] mapping loses it near 1), which makes reading z back from the depth buffer exact to
-// well under 1 mm at 10 m and spares a colour attachment and a varying.
-Eigen::Matrix4f projectionMatrix(const PinholeCameraParams& c, double far_clip_m) {
-  const double w = c.width_px, h = c.height_px, n = c.clip_near_m, f = far_clip_m;
-  Eigen::Matrix4d p = Eigen::Matrix4d::Zero();
-  p(0, 0) = 2.0 * c.fx_px / w;
-  p(0, 2) = 2.0 * (c.cx_px + 0.5) / w - 1.0;
-  p(1, 1) = 2.0 * c.fy_px / h;
-  p(1, 2) = 2.0 * (c.cy_px + 0.5) / h - 1.0;
-  p(2, 2) = -n / (f - n);
-  p(2, 3) = n * f / (f - n);
-  p(3, 2) = 1.0;
-  return p.cast<float>();
-}
-
 double threadCpuSeconds() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
-std::string glErrorText(GLenum e) {
-  std::ostringstream s;
-  s << "GL error 0x" << std::hex << e;
-  return s.str();
-}
-
-void checkGl(const char* where) {
-  const GLenum e = glGetError();
-  if (e != GL_NO_ERROR) throw RenderError(std::string("render: ") + where + ": " + glErrorText(e));
-}
-
 }  // namespace
-
-namespace {
-// Copies triangles of `mesh` into `out` one by one, each (vertex, part) pair once, with the
-// position `moved(part, vertex)` (identity by default): the common step of renderer-made LODs.
-class TriangleCopier {
- public:
-  TriangleCopier(const TriangleMesh& mesh, TriangleMesh* out) : mesh_(mesh), out_(out) {}
-  template <class Move>
-  void copy(std::size_t t, Move&& moved) {
-    const PartId id = mesh_.triangle_part_ids[t];
-    Eigen::Vector3i tri;
-    for (int k = 0; k < 3; ++k) {
-      const int v = mesh_.triangles[t][k];
-      const std::uint64_t key = (static_cast<std::uint64_t>(v) << 32) | id;
-      auto it = remap_.find(key);
-      if (it == remap_.end()) {
-        out_->vertices_m.push_back(moved(id, mesh_.vertices_m[v]));
-        if (!mesh_.normals.empty()) out_->normals.push_back(mesh_.normals[v]);
-        if (!mesh_.colors.empty()) out_->colors.push_back(mesh_.colors[v]);
-        it = remap_.emplace(key, static_cast<int>(out_->vertices_m.size()) - 1).first;
-      }
-      tri[k] = it->second;
-    }
-    out_->triangles.push_back(tri);
-    out_->triangle_part_ids.push_back(id);
-  }
-  void copy(std::size_t t) {
-    copy(t, [](PartId, const Eigen::Vector3f& p) { return p; });
-  }
-
- private:
-  const TriangleMesh& mesh_;
-  TriangleMesh* out_;
-  std::unordered_map<std::uint64_t, int> remap_;  // (vertex, part) -> index in out
-};
-}  // namespace
-
-TriangleMesh thinLeaves(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id, float keep_fraction) {
-  auto isLeaf = [&](PartId id) { return id < type_by_part_id.size() && type_by_part_id[id] == PartType::kLeaf; };
-  auto kept = [&](PartId id) {
-    const double u = static_cast<double>(Random::deriveSeed(id, 0x1eaf) >> 11) * (1.0 / 9007199254740992.0);
-    return u < keep_fraction;
-  };
-  // Centroid of each kept leaf's vertices.
-  std::unordered_map<PartId, std::pair<Eigen::Vector3f, int>> centroid;
-  for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-    const PartId id = mesh.triangle_part_ids[t];
-    if (!isLeaf(id) || !kept(id)) continue;
-    auto& c = centroid.try_emplace(id, Eigen::Vector3f::Zero(), 0).first->second;
-    for (int k = 0; k < 3; ++k) c.first += mesh.vertices_m[mesh.triangles[t][k]];
-    c.second += 3;
-  }
-  const float scale = 1.0f / std::sqrt(keep_fraction);
-  TriangleMesh out;
-  out.vertices_m.reserve(mesh.vertexCount());
-  TriangleCopier copier(mesh, &out);
-  for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-    const PartId id = mesh.triangle_part_ids[t];
-    const bool leaf = isLeaf(id);
-    if (leaf && !kept(id)) continue;
-    copier.copy(t, [&](PartId part, const Eigen::Vector3f& p) -> Eigen::Vector3f {
-      if (!leaf) return p;
-      const auto& c = centroid[part];
-      const Eigen::Vector3f center = c.first / static_cast<float>(c.second);
-      return center + scale * (p - center);
-    });
-  }
-  return out;
-}
-
-TriangleMesh octahedralFruit(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id) {
-  auto isFruit = [&](PartId id) { return id < type_by_part_id.size() && type_by_part_id[id] == PartType::kFruit; };
-  struct Fruit {
-    Eigen::AlignedBox3f box;
-    Eigen::Vector3f color_sum = Eigen::Vector3f::Zero();
-    int corners = 0;
-  };
-  std::map<PartId, Fruit> fruits;  // ordered: the output does not depend on hashing
-  TriangleMesh out;
-  TriangleCopier copier(mesh, &out);
-  for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-    const PartId id = mesh.triangle_part_ids[t];
-    if (isFruit(id)) {
-      Fruit& f = fruits[id];
-      for (int k = 0; k < 3; ++k) {
-        const int v = mesh.triangles[t][k];
-        f.box.extend(mesh.vertices_m[v]);
-        const Rgb8 c = mesh.colors.empty() ? Rgb8{200, 200, 200} : mesh.colors[v];
-        f.color_sum += Eigen::Vector3f(c.r, c.g, c.b);
-        ++f.corners;
-      }
-      continue;
-    }
-    copier.copy(t);
-  }
-  const bool normals = !mesh.normals.empty() || mesh.vertices_m.empty();
-  const bool colors = !mesh.colors.empty() || mesh.vertices_m.empty();
-  for (const auto& kv : fruits) {
-    const Fruit& f = kv.second;
-    const Eigen::Vector3f center = f.box.center(), half = 0.65f * f.box.sizes();  // 1.3 x the half extents
-    const Eigen::Vector3f mean = f.color_sum / static_cast<float>(f.corners);
-    const Rgb8 color{static_cast<std::uint8_t>(std::lround(mean.x())), static_cast<std::uint8_t>(std::lround(mean.y())),
-                     static_cast<std::uint8_t>(std::lround(mean.z()))};
-    const int v0 = static_cast<int>(out.vertices_m.size());
-    for (int axis = 0; axis < 3; ++axis) {
-      for (float sign : {1.0f, -1.0f}) {  // v0 + 2 axis (+x, +y, +z), v0 + 2 axis + 1 (-x, -y, -z)
-        Eigen::Vector3f dir = Eigen::Vector3f::Zero();
-        dir[axis] = sign;
-        out.vertices_m.push_back(center + dir.cwiseProduct(half));
-        if (normals) out.normals.push_back(dir);
-        if (colors) out.colors.push_back(color);
-      }
-    }
-    // One triangle per octant (x, y, z signs), counter-clockwise from outside.
-    for (int sx = 0; sx < 2; ++sx) {
-      for (int sy = 0; sy < 2; ++sy) {
-        for (int sz = 0; sz < 2; ++sz) {
-          const int x = v0 + sx, y = v0 + 2 + sy, z = v0 + 4 + sz;
-          const bool flip = (sx + sy + sz) % 2 == 1;  // an odd number of negative axes mirrors the winding
-          out.triangles.emplace_back(x, flip ? z : y, flip ? y : z);
-          out.triangle_part_ids.push_back(kv.first);
-        }
-      }
-    }
-  }
-  return out;
-}
 
 std::string RendererParams::validate() const {
   std::ostringstream why;
@@ -759,23 +498,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
     glUniform1i(glGetUniformLocation(program, "u_part_type_count"), d.part_type_count);
   }
 
-  // Frustum planes in world (n . x + c >= 0 inside): the four sides through the pixel extents, near,
-  // and far at view_distance_m along the optical axis (the GL far clip), so culling never changes a pixel.
-  std::vector<Eigen::Vector4d> planes;
-  {
-    const double l = (-0.5 - camera.cx_px) / camera.fx_px, r = (w - 0.5 - camera.cx_px) / camera.fx_px;
-    const double t = (-0.5 - camera.cy_px) / camera.fy_px, b = (h - 0.5 - camera.cy_px) / camera.fy_px;
-    const Eigen::Vector3d corners[4] = {{l, t, 1}, {r, t, 1}, {r, b, 1}, {l, b, 1}};
-    const Eigen::Matrix3d rot = world_T_optical.linear();
-    const Eigen::Vector3d origin = world_T_optical.translation();
-    for (int i = 0; i < 4; ++i) {
-      const Eigen::Vector3d n = rot * corners[i].cross(corners[(i + 1) % 4]).normalized();
-      planes.emplace_back(n.x(), n.y(), n.z(), -n.dot(origin));
-    }
-    const Eigen::Vector3d z = rot.col(2);
-    planes.emplace_back(z.x(), z.y(), z.z(), -z.dot(origin) - camera.clip_near_m);
-    planes.emplace_back(-z.x(), -z.y(), -z.z(), z.dot(origin) + camera.view_distance_m);
-  }
+  const std::vector<Eigen::Vector4d> planes = frustumPlanes(camera, world_T_optical);
   RenderedFrame frame;
   frame.width_px = w;
   frame.height_px = h;
