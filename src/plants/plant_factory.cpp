@@ -8,16 +8,8 @@
 #include "agri_fly/common/config_error.h"
 #include "agri_fly/common/yaml_reader.h"
 
-// The generators are written by other work streams; register each one once its header exists,
-// so the factory (and every scene) builds at every stage of the tree.
-#if __has_include("agri_fly/plants/weber_penn.h")
-#include "agri_fly/plants/weber_penn.h"
-#define AGRI_FLY_HAVE_WEBER_PENN 1
-#endif
-#if __has_include("agri_fly/plants/structural_plants.h")
 #include "agri_fly/plants/structural_plants.h"
-#define AGRI_FLY_HAVE_STRUCTURAL_PLANTS 1
-#endif
+#include "agri_fly/plants/weber_penn.h"
 
 namespace agri_fly {
 
@@ -32,21 +24,16 @@ std::string joinNames(const std::vector<std::string>& names) {
 }  // namespace
 
 PlantFactory::PlantFactory(std::string models_dir) : models_dir_(std::move(models_dir)) {
-#ifdef AGRI_FLY_HAVE_WEBER_PENN
   registerModel("weber_penn", [](const YamlReader& file, std::uint64_t seed, const PlantDetailParams& detail) {
     const WeberPennParams params = loadWeberPennSpecies(file);
     throwIfInvalid(params.validate(), file.file());
     return generateWeberPennTree(params, seed, detail);
   });
-#endif
-#ifdef AGRI_FLY_HAVE_STRUCTURAL_PLANTS
   for (const char* model : {"vsp_grapevine", "strawberry", "tomato", "lettuce"}) {
-    if (!isStructuralPlantModel(model)) continue;
     registerModel(model, [](const YamlReader& file, std::uint64_t seed, const PlantDetailParams& detail) {
       return generateStructuralPlant(file, seed, detail);
     });
   }
-#endif
 }
 
 void PlantFactory::registerModel(const std::string& model, Generator generator) {

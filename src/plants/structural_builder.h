@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,12 @@
 
 namespace agri_fly {
 namespace structural {
+
+/// Throws std::invalid_argument("<what>: <reason>") unless reason is empty (a generator given
+/// params that fail validate(): a programming error, since loaders validate first).
+inline void requireValid(const std::string& reason, const char* what) {
+  if (!reason.empty()) throw std::invalid_argument(std::string(what) + ": " + reason);
+}
 
 /// Appends parts and capsules with dense ids starting at 1.
 class PartTableBuilder {

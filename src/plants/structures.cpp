@@ -12,6 +12,7 @@ namespace agri_fly {
 
 using structural::Checker;
 using structural::PartTableBuilder;
+using structural::requireValid;
 using Eigen::Vector3f;
 
 namespace {
@@ -22,10 +23,6 @@ constexpr double kPi = 3.14159265358979323846;
 int stationCount(double length, double max_spacing) {
   if (!(length > 0.0) || !(max_spacing > 0.0)) return 2;
   return std::max(2, static_cast<int>(std::ceil(length / max_spacing - 1e-9)) + 1);
-}
-
-void requireValid(const std::string& reason, const char* what) {
-  if (!reason.empty()) throw std::invalid_argument(std::string(what) + ": " + reason);
 }
 
 int roundFacets(const PlantDetailParams& d) { return std::max(3, d.branch_facets); }
