@@ -49,3 +49,16 @@ function(agri_fly_has_modules out)
   endforeach()
   set(${out} ${result} PARENT_SCOPE)
 endfunction()
+
+# agri_fly_add_bench(<name> [DEPS ...] [DEFINITIONS ...])
+#   The benchmark bench_<name>, built from bench/bench_<name>.cpp of the calling module and run by
+#   scripts/bench_<name> (docs/benchmarks.md). Built by default so that a benchmark never rots.
+function(agri_fly_add_bench name)
+  cmake_parse_arguments(ARG "" "" "DEPS;DEFINITIONS" ${ARGN})
+  add_executable(bench_${name} ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_${name}.cpp)
+  target_link_libraries(bench_${name} ${ARG_DEPS})
+  target_compile_definitions(bench_${name} PRIVATE AGRI_FLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${ARG_DEFINITIONS})
+  if(NOT AGRI_FLY_CORE_ONLY)
+    install(TARGETS bench_${name} RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  endif()
+endfunction()

@@ -11,9 +11,5 @@ agri_fly_add_gtest(test_control
           ${PROJECT_SOURCE_DIR}/test/unit/control/test_control_input_matcher.cpp
   DEPS agri_fly_control agri_fly_sensors)
 
-add_executable(bench_controller_tool bench_controller.cpp)
-target_link_libraries(bench_controller_tool agri_fly_control)
-if(NOT AGRI_FLY_CORE_ONLY)
-  install(TARGETS bench_controller_tool RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-  set_target_properties(bench_controller_tool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
+# Benchmark: full control ticks per second on one core (scripts/bench_controller).
+agri_fly_add_bench(controller DEPS agri_fly_control)

@@ -11,9 +11,5 @@ agri_fly_add_gtest(test_dynamics
           ${PROJECT_SOURCE_DIR}/test/unit/dynamics/test_airframe.cpp
   DEPS agri_fly_dynamics)
 
-add_executable(bench_dynamics_tool bench_dynamics.cpp)
-target_link_libraries(bench_dynamics_tool agri_fly_dynamics)
-if(NOT AGRI_FLY_CORE_ONLY)
-  install(TARGETS bench_dynamics_tool RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-  set_target_properties(bench_dynamics_tool PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
+# Benchmark: dynamics steps per second on one core (scripts/bench_dynamics).
+agri_fly_add_bench(dynamics DEPS agri_fly_dynamics)

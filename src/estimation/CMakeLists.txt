@@ -2,9 +2,8 @@ agri_fly_add_module(estimation
   SOURCES error_state_filter.cpp imu_gps_estimator.cpp estimator_config.cpp
   DEPS agri_fly_common agri_fly_sensors)
 
-# Benchmark: IMU predictions/s and GPS updates/s on one core (scripts/bench_estimator runs it).
-add_executable(bench_estimator bench_estimator.cpp)
-target_link_libraries(bench_estimator agri_fly_estimation)
+# Benchmark: IMU predictions/s and GPS updates/s on one core (scripts/bench_estimator).
+agri_fly_add_bench(estimator DEPS agri_fly_estimation)
 
 agri_fly_add_gtest(test_estimation
   SOURCES ${PROJECT_SOURCE_DIR}/test/unit/estimation/figure8_truth.cpp

@@ -10,7 +10,6 @@ agri_fly_add_gtest(test_planning
           ${PROJECT_SOURCE_DIR}/test/unit/planning/test_planner_config.cpp
   DEPS agri_fly_planning)
 
-# Benchmark: trajectories per budget, pyramids per frame, primitive throughput.
-add_executable(bench_planner ${PROJECT_SOURCE_DIR}/src/planning/bench/bench_planner.cpp)
-target_link_libraries(bench_planner agri_fly_planning)
+# Benchmark: trajectories per budget, pyramids per frame, primitive throughput (scripts/bench_planner).
+agri_fly_add_bench(planner DEPS agri_fly_planning)
 target_compile_options(bench_planner PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -9,10 +9,5 @@ if(AGRI_FLY_PLANTS_TESTS)
 endif()
 
 # Benchmarks: trees per species (scripts/bench_weber_penn), structural plants (scripts/bench_structural).
-foreach(bench weber_penn structural)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_${bench}.cpp)
-    add_executable(bench_${bench} ${CMAKE_CURRENT_SOURCE_DIR}/bench/bench_${bench}.cpp)
-    target_link_libraries(bench_${bench} agri_fly_plants)
-    target_compile_definitions(bench_${bench} PRIVATE AGRI_FLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  endif()
-endforeach()
+agri_fly_add_bench(weber_penn DEPS agri_fly_plants)
+agri_fly_add_bench(structural DEPS agri_fly_plants)

@@ -27,6 +27,5 @@ if(AGRI_FLY_RENDER_HAS_SCENE)
   list(APPEND AGRI_FLY_RENDER_BENCH_DEFS AGRI_FLY_RENDER_WITH_SCENE=1)
 endif()
 
-add_executable(render_bench bench_render.cpp)
-target_link_libraries(render_bench ${AGRI_FLY_RENDER_BENCH_DEPS})
-target_compile_definitions(render_bench PRIVATE AGRI_FLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${AGRI_FLY_RENDER_BENCH_DEFS})
+# Benchmark: frames per second of the configured cameras, per-phase profile (scripts/bench_render).
+agri_fly_add_bench(render DEPS ${AGRI_FLY_RENDER_BENCH_DEPS} DEFINITIONS ${AGRI_FLY_RENDER_BENCH_DEFS})

@@ -117,7 +117,7 @@ struct CaseResult {
   double trajectories, pyramids, fallbacks, generated, collision_checked;
 };
 
-// Depth frames rendered by the renderer (render_bench --dump-depth): see src/render/bench_render.cpp.
+// Depth frames rendered by the renderer (bench_render --dump-depth): see src/render/bench/bench_render.cpp.
 struct RenderedFrames {
   CameraIntrinsics camera;
   std::vector<std::vector<float>> frames;
@@ -423,7 +423,7 @@ int main(int argc, char** argv) {
       }
     }
   }
-  // Rendered orchard depth (scripts/bench_planner renders it with render_bench when it can).
+  // Rendered orchard depth (scripts/bench_planner renders it with bench_render when it can).
   RenderedFrames rendered;
   const char* rendered_path = std::getenv("BENCH_PLANNER_DEPTH_FRAMES");
   if (rendered_path && loadRenderedFrames(rendered_path, &rendered)) {
@@ -448,6 +448,6 @@ int main(int argc, char** argv) {
   double gc, gf;
   primitiveThroughput(seed, gc, gf);
   std::printf("primitives: generate + cost %.1f M/s, generate + input feasibility %.2f M/s\n", gc / 1e6, gf / 1e6);
-  std::printf("planner: %.0f trajectories/s (full pipeline, 640x480, 13.5 ms budget)\n", headline);
+  std::printf("bench_planner: %.0f trajectories/s (full pipeline, 640x480, 13.5 ms budget)\n", headline);
   return 0;
 }

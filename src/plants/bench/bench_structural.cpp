@@ -2,7 +2,7 @@
 // model at full and light detail. Timing here is measurement only; generation never reads a clock.
 //
 // Usage: bench_structural [models_dir] [repetitions]
-// Last line: "structural: <VSP vines generated per CPU second at default detail> vines/s" (CPU
+// Last line: "bench_structural: <VSP vines generated per CPU second at default detail> vines/s" (CPU
 // time, so the figure holds when other jobs share the cores; wall time is printed per row too).
 #include <algorithm>
 #include <chrono>
@@ -84,6 +84,6 @@ int main(int argc, char** argv) {
     std::printf("%-20s %-9s %10.3f %10.3f %10zu %8zu\n", name, "default", r.ms_per_plant, r.cpu_ms_per_plant, r.triangles,
                 r.parts);
   }
-  std::printf("structural: %.1f vines/s\n", vine_ms > 0.0 ? 1e3 / vine_ms : 0.0);
+  std::printf("bench_structural: %.1f vines/s\n", vine_ms > 0.0 ? 1e3 / vine_ms : 0.0);
   return 0;
 }

@@ -2,7 +2,7 @@
 // tree, its triangle counts per detail level, part counts, height and crown width.
 // Usage: bench_weber_penn [models_dir] [seeds=5] [species,...]
 // Light detail: trunk 6 / branch 3 facets, levels <= 1 meshed, quad leaves, 20-triangle fruit.
-// Last line: "weber_penn: <ms> ms/tree" (almond, default detail, median CPU time over the seeds,
+// Last line: "bench_weber_penn: <ms> ms/tree" (almond, default detail, median CPU time over the seeds,
 // after one warm-up tree).
 #include <algorithm>
 #include <ctime>
@@ -116,6 +116,6 @@ int main(int argc, char** argv) {
                 range(h).c_str(), range(crown).c_str(), median(tf), median(ts), median(tl), median(stems),
                 median(leaves), median(fruit), median(caps), median(parts));
   }
-  if (almond_ms >= 0.0) std::printf("weber_penn: %.1f ms/tree\n", almond_ms);
+  if (almond_ms >= 0.0) std::printf("bench_weber_penn: %.1f ms/tree\n", almond_ms);
   return 0;
 }

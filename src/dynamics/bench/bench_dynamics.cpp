@@ -10,7 +10,7 @@
 int main(int argc, char** argv) {
   using namespace agri_fly;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: bench_dynamics_tool <airframe.urdf> [steps]\n");
+    std::fprintf(stderr, "usage: bench_dynamics <airframe.urdf> [steps]\n");
     return 2;
   }
   const AirframeParams a = loadAirframeUrdf(argv[1]);

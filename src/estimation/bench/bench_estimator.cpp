@@ -87,6 +87,6 @@ int main(int argc, char** argv) {
               repeats, n_gps);
   std::printf("full estimator, 500 Hz IMU + 10 Hz GPS: %.0f IMU samples/s = %.0fx real time\n",
               median(pipeline_rate), median(pipeline_rate) / 500.0);
-  std::printf("estimator: %.0f predictions/s\n", median(predict_rate));
+  std::printf("bench_estimator: %.0f predictions/s\n", median(predict_rate));
   return 0;
 }

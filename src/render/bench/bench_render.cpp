@@ -1,14 +1,14 @@
 // Render benchmark: frames/s of the front depth+RGB camera flying a corridor under the canopy of
 // almond_orchard (or, without the scene module / species files, a synthetic orchard of the same
 // layout), of the side data cameras, and triangles drawn per frame with and without culling + LOD.
-// Usage: render_bench [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml]
+// Usage: bench_render [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml]
 //        [--dump-depth FILE]   (front depth frames along the corridor for scripts/bench_planner)
 //        [--front-only]        (only the front camera with culling + LOD)
 //        [--dataset-only]      (only the side camera's dataset frames: render + visibility + writer)
 //        [--census]            (triangles per scene LOD and part type)
 // Per camera it prints the mean wall time of the renderer's phases (RenderStats) and the process
 // CPU time per frame, which other load on the machine inflates less than frames/s.
-// The last line is "render: <fps> fps" (front camera, depth + RGB + instance, culling + LOD on).
+// The last line is "bench_render: <fps> fps" (front camera, depth + RGB + instance, culling + LOD on).
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -149,7 +149,7 @@ Figures fly(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isom
 double datasetFrames(OsmesaRenderer* r, const CameraConfig& cam, int frames, double corridor_y, double x0, double x1,
                      bool one_pass, double* render_thread_ms) {
   const std::string dir = (std::filesystem::temp_directory_path() /
-                           ("agri_fly_render_bench_" + std::to_string(::getpid()) + (one_pass ? "_a" : "_s"))).string();
+                           ("agri_fly_bench_render_" + std::to_string(::getpid()) + (one_pass ? "_a" : "_s"))).string();
   DatasetWriterParams params;
   params.max_queued_frames = one_pass ? 4 : 0;
   const auto start = std::chrono::steady_clock::now();
@@ -284,7 +284,7 @@ int main(int argc, char** argv) {
       what = "scene " + scene_name + " (" + std::to_string(scene.plants().size()) + " plants, " +
              std::to_string(tris) + " full-detail triangles, " + std::to_string(scene.chunks().size()) + " chunks)";
     } catch (const std::exception& e) {
-      std::fprintf(stderr, "render_bench: cannot build scene '%s' (%s); using the synthetic orchard\n",
+      std::fprintf(stderr, "bench_render: cannot build scene '%s' (%s); using the synthetic orchard\n",
                    scene_name.c_str(), e.what());
       synthetic = true;
     }
@@ -317,10 +317,10 @@ int main(int argc, char** argv) {
   if (!dump_depth.empty()) {
     // Only the depth frames for scripts/bench_planner: no timing.
     if (!dumpDepthFrames(fast.get(), front->intrinsics, front->baseToOptical(), frames, corridor_y, x0, x1, dump_depth)) {
-      std::fprintf(stderr, "render_bench: cannot write %s\n", dump_depth.c_str());
+      std::fprintf(stderr, "bench_render: cannot write %s\n", dump_depth.c_str());
       return 1;
     }
-    std::printf("render_bench: %d front depth frames of %s written to %s\n", frames, what.c_str(), dump_depth.c_str());
+    std::printf("bench_render: %d front depth frames of %s written to %s\n", frames, what.c_str(), dump_depth.c_str());
     return 0;
   }
   // Warm-up: shader JIT and framebuffer allocation happen on the first frames.
@@ -358,6 +358,6 @@ int main(int argc, char** argv) {
                 "background writer (%.0f / %.0f ms per frame including the writer's drain)\n",
                 before_ms, after_ms, before_total, after_total);
   }
-  std::printf("render: %.1f fps\n", f.fps);
+  std::printf("bench_render: %.1f fps\n", f.fps);
   return 0;
 }

@@ -10,7 +10,7 @@
 int main(int argc, char** argv) {
   using namespace agri_fly;
   if (argc < 2) {
-    std::fprintf(stderr, "usage: bench_controller_tool <airframe.urdf> [ticks]\n");
+    std::fprintf(stderr, "usage: bench_controller <airframe.urdf> [ticks]\n");
     return 2;
   }
   const AirframeParams airframe = loadAirframeUrdf(argv[1]);

@@ -1,8 +1,8 @@
-// bench_scene_tool build <scene> [--models DIR] [--scenes DIR] [--threads N]
+// bench_scene build <scene> [--models DIR] [--scenes DIR] [--threads N]
 //   -> "build_<scene>: <seconds> s" and "peak_rss_<scene>: <MB> MB"
-// bench_scene_tool queries <scene> [--n N] [...]
+// bench_scene queries <scene> [--n N] [...]
 //   -> sphere collision, woody distance and ray-cast queries per second on random points in the
-//      scene's flight volume (fixed seed), last line "collision_queries: <N> per_s".
+//      scene's flight volume (fixed seed), last line "bench_scene: <N> collision queries/s".
 // Timing uses the wall clock: this is a benchmark, not part of the core.
 #include <sys/resource.h>
 
@@ -106,7 +106,7 @@ int main(int argc, char** argv) {
                 scene.triangleCount(0), scene.capsules().size(), hits, n, ray_hits, nr, sum);
     std::printf("raycasts_%s: %.0f per_s\n", name.c_str(), ray_rate);
     std::printf("woody_distance_queries_%s: %.0f per_s\n", name.c_str(), distance_rate);
-    std::printf("collision_queries: %.0f per_s\n", collision_rate);
+    std::printf("bench_scene: %.0f collision queries/s\n", collision_rate);
     return 0;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
