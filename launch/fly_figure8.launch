@@ -31,8 +31,8 @@
     <param name="run_dir" value="$(arg run_dir)"/>
   </node>
 
-  <node if="$(arg record)" pkg="rosbag" type="record" name="record" output="log"
-        args="-O $(arg run_dir)/figure8.bag ground_truth/odometry odometry imu gps/fix command/rotor_speeds trajectory collisions tf tf_static"/>
+  <node if="$(arg record)" pkg="agri_fly" type="record_bag" name="record" output="log"
+        args="-O $(arg run_dir)/figure8.bag ground_truth/odometry odometry imu gps/fix gps/velocity command/rotor_speeds trajectory collisions tf tf_static"/>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find agri_fly)/rviz/figure8.rviz"/>
 </launch>

@@ -1,14 +1,20 @@
-"""The orchard mission end to end (issue 7): it completes without collision, its bag is closed and
+"""The orchard mission end to end: it completes without collision, its bag is closed and
 analyses; one seed gives one flight; another planner can be swapped in; a GPS dropout ends well;
 bad input stops everything with the file and key named."""
 import hashlib
 import json
+import math
 import pathlib
 import subprocess
+import sys
 
+import rosbag
 import yaml
 
 from conftest import REPO, roslaunch
+
+sys.path.insert(0, str(REPO / "scripts"))
+import agri_fly_analysis as fa  # noqa: E402
 
 SHORT = REPO / "test/fixtures/missions/almond_short.json"
 # Navigation only (no data or chase cameras): the planner's depth camera is all a flight needs.
@@ -41,7 +47,9 @@ def test_orchard_mission_completes_and_its_bag_analyses(ros_env, tmp_path):
     assert report["collisions"] == 0
     assert report["waypoints_reached"] == report["waypoints_total"] == len(spec["waypoints"])
     assert report["duration_s"] < spec["time_limit_s"]
-    assert report["min_clearance_m"] > 0.0
+    # Measured 0.72 m (seed 1; docs/benchmarks.md: 0.71-0.78 m over seeds and speeds); the margin
+    # allows other seeds of randomness in the planner, not a planner that flies into the canopy.
+    assert report["min_clearance_m"] > 0.6, report
     # Flew the corridor: at least the straight-line distance start -> waypoints (1.5 m up and down).
     assert report["path_length_m"] > (55.0 - -4.0) + 2 * 1.5
 
@@ -81,10 +89,26 @@ def test_same_seed_same_mission_other_seed_differs(ros_env, tmp_path):
 
 
 def test_planner_swap(ros_env, tmp_path):
-    result, report = mission(ros_env, tmp_path / "swap", *NAV, f"mission:={SHORT}", "planner:=straight_line")
+    run = tmp_path / "swap"
+    result, report = mission(ros_env, run, *NAV, f"mission:={SHORT}", "planner:=straight_line", "record:=true")
     assert report and report["success"], result.stdout[-4000:]
-    assert "straight_line_planner" in result.stdout  # the example planner ran ...
-    assert "type=depth_planner" not in result.stdout and "depth_planner (agri_fly/depth_planner)" not in result.stdout
+    spec = json.loads(SHORT.read_text())
+    waypoints = [w["position"] for w in spec["waypoints"]]
+    assert report["collisions"] == 0
+    assert report["waypoints_reached"] == report["waypoints_total"] == len(waypoints)
+    assert "depth_planner (agri_fly/depth_planner)" not in result.stdout  # the default planner never started
+    # The flight was planned by the swapped-in planner: every trajectory not sent by the mission
+    # manager (take-off, landing) is the straight-line planner's, and each of its plans ends at a
+    # waypoint (it flies straight at the goal and stops there).
+    with rosbag.Bag(str(run / "mission.bag")) as bag:
+        trajectories = [m for _, m, _ in bag.read_messages(topics=["/trajectory", "trajectory"])]
+    planned = [m for m in trajectories if m.segments and m.source != "mission_manager"]
+    assert {m.source for m in planned} == {"straight_line"}, {m.source for m in trajectories}
+    for m in planned:
+        end = fa.evaluate_trajectory(fa.trajectory_from_msg(m), m.start_time.to_sec() + 1e6)[0]
+        assert min(math.dist(end, w) for w in waypoints) < 1e-6, end
+    assert {tuple(fa.evaluate_trajectory(fa.trajectory_from_msg(m), 1e9)[0].round(6)) for m in planned} == \
+        {tuple(round(v, 6) for v in w) for w in waypoints}  # every waypoint was planned to
 
 
 def test_gps_dropout_ends_in_success_or_a_safe_abort(ros_env, tmp_path):

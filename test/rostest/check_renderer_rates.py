@@ -66,19 +66,17 @@ class RendererRates(unittest.TestCase):
         # The controller opens the simulator's start gate once it has answered a trajectory: an
         # empty one (hold) from this test, repeated until the first image shows the sim is running.
         trajectory_pub = rospy.Publisher("trajectory", Trajectory, queue_size=10, latch=True)
-        while not stamps and time.time() < time.time() + 1 and not rospy.is_shutdown():
+        while not stamps and time.time() < start + 200 and not rospy.is_shutdown():
             hold = Trajectory()
             hold.header.frame_id = "world"
             hold.source = "renderer_test"
             trajectory_pub.publish(hold)
             time.sleep(0.5)
-            if time.time() > start + 200:
-                break
+        self.assertTrue(stamps, "no image within 200 s: the simulator never started (start gate or lockstep)")
         deadline = time.time() + 280
         end_ns = int(sim_seconds * 1e9)
         while time.time() < deadline and max([0] + [max(v) for v in stamps.values() if v]) < end_ns + 200 * TICK_NS:
             time.sleep(0.1)
-        self.assertTrue(stamps, "no image received")
         for cam in cameras:
             name = cam["name"]
             expected = schedule(float(cam["rate_hz"]), sim_seconds, tick_s)
@@ -107,7 +105,8 @@ class RendererRates(unittest.TestCase):
                 info = infos[name + "/camera_info"]
                 self.assertEqual((info.width, info.height), (cam["width_px"], cam["height_px"]))
                 self.assertAlmostEqual(info.K[2], cam["width_px"] / 2.0 - 0.5, places=6)
-        front = schedule(30.0, sim_seconds, tick_s)
+        front_rate_hz = float(next(c for c in cameras if c["name"] == "front")["rate_hz"])
+        front = schedule(front_rate_hz, sim_seconds, tick_s)
         acked = set(acks)
         missing = [s for s in front if s not in acked and s >= min(stamps["front/depth/image"])]
         self.assertEqual(missing, [], "front frame ticks without a lockstep ack")

@@ -111,12 +111,13 @@ TEST_F(FactoryDir, SameSeedSameGeometry) {
   EXPECT_NE(a.mesh.vertices_m[2], c.mesh.vertices_m[2]);
 }
 
-// The real species files shipped in models/ (written by the plants and crops work): each must
-// name a model this build can make; skipped while models/ is still empty.
+// The species files shipped in models/species: the ones the pre-built scenes plant are there, and
+// each names a model this build can make.
 TEST(PlantFactoryShipped, EverySpeciesFileNamesAKnownModel) {
   const PlantFactory f(std::string(AGRI_FLY_SOURCE_DIR) + "/models");
   const auto species = f.speciesNames();
-  if (species.empty()) GTEST_SKIP() << "no species files in models/species yet";
+  for (const char* needed : {"almond", "walnut", "vsp_grapevine", "tomato", "strawberry", "lettuce"})
+    EXPECT_NE(std::find(species.begin(), species.end(), needed), species.end()) << "models/species/" << needed << ".yaml missing";
   const auto models = f.modelNames();
   for (const auto& s : species) {
     const YamlReader file = YamlReader::fromFile(f.speciesPath(s));

@@ -1,5 +1,5 @@
-// The pre-built scenes with the real generators (skipped while a species file is missing):
-// layout invariants and a flyable corridor between orchard rows.
+// The pre-built scenes with the real generators and the shipped species files (a missing one is a
+// failure: Scene names it): layout invariants and a flyable corridor between orchard rows.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -15,14 +15,11 @@ namespace {
 const std::string kRoot = AGRI_FLY_SOURCE_DIR;
 
 /// The scene file, shrunk to at most rows x plants per block so that the test stays fast.
-std::optional<Scene> buildShrunk(const std::string& name, int rows, int plants, const PlantFactory& factory) {
+Scene buildShrunk(const std::string& name, int rows, int plants, const PlantFactory& factory) {
   SceneParams p = loadSceneParams(YamlReader::fromFile(kRoot + "/scenes/" + name + ".yaml"));
-  const auto species = factory.speciesNames();
   for (PlantBlockParams& b : p.blocks) {
     b.rows = std::min(b.rows, rows);
     b.plants_per_row = std::min(b.plants_per_row, plants);
-    for (const auto& s : b.species)
-      if (std::find(species.begin(), species.end(), s.species) == species.end()) return std::nullopt;
   }
   return Scene(p, factory);
 }
@@ -40,54 +37,50 @@ TEST(PrebuiltScenes, OrchardCorridorsAreFlyable) {
   const PlantFactory factory(kRoot + "/models");
   for (const std::string name : {"almond_orchard", "walnut_orchard"}) {
     SCOPED_TRACE(name);
-    const auto scene = buildShrunk(name, 2, 4, factory);
-    if (!scene) GTEST_SKIP() << "species files missing";
-    checkInvariants(*scene);
-    const PlantBlockParams& b = scene->params().blocks[0];
+    const Scene scene = buildShrunk(name, 2, 4, factory);
+    checkInvariants(scene);
+    const PlantBlockParams& b = scene.params().blocks[0];
     // Mid-corridor line between rows 0 and 1, 1.5-2.5 m up, along the planted length: no woody
     // part within 0.5 m (the drone's radius plus margin).
     const float y = static_cast<float>(b.origin_m.y() + 0.5 * b.row_spacing_m);
     const float x1 = static_cast<float>(b.origin_m.x() + (b.plants_per_row - 1) * b.plant_spacing_m);
     for (float x = static_cast<float>(b.origin_m.x()); x <= x1; x += 0.25f)
-      for (float z : {1.5f, 2.0f, 2.5f}) EXPECT_GT(scene->distanceToWoody({x, y, z}), 0.5f) << x << " " << z;
+      for (float z : {1.5f, 2.0f, 2.5f}) EXPECT_GT(scene.distanceToWoody({x, y, z}), 0.5f) << x << " " << z;
   }
 }
 
 TEST(PrebuiltScenes, CropsSitOnTheirStructures) {
   const PlantFactory factory(kRoot + "/models");
-  const auto farm = buildShrunk("vertical_farm", 2, 6, factory);
-  if (!farm) GTEST_SKIP() << "species files missing";
-  checkInvariants(*farm);
+  const Scene farm = buildShrunk("vertical_farm", 2, 6, factory);
+  checkInvariants(farm);
   // Every lettuce stands on a tray top: a ray down from just above its base hits the tray (a
   // structure part) within 2 cm, i.e. the scene's tier heights match the racks'.
-  for (const PlacedPlant& p : farm->plants()) {
+  for (const PlacedPlant& p : farm.plants()) {
     const Eigen::Vector3f base = p.pose.translation().cast<float>();
     bool on_tray = false;
     for (const Eigen::Vector2f& d : {Eigen::Vector2f(0.04f, 0.0f), Eigen::Vector2f(0.0f, 0.04f)}) {
       // Offset from the stem so the ray meets the tray, not the plant.
       const Eigen::Vector3f from(base.x() + d.x(), base.y() + d.y(), base.z() + 0.005f);
-      const auto hit = farm->raycast(from, {0, 0, -1}, 0.03f);
-      if (hit && farm->part(hit->part_id).type == PartType::kStructure) on_tray = true;
+      const auto hit = farm.raycast(from, {0, 0, -1}, 0.03f);
+      if (hit && farm.part(hit->part_id).type == PartType::kStructure) on_tray = true;
     }
     EXPECT_TRUE(on_tray) << p.species << " " << p.plant_id << " at " << base.transpose();
   }
-  const auto vineyard = buildShrunk("vineyard", 2, 6, factory);
-  ASSERT_TRUE(vineyard);
-  checkInvariants(*vineyard);
-  EXPECT_GT(vineyard->partCountsByType()[static_cast<int>(PartType::kStructure)], 0u);
+  const Scene vineyard = buildShrunk("vineyard", 2, 6, factory);
+  checkInvariants(vineyard);
+  EXPECT_GT(vineyard.partCountsByType()[static_cast<int>(PartType::kStructure)], 0u);
 }
 
 TEST(PrebuiltScenes, LazyIndicesGiveTheSameAnswers) {
   const PlantFactory factory(kRoot + "/models");
-  const auto a = buildShrunk("vineyard", 2, 3, factory);
-  if (!a) GTEST_SKIP() << "species files missing";
-  const auto b = buildShrunk("vineyard", 2, 3, factory);
-  b->buildIndices(2);
+  const Scene a = buildShrunk("vineyard", 2, 3, factory);
+  const Scene b = buildShrunk("vineyard", 2, 3, factory);
+  b.buildIndices(2);
   Random rng(3);
   for (int i = 0; i < 2000; ++i) {
     const Eigen::Vector3f o(rng.uniform(-1, 12), rng.uniform(-1, 4), rng.uniform(0.1, 2.0));
     const Eigen::Vector3f d = rng.gaussian3(1.0).cast<float>();
-    const auto ha = a->raycast(o, d, 5.0f), hb = b->raycast(o, d, 5.0f);
+    const auto ha = a.raycast(o, d, 5.0f), hb = b.raycast(o, d, 5.0f);
     ASSERT_EQ(ha.has_value(), hb.has_value());
     if (ha) {
       ASSERT_EQ(ha->part_id, hb->part_id);
