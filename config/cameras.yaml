@@ -32,7 +32,7 @@ cameras:
     near_m: 0.3
     far_m: 10.0
     view_distance_m: 20.0            # colour/instance see this far along the axis; culls beyond (30 m: ~14 fps)
-    position_m: [0.1, 0.0, 0.0]      # 0.1 m ahead of the centre (REFERENCE.md)
+    position_m: [0.1, 0.0, 0.0]      # 0.1 m ahead of the centre, as Agri-fly (docs/references.md)
     rpy_deg: [0, 0, 0]
     rgb: true
     depth: true

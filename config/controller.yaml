@@ -1,5 +1,5 @@
 # Cascaded controller (node `controller`, core agri_fly::ControllerParams; docs/controller.md).
-# Gains follow the Agri-fly / Mueller-lab cascade (docs REFERENCE.md). The position, attitude and
+# Gains follow the Agri-fly / Mueller-lab cascade (docs/references.md, "Agri-fly"). The position, attitude and
 # rate gains are required; the other keys fall back to the defaults shown here.
 
 position:

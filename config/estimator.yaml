@@ -30,7 +30,7 @@ initialisation:
   initial_position_m: [0.0, 0.0, 0.0]     # reported before the first fix
   initial_yaw_deg: 0.0
   initial_yaw_stddev_deg: 10.0
-  initial_position_stddev_m: 3.0          # REFERENCE: initial std 3 m, 3 m/s, 10 deg
+  initial_position_stddev_m: 3.0          # Agri-fly: initial std 3 m, 3 m/s, 10 deg (docs/references.md)
   initial_velocity_stddev_mps: 3.0
   initial_attitude_stddev_deg: 10.0
   static_velocity_stddev_mps: 0.02        # zero-velocity pseudo-measurement at alignment
@@ -42,7 +42,7 @@ gps:
   use_velocity: true                      # apply gps/velocity (TwistWithCovarianceStamped, ENU): halves
                                           # the position error (docs/estimator.md); the paper used position only
   velocity_stddev_mps: 0.1
-  gate_sigma: 6.0                         # Mahalanobis gate (REFERENCE: 6-sigma)
+  gate_sigma: 6.0                         # Mahalanobis gate (Agri-fly: 6-sigma)
   max_consecutive_rejections: 10          # then reset the position to the fix
   timeout_s: 0.5                          # no accepted fix for this long: degraded, coasting on the IMU
   late_tolerance_s: 0.1                   # fixes later than this behind the filter are dropped

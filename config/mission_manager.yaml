@@ -1,9 +1,9 @@
 # mission_manager (core agri_fly::MissionManagerParams; docs/mission.md). Every key is optional.
 tick_rate_hz: 10.0           # decisions per second, on the simulator's tick schedule
 estimator_settle_s: 1.0      # the estimate must be usable this long before take-off
-spool_up_s: 0.5              # REFERENCE.md
+spool_up_s: 0.5              # Agri-fly: spool-up 0.5 s (docs/references.md)
 takeoff_speed_mps: 1.0       # peak climb speed of the take-off
-hover_s: 3.0                 # REFERENCE.md: hover 3 s before the waypoints
+hover_s: 3.0                 # Agri-fly: hover 3 s before the waypoints (docs/references.md)
 plan_latency_s: 0.02         # take-off / landing trajectories start this long after their tick
 ground_height_m: 0.0
 landed_speed_mps: 0.15

@@ -1,5 +1,5 @@
 # depth_planner: RAPPIDS-style pyramid planner on the depth image (docs/planner.md).
-# Defaults follow the Agri-fly / RAPPIDS parameters (REFERENCE.md).
+# Defaults follow Agri-fly's RAPPIDS parameters (Bucki, Lee & Mueller, RA-L 2020; docs/references.md).
 planner:
   min_thrust_mps2: 5.0            # mass-normalised collective thrust bounds [m/s^2]
   max_thrust_mps2: 30.0

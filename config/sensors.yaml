@@ -2,8 +2,8 @@
 # Noise values are per-sample standard deviations unless the name says otherwise.
 imu:
   rate_hz: 500.0
-  accel_noise_stddev_mps2: 0.2          # REFERENCE.md: accel 0.2 m/s^2 white
-  gyro_noise_stddev_radps: 0.1          # REFERENCE.md: gyro 0.1 rad/s white
+  accel_noise_stddev_mps2: 0.2          # Agri-fly: accel 0.2 m/s^2 white (docs/references.md)
+  gyro_noise_stddev_radps: 0.1          # Agri-fly: gyro 0.1 rad/s white
   accel_bias_initial_stddev_mps2: 0.05
   gyro_bias_initial_stddev_radps: 0.005
   accel_bias_random_walk_mps2_sqrts: 0.002
@@ -11,7 +11,7 @@ imu:
 gps:
   rate_hz: 10.0
   origin: {latitude_deg: 37.7596, longitude_deg: -121.9477, altitude_m: 100.0}   # world (0, 0, 0)
-  horizontal_noise_stddev_m: 0.25       # REFERENCE.md: GPS noise 0.25 m
+  horizontal_noise_stddev_m: 0.25       # Agri-fly: GPS noise 0.25 m
   vertical_noise_stddev_m: 0.25
   velocity_noise_stddev_mps: 0.1
   dropout_probability_per_s: 0.0        # random outages start at this rate

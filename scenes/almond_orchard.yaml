@@ -1,6 +1,6 @@
 # A Central-Valley almond block: 5 rows x 10 trees, rows 6.7 m (22 ft) apart, trees 5.5 m (18 ft)
-# apart in the row (weber-penn.md section 5). Rows run along +x; the drone flies the 6.7 m
-# corridors between them at 1.5-2.5 m, under the scaffolds.
+# apart in the row (UC ANR and modern California spacing; docs/references.md). Rows run along +x;
+# the drone flies the 6.7 m corridors between them at 1.5-2.5 m, under the scaffolds.
 name: almond_orchard
 seed: 2024
 ground: {center_m: [25, 13.4], size_m: [90, 60], color: [112, 92, 64]}

@@ -1,5 +1,5 @@
 # Almond (Prunus dulcis): a Weber-Penn tree.
-# Start: the Helios Weber-Penn preset (../shared/docs/weber-penn.md section 1), read with the
+# Start: the Helios Weber-Penn preset (PlantSimulationLab/Helios; docs/references.md), read with the
 # paper's semantics (per-segment curvature, the paper's branch and leaf counts), then re-tuned so
 # that height and crown match real orchards: CA almond orchards: rows 6.5-6.9 m x 5-7 m in-row,
 # trees 4-10 m (typically 5-7 m) with 3-4 scaffolds about 45 deg from vertical.

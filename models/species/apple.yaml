@@ -1,5 +1,5 @@
 # Apple (Malus domestica): a Weber-Penn tree.
-# Start: the Helios Weber-Penn preset (../shared/docs/weber-penn.md section 1), read with the
+# Start: the Helios Weber-Penn preset (PlantSimulationLab/Helios; docs/references.md), read with the
 # paper's semantics (per-segment curvature, the paper's branch and leaf counts), then re-tuned so
 # that height and crown match real orchards: modern (semi-dwarf) apple orchards: trees 3.5-5.5 m
 # tall, 3-5 m crowns.

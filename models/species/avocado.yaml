@@ -1,5 +1,5 @@
 # Avocado (Persea americana): a Weber-Penn tree.
-# Start: the Helios Weber-Penn preset (../shared/docs/weber-penn.md section 1), read with the
+# Start: the Helios Weber-Penn preset (PlantSimulationLab/Helios; docs/references.md), read with the
 # paper's semantics (per-segment curvature, the paper's branch and leaf counts), then re-tuned so
 # that height and crown match real orchards: pruned avocado orchards: trees 6-9 m, 5-8 m crowns.
 # Changes from Helios: Scale 8 -> 6 m; BaseSize 0 -> .15 (with no bare trunk the low branches, at

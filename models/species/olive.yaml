@@ -1,5 +1,5 @@
 # Olive (Olea europaea): a Weber-Penn tree.
-# Start: the Helios Weber-Penn preset (../shared/docs/weber-penn.md section 1), read with the
+# Start: the Helios Weber-Penn preset (PlantSimulationLab/Helios; docs/references.md), read with the
 # paper's semantics (per-segment curvature, the paper's branch and leaf counts), then re-tuned so
 # that height and crown match real orchards: traditional irrigated olive: 8x5 m to 7.5x4.5 m
 # spacing, trees 4-7 m, crowns 4-7 m.

@@ -1,5 +1,5 @@
 # Orange (Citrus sinensis): a Weber-Penn tree.
-# Start: the Helios Weber-Penn preset (../shared/docs/weber-penn.md section 1), read with the
+# Start: the Helios Weber-Penn preset (PlantSimulationLab/Helios; docs/references.md), read with the
 # paper's semantics (per-segment curvature, the paper's branch and leaf counts), then re-tuned so
 # that height and crown match real orchards: orange orchards: height <= 2x the clear row middle (2.5
 # m -> 5 m), topped every 3-4 years.

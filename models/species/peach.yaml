@@ -1,5 +1,5 @@
 # Peach (Prunus persica): a Weber-Penn tree.
-# Start: the Helios Weber-Penn preset (../shared/docs/weber-penn.md section 1), read with the
+# Start: the Helios Weber-Penn preset (PlantSimulationLab/Helios; docs/references.md), read with the
 # paper's semantics (per-segment curvature, the paper's branch and leaf counts), then re-tuned so
 # that height and crown match real orchards: open-vase peach: trees kept 3-5 m tall with 3.5-6 m
 # crowns.

@@ -1,5 +1,5 @@
 # Pistachio (Pistacia vera): a Weber-Penn tree.
-# Start: the Helios Weber-Penn preset (../shared/docs/weber-penn.md section 1), read with the
+# Start: the Helios Weber-Penn preset (PlantSimulationLab/Helios; docs/references.md), read with the
 # paper's semantics (per-segment curvature, the paper's branch and leaf counts), then re-tuned so
 # that height and crown match real orchards: pistachio orchards: trees 4.5-7 m, crowns 4-7 m.
 # Changes from Helios: Shape 3 -> 1 (spherical: with equal-length branches up to the top, the upper

@@ -1,5 +1,5 @@
 # Walnut (Juglans regia): a Weber-Penn tree.
-# Start: the Helios Weber-Penn preset (../shared/docs/weber-penn.md section 1), read with the
+# Start: the Helios Weber-Penn preset (PlantSimulationLab/Helios; docs/references.md), read with the
 # paper's semantics (per-segment curvature, the paper's branch and leaf counts), then re-tuned so
 # that height and crown match real orchards: walnut orchards: 25x25 to 30x30 ft (7.6-9 m) or
 # hedgerow 22x15 ft; managed trees 8-12 m.

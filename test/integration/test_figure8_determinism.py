@@ -20,5 +20,5 @@ def test_same_seed_same_flight(ros_env, tmp_path):
     assert report["samples"] > 10000
     assert first == second
     assert first != other  # the seed reaches the sensor noise the controller sees
-    assert report["figure8_rmse_m"] < 0.20  # flown on the IMU/GPS estimate (issue 5: < 20 cm)
+    assert report["figure8_rmse_m"] < 0.20  # flown on the IMU/GPS estimate: below 20 cm (docs/estimator.md)
 

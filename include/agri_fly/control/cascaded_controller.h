@@ -1,7 +1,7 @@
 #pragma once
 // Cascaded multirotor controller: position/velocity PD with trajectory feedforward -> collective
 // thrust and attitude; attitude (tilt before yaw) -> body rates with jerk feedforward; rate loop
-// -> torques; mixer -> rotor speeds. Gains follow REFERENCE.md (Agri-fly / Mueller lab cascade).
+// -> torques; mixer -> rotor speeds. Gains follow the Agri-fly / Mueller lab cascade (docs/references.md).
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <string>

@@ -4,9 +4,10 @@
 // cordons, shoots, petioles, leaves, clusters, berries) rather than recursive branching, because
 // these crops are shaped by training systems and rosette growth, not by Weber-Penn's rules.
 //
-// Defaults follow Helios' canopy constructors (docs weber-penn.md section 2) and real geometry
-// (section 5). Every generator returns a PlantGeometry in the plant frame (origin at the base on
-// the ground, +z up, +x along the row for the grapevine) whose part ids start at 1 and are dense.
+// Defaults follow Helios' canopy constructors and real vineyard and greenhouse geometry
+// (docs/references.md). Every generator returns a PlantGeometry in the plant frame (origin at the
+// base on the ground, +z up, +x along the row for the grapevine) whose part ids start at 1 and are
+// dense.
 //
 // Part poses: stems (trunk, cordon, shoot, petiole, peduncle, rachis) sit at the start of their
 // axis with local +z along it, size (2r, 2r, length); leaves sit at the blade centre with local +y

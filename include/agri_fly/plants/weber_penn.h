@@ -1,7 +1,7 @@
 #pragma once
 // Weber-Penn trees (Weber & Penn, "Creation and Rendering of Realistic Trees", SIGGRAPH 1995):
 // a recursive stem model whose parameters (one set per branch level) give a species its form.
-// Algorithm notes, departures and presets: docs/plants.md and ../shared/docs/weber-penn.md.
+// Algorithm notes, departures and presets: docs/plants.md; sources: docs/references.md.
 #include <array>
 #include <cstdint>
 #include <string>

@@ -18,7 +18,7 @@ struct CameraConfig {
   PinholeCameraParams intrinsics;
   double rate_hz = 30.0;                 ///< frames per second of sim time (on TickClock ticks)
   /// Camera body mount in base_link (x forward, y left, z up); the optical frame adds the fixed
-  /// body->optical rotation. Default: 0.1 m ahead of the centre (REFERENCE.md).
+  /// body->optical rotation. Default: 0.1 m ahead of the centre, as Agri-fly's depth camera.
   Eigen::Vector3d position_m = Eigen::Vector3d(0.1, 0.0, 0.0);
   Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();
   std::string frame_id;                  ///< optical frame name; "" -> "<name>_optical"

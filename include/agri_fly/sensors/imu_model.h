@@ -11,8 +11,8 @@ namespace agri_fly {
 
 struct ImuParams {
   double rate_hz = 500.0;
-  double accel_noise_stddev_mps2 = 0.2;         ///< white noise per sample (REFERENCE: 0.2)
-  double gyro_noise_stddev_radps = 0.1;         ///< white noise per sample (REFERENCE: 0.1)
+  double accel_noise_stddev_mps2 = 0.2;         ///< white noise per sample (Agri-fly: 0.2)
+  double gyro_noise_stddev_radps = 0.1;         ///< white noise per sample (Agri-fly: 0.1)
   double accel_bias_initial_stddev_mps2 = 0.05; ///< bias drawn once at start
   double gyro_bias_initial_stddev_radps = 0.005;
   double accel_bias_random_walk_mps2_sqrts = 0.002;   ///< bias diffusion [m/s^2 / sqrt(s)]

@@ -149,8 +149,8 @@ void checkConsistency(const ImuGpsEstimatorParams& params, double max_position_r
   EXPECT_GT(mean_att, lo);
   EXPECT_LT(mean_att, hi);
 
-  // Filtering must beat the raw GPS (0.25 m per axis, 0.43 m 3-D): the issue asks for the 3-D
-  // position RMSE to stay below the per-axis GPS sigma.
+  // Filtering must beat the raw GPS (0.25 m per axis, 0.43 m 3-D): the 3-D position RMSE stays
+  // below the per-axis GPS sigma.
   EXPECT_LT(r.position_rmse_m, max_position_rmse_m);
 
   // Biases: the 6-dof NEES at the end within its 95 % interval, and the errors well below the

@@ -23,7 +23,7 @@ TEST(MissionSpec, ParsesJsonWithDefaultsAndShorthand) {
                                          "m.json");
   EXPECT_EQ(m.name, "row");
   EXPECT_DOUBLE_EQ(m.max_speed_mps, 1.5);
-  EXPECT_DOUBLE_EQ(m.acceptance_radius_m, 1.0);  // default (REFERENCE.md)
+  EXPECT_DOUBLE_EQ(m.acceptance_radius_m, 1.0);  // default: Agri-fly's 1.0 m (docs/references.md)
   ASSERT_EQ(m.waypoints.size(), 2u);
   EXPECT_EQ(m.waypoints[0].position_m, Eigen::Vector3d(1, 2, 3));
   EXPECT_FALSE(m.waypoints[0].yaw_rad.has_value());

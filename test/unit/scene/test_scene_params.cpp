@@ -145,7 +145,7 @@ TEST(SceneParams, UnknownSpeciesInASceneListsTheValidOnes) {
   }
 }
 
-// Every pre-built scene parses, and the orchards meet the layout requirements.
+// Every pre-built scene parses, and the orchards have their real layouts (docs/references.md).
 TEST(SceneParams, PrebuiltScenesParseAndMatchTheirBriefs) {
   const std::string dir = std::string(AGRI_FLY_SOURCE_DIR) + "/scenes";
   for (const std::string name : {"almond_orchard", "walnut_orchard", "vineyard", "greenhouse", "vertical_farm"}) {
