@@ -37,16 +37,17 @@ class EstimatorReplay(unittest.TestCase):
         rospy.init_node("check_estimator_replay")
         bag_path = rospy.get_param("~bag")
         max_rmse = rospy.get_param("~max_rmse_m", 0.20)
-        truth_t, truth_p, imu_ns = read_bag(bag_path)
-        self.assertGreater(len(imu_ns), 1000, "the bag has too few IMU samples to replay")
-        self.assertGreater(len(truth_t), 1000, "the bag has no ground truth to compare with")
         estimates = {}
 
         def on_odometry(msg):
             p = msg.pose.pose.position
             estimates[msg.header.stamp.to_nsec()] = (p.x, p.y, p.z)
 
-        rospy.Subscriber("odometry", Odometry, on_odometry, queue_size=10000)
+        # Subscribed before the bag is read (that takes seconds): the replay starts meanwhile.
+        rospy.Subscriber("odometry", Odometry, on_odometry, queue_size=100000)
+        truth_t, truth_p, imu_ns = read_bag(bag_path)
+        self.assertGreater(len(imu_ns), 1000, "the bag has too few IMU samples to replay")
+        self.assertGreater(len(truth_t), 1000, "the bag has no ground truth to compare with")
         deadline = time.time() + 240
         last = imu_ns[-1]
         # The estimator answers each IMU sample once the GPS tick before it is in; the last ones may
