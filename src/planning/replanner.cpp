@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "agri_fly/common/random.h"
+#include "agri_fly/common/rotation.h"
 
 namespace agri_fly {
 
@@ -13,11 +14,6 @@ namespace {
 
 constexpr double kBreadcrumbSpacingM = 0.1;
 constexpr std::size_t kMaxBreadcrumbs = 300;  // 30 m of flown path
-
-double yawOf(const Eigen::Quaterniond& q) {
-  const Eigen::Vector3d forward = q * Eigen::Vector3d::UnitX();
-  return std::atan2(forward.y(), forward.x());
-}
 
 // The yaw acceleration of a trajectory at t [rad/s^2] (0 outside it or without yaw).
 double yawAcceleration(const PolynomialTrajectory& trajectory, double t_s) {

@@ -6,7 +6,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 agri_fly_add_module(render
-  SOURCES camera_model.cpp osmesa_renderer.cpp sensor_effects.cpp visibility.cpp dataset_writer.cpp camera_config.cpp
+  SOURCES camera_model.cpp osmesa_renderer.cpp gl_program.cpp lod_builders.cpp culling.cpp sensor_effects.cpp visibility.cpp dataset_writer.cpp camera_config.cpp
           frame_schedule.cpp
   DEPS agri_fly_common PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_include_directories(agri_fly_render PRIVATE ${OpenCV_INCLUDE_DIRS})
@@ -27,6 +27,5 @@ if(AGRI_FLY_RENDER_HAS_SCENE)
   list(APPEND AGRI_FLY_RENDER_BENCH_DEFS AGRI_FLY_RENDER_WITH_SCENE=1)
 endif()
 
-add_executable(render_bench bench_render.cpp)
-target_link_libraries(render_bench ${AGRI_FLY_RENDER_BENCH_DEPS})
-target_compile_definitions(render_bench PRIVATE AGRI_FLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${AGRI_FLY_RENDER_BENCH_DEFS})
+# Benchmark: frames per second of the configured cameras, per-phase profile (scripts/bench_render).
+agri_fly_add_bench(render DEPS ${AGRI_FLY_RENDER_BENCH_DEPS} DEFINITIONS ${AGRI_FLY_RENDER_BENCH_DEFS})

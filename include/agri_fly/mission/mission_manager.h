@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "agri_fly/common/estimator_health.h"
 #include "agri_fly/common/polynomial_trajectory.h"
 #include "agri_fly/common/rigid_body_state.h"
 #include "agri_fly/mission/mission_spec.h"
@@ -31,14 +32,12 @@ enum class MissionEndCode {
 };
 const char* missionEndCodeName(MissionEndCode code);
 
-enum class EstimatorHealth { kInitialising, kOk, kDegraded, kDiverged };
-
 struct MissionManagerParams {
   double tick_rate_hz = 10.0;          ///< decisions per second (on TickClock's schedule)
   double estimator_settle_s = 1.0;     ///< the estimator must be ok this long before take-off
-  double spool_up_s = 0.5;             ///< REFERENCE.md: spool-up 0.5 s
+  double spool_up_s = 0.5;             ///< Agri-fly: spool-up 0.5 s (docs/references.md)
   double takeoff_speed_mps = 1.0;      ///< peak climb speed of the take-off quintic
-  double hover_s = 3.0;                ///< REFERENCE.md: hover 3 s after take-off
+  double hover_s = 3.0;                ///< Agri-fly: hover 3 s after take-off (docs/references.md)
   double plan_latency_s = 0.02;        ///< trajectories start this long after the tick that made them
   double ground_height_m = 0.0;
   double landing_gear_height_m = 0.0;  ///< base_link height above the ground at rest
