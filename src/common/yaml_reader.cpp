@@ -2,6 +2,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -72,6 +73,21 @@ YAML::Node YamlReader::lookup(const std::string& key, bool required) const {
 }
 
 bool YamlReader::has(const std::string& key) const { return lookup(key, false).IsDefined(); }
+
+YamlReader::Kind YamlReader::kind(const std::string& key) const {
+  const YAML::Node n = lookup(key, false);
+  if (!n.IsDefined()) return Kind::kMissing;
+  if (n.IsMap()) return Kind::kMap;
+  if (n.IsSequence()) return Kind::kList;
+  if (n.IsScalar()) return Kind::kScalar;
+  return Kind::kNull;
+}
+
+void YamlReader::throwIfInvalid(const std::string& reason) const {
+  if (reason.empty()) return;
+  const KeyedReason k = splitKeyedReason(reason);
+  fail(k.key, k.reason);
+}
 
 YamlReader YamlReader::child(const std::string& key) const {
   YAML::Node n = lookup(key, true);
@@ -173,8 +189,21 @@ Eigen::Vector3d YamlReader::getVector3(const std::string& key, const Eigen::Vect
   return has(key) ? getVector3(key) : fallback;
 }
 
+KeyedReason splitKeyedReason(const std::string& reason) {
+  const std::size_t colon = reason.find(": ");
+  if (colon == std::string::npos || colon == 0) return {"", reason};
+  for (std::size_t i = 0; i < colon; ++i) {
+    const char c = reason[i];
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '.' || c == '[' || c == ']')) return {"", reason};
+  }
+  return {reason.substr(0, colon), reason.substr(colon + 2)};
+}
+
 void throwIfInvalid(const std::string& reason, const std::string& file, const std::string& key) {
-  if (!reason.empty()) throw ConfigError(file, key, reason);
+  if (reason.empty()) return;
+  const KeyedReason k = splitKeyedReason(reason);
+  const std::string full = key.empty() ? k.key : k.key.empty() ? key : key + "." + k.key;
+  throw ConfigError(file, full, k.reason);
 }
 
 }  // namespace agri_fly

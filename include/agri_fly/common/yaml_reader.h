@@ -34,6 +34,9 @@ class YamlReader {
   const std::string& prefix() const { return prefix_; }
 
   bool has(const std::string& key) const;
+  /// What a key holds; kMissing when it is absent.
+  enum class Kind { kMissing, kNull, kScalar, kList, kMap };
+  Kind kind(const std::string& key) const;
   /// A reader rooted at a sub-map; errors keep naming the full key.
   YamlReader child(const std::string& key) const;
   /// Elements of a sequence as readers (keys "list[0]", "list[1]", ...).
@@ -60,6 +63,10 @@ class YamlReader {
   std::string fullKey(const std::string& key) const;
   /// Throws ConfigError naming this file and `key`.
   [[noreturn]] void fail(const std::string& key, const std::string& reason) const;
+  /// Throws ConfigError for a params struct's validate() reason (nothing when it is empty): a
+  /// reason that starts with a key ("rows: must be >= 1") names that key below this reader, any
+  /// other reason names this reader's own key. See splitKeyedReason().
+  void throwIfInvalid(const std::string& reason) const;
 
  private:
   YamlReader(std::shared_ptr<const YAML::Node> root, std::string file, std::string prefix);
@@ -70,8 +77,18 @@ class YamlReader {
   std::string prefix_;
 };
 
+/// A validate() reason split into the key it starts with and the rest: "blocks[0].rows: must be
+/// >= 1" -> {"blocks[0].rows", "must be >= 1"}. A reason that does not start with a key (letters,
+/// digits, '_', '.', '[', ']' then ": ") has an empty key. This is the one place a reason is
+/// turned back into a key.
+struct KeyedReason {
+  std::string key, reason;
+};
+KeyedReason splitKeyedReason(const std::string& reason);
+
 /// Throws ConfigError(file, key, reason) unless `reason` is empty. Bridges a params struct's
-/// validate() (which returns the reason it is unusable) to the error a node reports.
+/// validate() (which returns the reason it is unusable) to the error a node reports; the key a
+/// reason starts with (splitKeyedReason) is appended to `key`.
 void throwIfInvalid(const std::string& reason, const std::string& file, const std::string& key = "");
 
 }  // namespace agri_fly
