@@ -1,10 +1,12 @@
 agri_fly_add_module(common
-  SOURCES yaml_reader.cpp config_schema.cpp polynomial_trajectory.cpp geodetic.cpp tick_clock.cpp part.cpp triangle_mesh.cpp
+  SOURCES yaml_reader.cpp config_schema.cpp package_paths.cpp timing_contract.cpp
+          polynomial_trajectory.cpp geodetic.cpp tick_clock.cpp part.cpp triangle_mesh.cpp
   DEPS Eigen3::Eigen yaml-cpp)
 
 agri_fly_add_gtest(test_common
   SOURCES ${PROJECT_SOURCE_DIR}/test/unit/common/test_yaml_reader.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/common/test_config_schema.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/common/test_timing_and_paths.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/common/test_polynomial_trajectory.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/common/test_geodetic_and_ticks.cpp
   DEPS agri_fly_common)

@@ -14,7 +14,7 @@ namespace {
 // Key suffix -> unit, longest suffixes first so "_mps2" is not read as "_mps" or "_s".
 const std::vector<std::pair<std::string, std::string>>& unitSuffixes() {
   static const std::vector<std::pair<std::string, std::string>> table = {
-      {"_mps2", "m/s^2"}, {"_radps", "rad/s"}, {"_mps", "m/s"},   {"_sqrts", "per sqrt(s)"}, {"_deg", "deg"},
+      {"_per_s", "1/s"}, {"_mps2", "m/s^2"}, {"_radps", "rad/s"}, {"_mps", "m/s"},   {"_sqrts", "per sqrt(s)"}, {"_deg", "deg"},
       {"_rad", "rad"},    {"_hz", "Hz"},       {"_px", "px"},     {"_ns", "ns"},             {"_m", "m"},
       {"_s", "s"},        {"_g", "g"}};
   return table;

@@ -1,5 +1,7 @@
 #include "agri_fly/control/cascaded_controller.h"
 
+#include "agri_fly/common/config_schema.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -54,7 +56,27 @@ std::string ControllerParams::validate() const {
   return "";
 }
 
+namespace {
+// Ranges are the params' validate(); the schema fixes names and types.
+ConfigSchema controllerSchema() {
+  ConfigSchema position, attitude, rate, landing;
+  position.number("natural_frequency_radps").required().number("damping_ratio").required()
+      .number("max_proper_acceleration_mps2").required().number("min_vertical_acceleration_g").required()
+      .boolean("drag_compensation");
+  attitude.number("time_constant_xy_s").required().number("time_constant_z_s").required()
+      .boolean("rate_feedforward").number("max_body_rate_radps");
+  rate.number("time_constant_xy_s").required().number("time_constant_z_s").required();
+  landing.boolean("disarm_after_landing").number("ground_height_m").number("height_tolerance_m")
+      .number("speed_tolerance_mps").number("hold_s");
+  ConfigSchema s;
+  s.map("position", position).required().map("attitude", attitude).required().map("rate", rate).required()
+      .number("gravity_mps2").map("landing", landing);
+  return s;
+}
+}  // namespace
+
 ControllerParams loadControllerParams(const YamlReader& reader) {
+  controllerSchema().check(reader);
   ControllerParams p;
   p.position_natural_frequency_radps = reader.getDouble("position.natural_frequency_radps");
   p.position_damping_ratio = reader.getDouble("position.damping_ratio");

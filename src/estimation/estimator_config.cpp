@@ -1,5 +1,7 @@
 #include "agri_fly/estimation/estimator_config.h"
 
+#include "agri_fly/common/config_schema.h"
+
 #include <algorithm>
 #include <cmath>
 #include <initializer_list>
@@ -10,12 +12,29 @@ namespace agri_fly {
 namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 
-void rejectUnknownKeys(const YamlReader& r, const std::string& section, std::initializer_list<const char*> known) {
-  if (!r.has(section)) return;
-  for (const auto& key : r.keys(section)) {
-    const bool ok = std::any_of(known.begin(), known.end(), [&](const char* k) { return key == k; });
-    if (!ok) r.fail(section + "." + key, "unknown key");
-  }
+// Names and types; the ranges are checked where the values are read and in validate().
+ConfigSchema estimatorSchema() {
+  ConfigSchema origin, imu, init, gps, health, node;
+  origin.number("latitude_deg").required().number("longitude_deg").required().number("altitude_m").required();
+  imu.number("rate_hz").number("accel_noise_stddev_mps2").number("gyro_noise_stddev_radps")
+      .number("accel_bias_random_walk_mps2_sqrts").number("gyro_bias_random_walk_radps_sqrts")
+      .number("accel_bias_initial_stddev_mps2").number("gyro_bias_initial_stddev_radps");
+  init.number("static_duration_s").integer("fix_count").number("static_accel_rms_mps2").number("static_gyro_rms_radps")
+      .number("static_speed_mps").number("static_timeout_s").numbers("initial_position_m", 3).number("initial_yaw_deg")
+      .number("initial_yaw_stddev_deg").number("initial_position_stddev_m").number("initial_velocity_stddev_mps")
+      .number("initial_attitude_stddev_deg").number("static_velocity_stddev_mps");
+  gps.number("horizontal_stddev_m").number("vertical_stddev_m").boolean("use_fix_stddev").boolean("use_velocity")
+      .number("velocity_stddev_mps").number("gate_sigma").integer("max_consecutive_rejections").number("timeout_s")
+      .number("late_tolerance_s");
+  health.number("diverged_position_stddev_m").integer("recovery_fix_count").number("nan_degraded_s");
+  // Read by the state_estimator node (EstimatorNodeConfig); named here so the file is checked once.
+  node.string("world_frame").string("body_frame").boolean("publish_tf")
+      .number("status_rate_hz", ConfigRange::positive()).boolean("gps_every_tick")
+      .number("gps_rate_hz", ConfigRange::positive()).number("hold_timeout_wall_s", ConfigRange::positive());
+  ConfigSchema s;
+  s.map("origin", origin).required().map("imu", imu).map("initialisation", init).map("gps", gps)
+      .map("health", health).map("node", node);
+  return s;
 }
 
 /// An optional number that must be > 0 (or >= 0 when zero_ok).
@@ -33,26 +52,7 @@ int atLeast(const YamlReader& r, const std::string& key, int fallback, int minim
 
 ImuGpsEstimatorParams loadEstimatorParams(const YamlReader& r) {
   ImuGpsEstimatorParams p;
-  for (const auto& key : r.keys()) {
-    const char* sections[] = {"origin", "imu", "initialisation", "gps", "health", "node"};
-    if (std::none_of(std::begin(sections), std::end(sections), [&](const char* k) { return key == k; }))
-      r.fail(key, "unknown key (expected origin, imu, initialisation, gps, health or node)");
-  }
-  rejectUnknownKeys(r, "origin", {"latitude_deg", "longitude_deg", "altitude_m"});
-  rejectUnknownKeys(r, "imu",
-                    {"rate_hz", "accel_noise_stddev_mps2", "gyro_noise_stddev_radps",
-                     "accel_bias_random_walk_mps2_sqrts", "gyro_bias_random_walk_radps_sqrts",
-                     "accel_bias_initial_stddev_mps2", "gyro_bias_initial_stddev_radps"});
-  rejectUnknownKeys(r, "initialisation",
-                    {"static_duration_s", "fix_count", "static_accel_rms_mps2", "static_gyro_rms_radps",
-                     "static_speed_mps", "static_timeout_s", "initial_position_m", "initial_yaw_deg", "initial_yaw_stddev_deg",
-                     "initial_position_stddev_m", "initial_velocity_stddev_mps", "initial_attitude_stddev_deg",
-                     "static_velocity_stddev_mps"});
-  rejectUnknownKeys(r, "gps",
-                    {"horizontal_stddev_m", "vertical_stddev_m", "use_fix_stddev", "use_velocity",
-                     "velocity_stddev_mps", "gate_sigma", "max_consecutive_rejections", "timeout_s",
-                     "late_tolerance_s"});
-  rejectUnknownKeys(r, "health", {"diverged_position_stddev_m", "recovery_fix_count", "nan_degraded_s"});
+  estimatorSchema().check(r);
 
   p.origin.latitude_deg = r.getDouble("origin.latitude_deg");
   p.origin.longitude_deg = r.getDouble("origin.longitude_deg");

@@ -49,20 +49,14 @@ inline EstimatorNodeConfig loadNodeConfig(const ros::NodeHandle& pnh) {
   c.estimator = loadEstimatorParams(root);
   if (root.has("node")) {
     const YamlReader n = root.child("node");
-    for (const auto& key : n.keys())
-      if (key != "world_frame" && key != "body_frame" && key != "publish_tf" && key != "status_rate_hz" &&
-          key != "gps_every_tick" && key != "gps_rate_hz" && key != "hold_timeout_wall_s")
-        n.fail(key, "unknown key");
+    // loadEstimatorParams has checked the section's keys, types and ranges.
     c.world_frame = n.getString("world_frame", c.world_frame);
     c.body_frame = n.getString("body_frame", c.body_frame);
     c.publish_tf = n.getBool("publish_tf", c.publish_tf);
     c.status_rate_hz = n.getDouble("status_rate_hz", c.status_rate_hz);
-    if (!(c.status_rate_hz > 0.0)) n.fail("status_rate_hz", "must be > 0");
     c.gps_every_tick = n.getBool("gps_every_tick", c.gps_every_tick);
     c.gps_rate_hz = n.getDouble("gps_rate_hz", c.gps_rate_hz);
-    if (!(c.gps_rate_hz > 0.0)) n.fail("gps_rate_hz", "must be > 0");
     c.hold_timeout_wall_s = n.getDouble("hold_timeout_wall_s", c.hold_timeout_wall_s);
-    if (!(c.hold_timeout_wall_s > 0.0)) n.fail("hold_timeout_wall_s", "must be > 0");
     if (c.world_frame.empty()) n.fail("world_frame", "must not be empty");
     if (c.body_frame.empty()) n.fail("body_frame", "must not be empty");
   }

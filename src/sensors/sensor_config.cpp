@@ -1,8 +1,46 @@
 #include "agri_fly/sensors/sensor_config.h"
 
+#include "agri_fly/common/config_schema.h"
+
 namespace agri_fly {
 
+namespace {
+ConfigSchema imuSchema() {
+  ConfigSchema s;
+  s.number("rate_hz", ConfigRange::positive()).number("accel_noise_stddev_mps2", ConfigRange::nonNegative())
+      .number("gyro_noise_stddev_radps", ConfigRange::nonNegative())
+      .number("accel_bias_initial_stddev_mps2", ConfigRange::nonNegative())
+      .number("gyro_bias_initial_stddev_radps", ConfigRange::nonNegative())
+      .number("accel_bias_random_walk_mps2_sqrts", ConfigRange::nonNegative())
+      .number("gyro_bias_random_walk_radps_sqrts", ConfigRange::nonNegative());
+  return s;
+}
+
+ConfigSchema gpsSchema() {
+  ConfigSchema origin, dropout, jump, s;
+  origin.number("latitude_deg", ConfigRange::closed(-89, 89)).required()
+      .number("longitude_deg", ConfigRange::closed(-180, 180)).required().number("altitude_m").required();
+  dropout.number("start_s").required().number("end_s").required();
+  jump.number("start_s").required().number("end_s").required().numbers("offset_m", 3).required();
+  s.number("rate_hz", ConfigRange::positive()).map("origin", origin)
+      .number("horizontal_noise_stddev_m", ConfigRange::nonNegative())
+      .number("vertical_noise_stddev_m", ConfigRange::nonNegative())
+      .number("velocity_noise_stddev_mps", ConfigRange::nonNegative())
+      .number("dropout_probability_per_s", ConfigRange::nonNegative())
+      .number("dropout_mean_duration_s", ConfigRange::positive()).mapList("dropouts", dropout).mapList("jumps", jump);
+  return s;
+}
+}  // namespace
+
+SensorConfig loadSensorConfig(const YamlReader& r) {
+  ConfigSchema s;
+  s.map("imu", imuSchema()).required().map("gps", gpsSchema()).required();
+  s.check(r);
+  return SensorConfig{loadImuParams(r.child("imu")), loadGpsParams(r.child("gps"))};
+}
+
 ImuParams loadImuParams(const YamlReader& r) {
+  imuSchema().check(r);
   ImuParams p;
   p.rate_hz = r.getDouble("rate_hz", p.rate_hz);
   p.accel_noise_stddev_mps2 = r.getDouble("accel_noise_stddev_mps2", p.accel_noise_stddev_mps2);
@@ -18,6 +56,7 @@ ImuParams loadImuParams(const YamlReader& r) {
 }
 
 GpsParams loadGpsParams(const YamlReader& r) {
+  gpsSchema().check(r);
   GpsParams p;
   p.rate_hz = r.getDouble("rate_hz", p.rate_hz);
   if (r.has("origin")) {

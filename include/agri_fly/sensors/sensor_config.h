@@ -6,6 +6,13 @@
 
 namespace agri_fly {
 
+/// The whole of config/sensors.yaml.
+struct SensorConfig {
+  ImuParams imu;
+  GpsParams gps;
+};
+/// Reads a sensors file: its `imu` and `gps` maps (both required), and nothing else. Validates.
+SensorConfig loadSensorConfig(const YamlReader& file);
 /// Reads the `imu` map (every key optional; defaults are ImuParams'). Validates.
 ImuParams loadImuParams(const YamlReader& imu);
 /// Reads the `gps` map (origin, noise, dropouts [{start_s, end_s}], jumps [{start_s, end_s, offset_m}]). Validates.
