@@ -63,6 +63,17 @@ foreach(module ${AGRI_FLY_MODULES})
   endif()
 endforeach()
 
+# Every shipped config and scene file against the loader that reads it (needs every module).
+agri_fly_has_modules(agri_fly_all_modules_built ${AGRI_FLY_ALL_MODULES})
+if(agri_fly_all_modules_built)
+  set(agri_fly_module_targets)
+  foreach(module ${AGRI_FLY_ALL_MODULES})
+    list(APPEND agri_fly_module_targets agri_fly_${module})
+  endforeach()
+  agri_fly_add_gtest(test_shipped_configs SOURCES ${PROJECT_SOURCE_DIR}/test/unit/config/test_shipped_configs.cpp
+                     DEPS ${agri_fly_module_targets} yaml-cpp)
+endif()
+
 if(NOT AGRI_FLY_CORE_ONLY)
   add_subdirectory(src/nodes)
   if(AGRI_FLY_TESTING)

@@ -31,7 +31,7 @@ planner:
 # Node-only settings.
 node:
   seed: 1                         # per-frame seed = deriveSeed(seed, frame stamp in ns)
-  plan_latency_s: 0.02            # trajectory start_time = depth stamp + this [s]
+  # plan_latency_s and goal_latency_s: config/timing.yaml (given here, they must agree with it)
   divergence_threshold_m: 0.5     # restart from odometry when the reference is this far off [m]
   wall_clock_cap_s: 0.0           # > 0: also stop searching after this much wall time (non-deterministic)
   world_frame: world

@@ -23,9 +23,15 @@
   <arg name="sensors_config" default="$(find agri_fly)/config/sensors.yaml"/>
   <arg name="collect_data" default="true" doc="the side cameras write an annotated dataset into run_dir/dataset"/>
   <arg name="cameras" default="[front, left, right, chase]" doc="cameras of cameras_config the renderer serves ([front]: navigation only, fastest)"/>
+  <arg name="timing_config" default="$(find agri_fly)/config/timing.yaml" doc="the lockstep timing contract every node checks its config against"/>
+
+  <!-- One timing contract for every node below (namespace-relative: planners included from their
+       own launch files read it too). -->
+  <param name="timing_config" value="$(arg timing_config)"/>
 
   <!-- Lockstep: the simulator waits for every rendered frame, every planner answer (received by the
-       controller), every mission tick (goal received by the planner, trajectory by the controller). -->
+       controller), every mission tick (goal received by the planner, trajectory by the controller);
+       rates and latencies are the timing contract's roles (docs/configuration.md). -->
   <include file="$(find agri_fly)/launch/vehicle.launch">
     <arg name="airframe" value="$(arg airframe)"/>
     <arg name="seed" value="$(arg seed)"/>
@@ -37,10 +43,10 @@
     <arg name="sim_required" value="true"/>
     <arg name="start_gate" value="[controller, renderer, mission_manager, '$(arg planner)']"/>
     <arg name="lockstep_requirements" value="[
-      {source: renderer, rate_hz: 30.0, latency_s: 0.002, schedule_tick_s: 0.002},
-      {source: 'controller/$(arg planner)', rate_hz: 30.0, latency_s: 0.02, schedule_tick_s: 0.002},
-      {source: controller/mission_manager, rate_hz: 10.0, latency_s: 0.02},
-      {source: '$(arg planner)/goal', rate_hz: 10.0, latency_s: 0.05}]"/>
+      {source: renderer, timing: depth_frames},
+      {source: 'controller/$(arg planner)', timing: plans},
+      {source: controller/mission_manager, timing: mission_ticks},
+      {source: '$(arg planner)/goal', timing: goals}]"/>
   </include>
 
   <node pkg="agri_fly" type="renderer" name="renderer" output="screen" required="true">

@@ -19,7 +19,6 @@ blocks:
     trellis:
       post_spacing_m: 6.0
       post_height_m: 1.9
-      post_width_m: 0.08
       wire_heights_m: [0.9, 1.15, 1.7]
       wire_radius_m: 0.0015
       end_overhang_m: 1.5

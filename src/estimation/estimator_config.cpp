@@ -32,7 +32,7 @@ ConfigSchema estimatorSchema() {
       .number("status_rate_hz", ConfigRange::positive()).boolean("gps_every_tick")
       .number("gps_rate_hz", ConfigRange::positive()).number("hold_timeout_wall_s", ConfigRange::positive());
   ConfigSchema s;
-  s.map("origin", origin).required().map("imu", imu).map("initialisation", init).map("gps", gps)
+  s.map("origin", origin).map("imu", imu).map("initialisation", init).map("gps", gps)
       .map("health", health).map("node", node);
   return s;
 }

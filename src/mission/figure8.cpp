@@ -1,5 +1,8 @@
 #include "agri_fly/mission/figure8.h"
 
+#include "agri_fly/common/config_schema.h"
+#include "agri_fly/common/yaml_reader.h"
+
 #include <cmath>
 #include <stdexcept>
 
@@ -106,6 +109,41 @@ PolynomialTrajectory makeFigure8Trajectory(const Figure8Params& p) {
   const double landing_duration = 1.875 * (top - bottom).norm() / p.landing_speed_mps;
   segments.push_back(PolynomialTrajectory::quinticRestToRest(top, bottom, 0, 0, landing_duration));
   return PolynomialTrajectory(p.start_time_s, std::move(segments));
+}
+
+Figure8Config loadFigure8Config(const YamlReader& r) {
+  // validate()'s reasons name no key: the ranges here let the common mistakes name theirs.
+  ConfigSchema schema;
+  schema.number("start_time_s", ConfigRange::nonNegative()).required()
+      .number("altitude_m", ConfigRange::positive()).required()
+      .number("x_amplitude_m", ConfigRange::positive()).required()
+      .number("y_amplitude_m", ConfigRange::nonNegative()).required()
+      .number("peak_speed_mps", {0.0, 10.0, true, false}).required()
+      .number("ramp_duration_s", ConfigRange::positive()).required()
+      .number("takeoff_duration_s", ConfigRange::positive()).required()
+      .number("hover_duration_s", ConfigRange::nonNegative()).required()
+      .number("landing_speed_mps", ConfigRange::positive()).required()
+      .number("landing_overshoot_m", ConfigRange::nonNegative()).required()
+      .number("knot_interval_s", ConfigRange::positive()).required();
+  schema.integer("loops", ConfigRange::atLeast(1)).required().number("time_limit_s", ConfigRange::positive()).required();
+  schema.check(r);
+  Figure8Config c;
+  Figure8Params& p = c.flight;
+  p.start_time_s = r.getDouble("start_time_s");
+  p.altitude_m = r.getDouble("altitude_m");
+  p.x_amplitude_m = r.getDouble("x_amplitude_m");
+  p.y_amplitude_m = r.getDouble("y_amplitude_m");
+  p.peak_speed_mps = r.getDouble("peak_speed_mps");
+  p.loops = r.getInt("loops");
+  p.ramp_duration_s = r.getDouble("ramp_duration_s");
+  p.takeoff_duration_s = r.getDouble("takeoff_duration_s");
+  p.hover_duration_s = r.getDouble("hover_duration_s");
+  p.landing_speed_mps = r.getDouble("landing_speed_mps");
+  p.landing_overshoot_m = r.getDouble("landing_overshoot_m");
+  p.knot_interval_s = r.getDouble("knot_interval_s");
+  c.time_limit_s = r.getDouble("time_limit_s");
+  r.throwIfInvalid(p.validate());
+  return c;
 }
 
 }  // namespace agri_fly

@@ -5,6 +5,9 @@ add_library(agri_fly_ros_conversions ros_conversions.cpp)
 target_include_directories(agri_fly_ros_conversions PUBLIC ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})
 target_link_libraries(agri_fly_ros_conversions PUBLIC agri_fly_common ${catkin_LIBRARIES})
 add_dependencies(agri_fly_ros_conversions ${PROJECT_NAME}_generate_messages_cpp)
+# Every node links it: an install space without it has no working node.
+install(TARGETS agri_fly_ros_conversions
+        ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION} LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 # agri_fly_add_node(<name> SOURCES ... MODULES ... [LIBS ...])
 function(agri_fly_add_node name)

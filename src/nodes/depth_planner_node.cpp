@@ -493,8 +493,16 @@ int main(int argc, char** argv) {
   agri_fly::NodeSettings settings;
   try {
     const agri_fly::YamlReader file = agri_fly::YamlReader::fromFile(config);
+    agri_fly::checkPlannerConfigFile(file);
     params = agri_fly::loadDepthPyramidPlannerParams(file.child("planner"));
     if (file.has("node")) settings = agri_fly::loadSettings(file.child("node"));
+    // The latencies are the timing contract's; a planner file that gives them must agree.
+    const agri_fly::TimingContract timing = agri_fly::ros_conversions::loadTimingContractParam();
+    settings.plan_latency_s = timing.agreed("plan_latency_s", file, "node.plan_latency_s");
+    settings.goal_latency_s = timing.agreed("goal_latency_s", file, "node.goal_latency_s");
+    double latency_override = 0.0;
+    if (pnh.getParam("plan_latency_s", latency_override))
+      timing.require("plan_latency_s", latency_override, "ROS parameter server", pnh.resolveName("plan_latency_s"));
   } catch (const agri_fly::ConfigError& e) {
     ROS_FATAL("depth_planner: %s", e.what());
     return agri_fly::startupFailure();
@@ -504,7 +512,6 @@ int main(int argc, char** argv) {
   if (pnh.getParam("seed", seed)) settings.seed = static_cast<std::uint64_t>(seed);
   pnh.param("base_frame", settings.base_frame, settings.base_frame);
   pnh.param("camera_frame", settings.camera_frame, settings.camera_frame);
-  pnh.param("plan_latency_s", settings.plan_latency_s, settings.plan_latency_s);
   // The mission launches size the planning sphere to the airframe they fly (collision radius x margin).
   if (pnh.getParam("vehicle_radius_m", params.vehicle_radius_m) && !(params.vehicle_radius_m > 0.0)) {
     ROS_FATAL("depth_planner: ~vehicle_radius_m: must be positive, got %g", params.vehicle_radius_m);

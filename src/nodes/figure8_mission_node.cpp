@@ -23,30 +23,12 @@
 namespace agri_fly {
 namespace {
 
-Figure8Params loadFigure8(const YamlReader& r) {
-  Figure8Params p;
-  p.start_time_s = r.getDouble("start_time_s");
-  p.altitude_m = r.getDouble("altitude_m");
-  p.x_amplitude_m = r.getDouble("x_amplitude_m");
-  p.y_amplitude_m = r.getDouble("y_amplitude_m");
-  p.peak_speed_mps = r.getDouble("peak_speed_mps");
-  p.loops = r.getInt("loops");
-  p.ramp_duration_s = r.getDouble("ramp_duration_s");
-  p.takeoff_duration_s = r.getDouble("takeoff_duration_s");
-  p.hover_duration_s = r.getDouble("hover_duration_s");
-  p.landing_speed_mps = r.getDouble("landing_speed_mps");
-  p.landing_overshoot_m = r.getDouble("landing_overshoot_m");
-  p.knot_interval_s = r.getDouble("knot_interval_s");
-  throwIfInvalid(p.validate(), r.file());
-  return p;
-}
-
 class Figure8Mission {
  public:
   Figure8Mission(ros::NodeHandle nh, ros::NodeHandle pnh) {
-    const YamlReader config = YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config"));
-    params_ = loadFigure8(config);
-    time_limit_s_ = config.getDouble("time_limit_s");
+    const Figure8Config config = loadFigure8Config(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config")));
+    params_ = config.flight;
+    time_limit_s_ = config.time_limit_s;
     const AirframeParams airframe = loadAirframeUrdf(ros_conversions::requiredParam(pnh, "airframe_urdf"));
     std::vector<double> start{0, 0, 0};
     pnh.getParam("initial_position_m", start);

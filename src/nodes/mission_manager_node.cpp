@@ -27,6 +27,7 @@
 #include "agri_fly/dynamics/airframe.h"
 #include "agri_fly/mission/flight_log.h"
 #include "agri_fly/mission/mission_manager.h"
+#include "agri_fly/mission/mission_manager_config.h"
 #include "agri_fly/mission/mission_scene_check.h"
 #include "agri_fly/mission/mission_spec.h"
 #include "lockstep_ready.h"
@@ -41,25 +42,30 @@ struct MissionNodeConfig {
   MissionManagerParams manager;
   double ok_stddev_m = 1.5, diverged_stddev_m = 10.0, planner_rate_hz = 30.0;
   double frame_tick_s = 0.002;  ///< base tick of the depth-frame schedule (the control period)
+  double goal_latency_s = 0.05; ///< a tick waits for the diagnostics of frames at least this old
   MissionSceneCheckParams scene_check;
 };
 
-MissionNodeConfig loadConfig(const YamlReader& r) {
+// The timing keys default to the timing contract and must agree with it when given.
+MissionNodeConfig loadConfig(const YamlReader& r, const TimingContract& timing = loadTimingContractOrDefault("")) {
+  checkMissionManagerConfig(r);
   MissionNodeConfig c;
   MissionManagerParams& p = c.manager;
-  p.tick_rate_hz = r.getDouble("tick_rate_hz", p.tick_rate_hz);
+  p.tick_rate_hz = timing.agreed("mission_rate_hz", r, "tick_rate_hz");
   p.estimator_settle_s = r.getDouble("estimator_settle_s", p.estimator_settle_s);
   p.spool_up_s = r.getDouble("spool_up_s", p.spool_up_s);
   p.takeoff_speed_mps = r.getDouble("takeoff_speed_mps", p.takeoff_speed_mps);
   p.hover_s = r.getDouble("hover_s", p.hover_s);
-  p.plan_latency_s = r.getDouble("plan_latency_s", p.plan_latency_s);
+  p.plan_latency_s = timing.agreed("plan_latency_s", r, "plan_latency_s");
   p.ground_height_m = r.getDouble("ground_height_m", p.ground_height_m);
   p.landed_speed_mps = r.getDouble("landed_speed_mps", p.landed_speed_mps);
   p.max_consecutive_fallbacks = r.getInt("max_consecutive_fallbacks", p.max_consecutive_fallbacks);
   c.ok_stddev_m = r.getDouble("estimator_ok_position_stddev_m", c.ok_stddev_m);
   c.diverged_stddev_m = r.getDouble("estimator_diverged_position_stddev_m", c.diverged_stddev_m);
-  c.planner_rate_hz = r.getDouble("planner_rate_hz", c.planner_rate_hz);
-  c.frame_tick_s = r.getDouble("frame_tick_s", c.frame_tick_s);
+  const bool no_planner = r.has("planner_rate_hz") && r.getDouble("planner_rate_hz") == 0.0;
+  c.planner_rate_hz = no_planner ? 0.0 : timing.agreed("depth_rate_hz", r, "planner_rate_hz");
+  c.frame_tick_s = timing.agreed("tick_s", r, "frame_tick_s");
+  c.goal_latency_s = timing.goal_latency_s;
   c.scene_check.min_waypoint_clearance_m = r.getDouble("min_waypoint_clearance_m", c.scene_check.min_waypoint_clearance_m);
   if (!(c.scene_check.min_waypoint_clearance_m >= 0.0)) r.fail("min_waypoint_clearance_m", "must be >= 0");
   if (!(c.frame_tick_s > 0.0)) r.fail("frame_tick_s", "must be positive");
@@ -79,7 +85,8 @@ class MissionManagerNode {
   MissionManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : ready_(nh, "mission_manager", [this] { return odometry_sub_.getNumPublishers() > 0; }),
         spec_(loadMissionFile(ros_conversions::requiredParam(pnh, "mission"))),
-        config_(loadConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config")))),
+        config_(loadConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config")),
+                           ros_conversions::loadTimingContractParam())),
         manager_(spec_, withAirframe(config_.manager, pnh)),
         run_dir_(ros_conversions::requiredParam(pnh, "run_dir")) {
     checkAgainstScene(pnh);
@@ -184,11 +191,12 @@ class MissionManagerNode {
     }
   }
 
-  // The planner frames whose diagnostics a tick at t must have seen: those at least 50 ms older.
+  // The planner frames whose diagnostics a tick at t must have seen: those at least the goal
+  // latency older (the planner has acknowledged the goal of t - goal latency by then).
   bool diagnosticsReady(double t) {
     if (config_.planner_rate_hz <= 0.0) return true;
     const TickClock frames(config_.frame_tick_s);
-    const std::int64_t due = frames.toTick(t - 0.05);
+    const std::int64_t due = frames.toTick(t - config_.goal_latency_s);
     if (due < 0) return true;
     // The newest frame tick <= due.
     std::int64_t n = static_cast<std::int64_t>(std::floor(frames.toSeconds(due) * config_.planner_rate_hz)) + 1;

@@ -10,7 +10,6 @@
 #include <geometry_msgs/TransformStamped.h>
 #include <geometry_msgs/TwistWithCovarianceStamped.h>
 #include <ros/callback_queue.h>
-#include <ros/package.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Imu.h>
@@ -23,11 +22,13 @@
 #include <chrono>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/sensors/sensor_config.h"
 #include "agri_fly/simulation/lockstep_gate.h"
+#include "agri_fly/simulation/sim_config.h"
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/scene/scene.h"
 #include "agri_fly/simulation/vehicle_simulator.h"
@@ -40,55 +41,48 @@ namespace sim_node {
 using ros_conversions::stampToTick;
 using ros_conversions::tickToStamp;
 
-struct SimNodeConfig {
-  SimulatorParams simulator;
+struct SimNodeConfig : SimConfig {
   ImuParams imu;
   GpsParams gps;
   AirframeParams airframe;
-  bool lockstep = true;
-  double real_time_factor = 1.0;
-  double timeout_s = 60.0;
-  double resend_after_s = 2.0;
-  double tf_rate_hz = 100.0;
-  double clock_rate_hz = 500.0;
-  double joint_state_rate_hz = 30.0;
-  double clearance_rate_hz = 100.0;  ///< ground_truth/clearance publications (with a scene)
-  double duration_s = 0.0;
-  std::vector<std::string> start_gate;
-  std::vector<LockstepRequirement> requirements;
 };
+
+// The parameter server's lockstep_requirements as YAML, so one loader (loadLockstepRequirement)
+// reads them and the sim file's alike.
+inline std::string toYaml(XmlRpc::XmlRpcValue& v, const std::string& where) {
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeInt: return std::to_string(static_cast<int>(v));
+    case XmlRpc::XmlRpcValue::TypeDouble: {
+      std::ostringstream s;
+      s.precision(17);
+      s << static_cast<double>(v);
+      return s.str();
+    }
+    case XmlRpc::XmlRpcValue::TypeBoolean: return static_cast<bool>(v) ? "true" : "false";
+    case XmlRpc::XmlRpcValue::TypeString: {
+      std::string out = "\"";
+      for (char ch : static_cast<std::string>(v)) out += (ch == '"' || ch == '\\') ? std::string("\\") + ch : std::string(1, ch);
+      return out + "\"";
+    }
+    case XmlRpc::XmlRpcValue::TypeArray: {
+      std::string out = "[";
+      for (int i = 0; i < v.size(); ++i) out += (i ? ", " : "") + toYaml(v[i], where);
+      return out + "]";
+    }
+    case XmlRpc::XmlRpcValue::TypeStruct: {
+      std::string out = "{";
+      for (auto it = v.begin(); it != v.end(); ++it)
+        out += (out.size() > 1 ? ", " : "") + it->first + ": " + toYaml(it->second, where);
+      return out + "}";
+    }
+    default: throw ConfigError("ROS parameter server", where, "unsupported value type");
+  }
+}
 
 inline SimNodeConfig loadConfig(const ros::NodeHandle& pnh) {
   SimNodeConfig c;
-  const YamlReader sim = YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config"));
-  c.simulator.physics_step_s = sim.getDouble("physics_step_s");
-  c.simulator.control_rate_hz = sim.getDouble("control_rate_hz");
-  c.simulator.seed = static_cast<std::uint64_t>(sim.getInt("seed"));
-  c.simulator.initial_position_m = sim.getVector3("initial_position_m");
-  c.simulator.initial_yaw_rad = sim.getDouble("initial_yaw_rad", 0.0);
-  c.simulator.hard_landing_speed_mps = sim.getDouble("hard_landing_speed_mps", c.simulator.hard_landing_speed_mps);
-  c.tf_rate_hz = sim.getDouble("tf_rate_hz", c.tf_rate_hz);
-  c.clock_rate_hz = sim.getDouble("clock_rate_hz", c.simulator.control_rate_hz);
-  c.joint_state_rate_hz = sim.getDouble("joint_state_rate_hz", c.joint_state_rate_hz);
-  c.clearance_rate_hz = sim.getDouble("clearance_rate_hz", c.clearance_rate_hz);
-  if (!(c.clearance_rate_hz >= 0.0)) sim.fail("clearance_rate_hz", "must be >= 0");
-  c.duration_s = sim.getDouble("duration_s", 0.0);
-  const YamlReader lock = sim.child("lockstep");
-  c.lockstep = lock.getBool("enabled");
-  c.real_time_factor = lock.getDouble("real_time_factor", 1.0);
-  c.timeout_s = lock.getDouble("timeout_s", c.timeout_s);
-  c.resend_after_s = lock.getDouble("resend_after_s", c.resend_after_s);
-  if (lock.has("start_gate"))
-    for (const auto& key : lock.sequence("start_gate")) c.start_gate.push_back(key.getString(""));
-  if (lock.has("requirements"))
-    for (const auto& r : lock.sequence("requirements"))
-      c.requirements.push_back({r.getString("source"), r.getDouble("rate_hz"), r.getDouble("latency_s"),
-                                r.getDouble("first_frame_s", 0.0), r.getDouble("schedule_tick_s", 0.0)});
-  if (c.real_time_factor < 0.0) sim.fail("lockstep.real_time_factor", "must be >= 0");
-  if (!(c.timeout_s > 0.0)) sim.fail("lockstep.timeout_s", "must be positive");
-  throwIfInvalid(c.simulator.validate(), sim.file());
-  throwIfInvalid(LockstepGate::validate(TickClock(c.simulator.physics_step_s), c.requirements), sim.file(),
-                 "lockstep.requirements");
+  const TimingContract timing = ros_conversions::loadTimingContractParam();
+  static_cast<SimConfig&>(c) = loadSimConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config")), timing);
 
   // Launch arguments override the file (seed:=, initial pose for scene-specific starts).
   int seed = -1;
@@ -103,35 +97,21 @@ inline SimNodeConfig loadConfig(const ros::NodeHandle& pnh) {
   pnh.getParam("lockstep_enabled", c.lockstep);
   pnh.getParam("start_gate", c.start_gate);  // e.g. a test node that must be subscribed before t = 0
   pnh.getParam("real_time_factor", c.real_time_factor);
-  // Launch files add the periodic inputs of the nodes they start (renderer, planner, ...).
+  // Launch files add the periodic inputs of the nodes they start (renderer, planner, ...), by
+  // timing-contract role ({source, timing}) or with their own figures.
   XmlRpc::XmlRpcValue extra;
   if (pnh.getParam("lockstep_requirements", extra)) {
     const std::string where = pnh.resolveName("lockstep_requirements");
     if (extra.getType() != XmlRpc::XmlRpcValue::TypeArray) throw ConfigError("ROS parameter server", where, "expected a list");
-    for (int i = 0; i < extra.size(); ++i) {
-      XmlRpc::XmlRpcValue& r = extra[i];
-      const std::string key = where + "[" + std::to_string(i) + "]";
-      if (r.getType() != XmlRpc::XmlRpcValue::TypeStruct || !r.hasMember("source") || !r.hasMember("rate_hz") ||
-          !r.hasMember("latency_s"))
-        throw ConfigError("ROS parameter server", key, "expected {source, rate_hz, latency_s}");
-      auto number = [&](const char* name) {
-        XmlRpc::XmlRpcValue& v = r[name];
-        if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<double>(static_cast<int>(v));
-        if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(v);
-        throw ConfigError("ROS parameter server", key + "." + name, "expected a number");
-      };
-      LockstepRequirement req{static_cast<std::string>(r["source"]), number("rate_hz"), number("latency_s"), 0.0, 0.0};
-      if (r.hasMember("first_frame_s")) req.first_frame_s = number("first_frame_s");
-      if (r.hasMember("schedule_tick_s")) req.schedule_tick_s = number("schedule_tick_s");
-      c.requirements.push_back(req);
-    }
+    const YamlReader list = YamlReader::fromString("requirements: " + toYaml(extra, where), "ROS parameter server " + where);
+    for (const YamlReader& r : list.sequence("requirements")) c.requirements.push_back(loadLockstepRequirement(r, timing));
     throwIfInvalid(LockstepGate::validate(TickClock(c.simulator.physics_step_s), c.requirements), "ROS parameter server",
                    where);
   }
 
-  const YamlReader sensors = YamlReader::fromFile(ros_conversions::requiredParam(pnh, "sensors_config"));
-  c.imu = loadImuParams(sensors.child("imu"));
-  c.gps = loadGpsParams(sensors.child("gps"));
+  const SensorConfig sensors = loadSensorConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "sensors_config")));
+  c.imu = sensors.imu;
+  c.gps = sensors.gps;
   c.airframe = loadAirframeUrdf(ros_conversions::requiredParam(pnh, "airframe_urdf"));
   return c;
 }

@@ -26,6 +26,7 @@
 #include <memory>
 #include <optional>
 
+#include "agri_fly/common/package_paths.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/render/camera_config.h"
@@ -65,19 +66,16 @@ std::string cameraNames(const RendererConfig& config) {
   return names;
 }
 
-std::string dirName(const std::string& path) {
-  const auto slash = path.find_last_of('/');
-  return slash == std::string::npos ? std::string(".") : path.substr(0, slash);
-}
-
 NodeSettings loadSettings(const ros::NodeHandle& pnh) {
   NodeSettings s;
   s.config_path = ros_conversions::requiredParam(pnh, "config");
   s.config = loadRendererConfig(YamlReader::fromFile(s.config_path));
-  const std::string package_dir = dirName(s.config_path) + "/..";
+  // The simulator waits for the depth camera's frames at the contract's rate: a camera config
+  // that disagrees would hang the mission, so it stops here.
+  checkRendererTiming(s.config, ros_conversions::loadTimingContractParam(), s.config_path);
   pnh.param<std::string>("scene", s.scene, "almond_orchard");
-  pnh.param<std::string>("scenes_dir", s.scenes_dir, package_dir + "/scenes");
-  pnh.param<std::string>("models_dir", s.models_dir, package_dir + "/models");
+  s.scenes_dir = packageDataPath("scenes", pnh.param<std::string>("scenes_dir", ""));
+  s.models_dir = packageDataPath("models", pnh.param<std::string>("models_dir", ""));
   pnh.param("scene_seed", s.scene_seed, -1);
   pnh.param<std::string>("world_frame", s.world_frame, "world");
   pnh.param<std::string>("dataset_dir", s.dataset_dir, "");

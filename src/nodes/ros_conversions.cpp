@@ -104,5 +104,11 @@ std::string requiredParam(const ros::NodeHandle& private_nh, const std::string& 
   return value;
 }
 
+TimingContract loadTimingContractParam() {
+  std::string path;
+  ros::NodeHandle().param<std::string>("timing_config", path, "");
+  return loadTimingContractOrDefault(path);
+}
+
 }  // namespace ros_conversions
 }  // namespace agri_fly

@@ -13,6 +13,7 @@
 
 #include "agri_fly/common/polynomial_trajectory.h"
 #include "agri_fly/common/rigid_body_state.h"
+#include "agri_fly/common/timing_contract.h"
 
 namespace agri_fly {
 namespace ros_conversions {
@@ -55,6 +56,11 @@ inline std::int64_t stampToTick(const ros::Time& stamp, std::int64_t tick_ns) {
 
 /// Reads a required private string parameter or throws ConfigError naming it.
 std::string requiredParam(const ros::NodeHandle& private_nh, const std::string& name);
+
+/// The timing contract of the node's namespace: the file named by the parameter `timing_config`
+/// (namespace-relative, so one launch line serves every node), default the package's
+/// config/timing.yaml. Throws ConfigError.
+TimingContract loadTimingContractParam();
 
 }  // namespace ros_conversions
 }  // namespace agri_fly

@@ -1,7 +1,3 @@
 # scene_manager: builds a scene and publishes its plants, per-plant ground truth and markers.
 agri_fly_add_node(scene_manager SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/scene_manager_node.cpp
                   MODULES common plants scene)
-if(TARGET scene_manager)
-  # Default models/ and scenes/ when the launch file does not pass them.
-  target_compile_definitions(scene_manager PRIVATE AGRI_FLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()

@@ -16,10 +16,12 @@
 #include <memory>
 
 #include "agri_fly/common/config_error.h"
+#include "agri_fly/common/package_paths.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/scene/scene.h"
 #include "agri_fly/scene/scene_export.h"
+#include "agri_fly/scene/scene_manager_config.h"
 #include "ros_conversions.h"
 #include "startup_failure.h"
 
@@ -27,39 +29,6 @@ namespace agri_fly {
 namespace {
 
 namespace rc = ros_conversions;
-
-struct SceneManagerParams {
-  std::string frame_id = "world";
-  int build_threads = 2;
-  bool markers_enabled = true;
-  int markers_lod = -1;            ///< -1: each chunk's lightest
-  bool markers_leaves = true;
-  long markers_max_triangles = 4000000;  ///< 0: no limit
-
-  std::string validate() const {
-    if (frame_id.empty()) return "frame_id: must not be empty";
-    if (build_threads < 1) return "build_threads: must be >= 1";
-    if (markers_lod < -1) return "markers.lod: must be >= -1";
-    if (markers_max_triangles < 0) return "markers.max_triangles: must be >= 0";
-    return "";
-  }
-};
-
-SceneManagerParams loadSceneManagerParams(const YamlReader& r) {
-  SceneManagerParams p;
-  p.frame_id = r.getString("frame_id", p.frame_id);
-  p.build_threads = r.getInt("build_threads", p.build_threads);
-  p.markers_enabled = r.getBool("markers.enabled", p.markers_enabled);
-  p.markers_lod = r.getInt("markers.lod", p.markers_lod);
-  p.markers_leaves = r.getBool("markers.leaves", p.markers_leaves);
-  p.markers_max_triangles = static_cast<long>(r.getDouble("markers.max_triangles", p.markers_max_triangles));
-  const std::string reason = p.validate();
-  if (!reason.empty()) {
-    const auto colon = reason.find(':');
-    r.fail(reason.substr(0, colon), reason.substr(colon + 2));
-  }
-  return p;
-}
 
 std_msgs::ColorRGBA typeColor(PartType t) {
   std_msgs::ColorRGBA c;
@@ -292,9 +261,8 @@ int main(int argc, char** argv) {
     std::string config;
     if (pnh.getParam("config", config)) params = loadSceneManagerParams(YamlReader::fromFile(config));
     const std::string scene_arg = ros_conversions::requiredParam(pnh, "scene");
-    std::string models_dir, scenes_dir;
-    pnh.param<std::string>("models_dir", models_dir, std::string(AGRI_FLY_SOURCE_DIR) + "/models");
-    pnh.param<std::string>("scenes_dir", scenes_dir, std::string(AGRI_FLY_SOURCE_DIR) + "/scenes");
+    const std::string models_dir = packageDataPath("models", pnh.param<std::string>("models_dir", ""));
+    const std::string scenes_dir = packageDataPath("scenes", pnh.param<std::string>("scenes_dir", ""));
     int seed = -1;
     pnh.param("seed", seed, -1);
     const std::string path = resolveScenePath(scene_arg, scenes_dir);

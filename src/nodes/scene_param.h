@@ -1,12 +1,13 @@
 #pragma once
 // The scene a node was given as ~scene (a name in ~scenes_dir, default the package's scenes/, or a
-// path), built with the plant species of ~models_dir (default the package's models/).
-#include <ros/package.h>
+// path), built with the plant species of ~models_dir (default the package's models/; both found
+// by packageDataDir()).
 #include <ros/ros.h>
 
 #include <memory>
 #include <string>
 
+#include "agri_fly/common/package_paths.h"
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/scene/scene.h"
 
@@ -16,10 +17,8 @@ namespace agri_fly {
 inline std::unique_ptr<Scene> loadSceneParam(const ros::NodeHandle& pnh) {
   std::string scene;
   if (!pnh.getParam("scene", scene) || scene.empty()) return nullptr;
-  const std::string package = ros::package::getPath("agri_fly");
-  std::string scenes_dir = package + "/scenes", models_dir = package + "/models";
-  pnh.getParam("scenes_dir", scenes_dir);
-  pnh.getParam("models_dir", models_dir);
+  const std::string scenes_dir = packageDataPath("scenes", pnh.param<std::string>("scenes_dir", ""));
+  const std::string models_dir = packageDataPath("models", pnh.param<std::string>("models_dir", ""));
   return std::make_unique<Scene>(Scene::load(scene, scenes_dir, PlantFactory(models_dir)));
 }
 

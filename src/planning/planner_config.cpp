@@ -1,10 +1,49 @@
 #include "agri_fly/planning/planner_config.h"
 
+#include "agri_fly/common/config_schema.h"
 #include "agri_fly/common/yaml_reader.h"
 
 namespace agri_fly {
 
+namespace {
+// Names and types; the ranges are validate()'s.
+ConfigSchema plannerSchema() {
+  ConfigSchema s;
+  for (const char* key : {"min_thrust_mps2", "max_thrust_mps2", "max_body_rate_radps", "feasibility_min_section_s",
+                          "vehicle_radius_m", "max_speed_per_axis_mps", "min_end_depth_m", "max_end_depth_m",
+                          "min_duration_s", "max_duration_s", "central_fraction", "no_return_depth_m",
+                          "near_field_margin_m", "min_valid_pixel_fraction", "goal_reach_distance_m",
+                          "goal_sample_fraction", "goal_sample_stddev_m", "brake_deceleration_mps2",
+                          "min_brake_duration_s"})
+    s.number(key);
+  for (const char* key : {"max_candidates", "max_pyramids", "fov_margin_px", "pyramid_grid_stride_px",
+                          "stop_check_interval", "recorded_candidates"})
+    s.integer(key);
+  s.boolean("prune_by_cost");
+  return s;
+}
+
+// The depth_planner node's own section (read in the node).
+ConfigSchema plannerNodeSchema() {
+  ConfigSchema s;
+  s.integer("seed", ConfigRange::nonNegative()).number("plan_latency_s", ConfigRange::nonNegative())
+      .number("goal_latency_s", ConfigRange::nonNegative()).number("divergence_threshold_m", ConfigRange::positive())
+      .number("wall_clock_cap_s", ConfigRange::nonNegative()).string("world_frame").string("base_frame")
+      .string("camera_frame").numbers("camera_extrinsic", 7).number("tf_timeout_s", ConfigRange::positive())
+      .integer("marker_trajectory_samples", ConfigRange::atLeast(2)).string("yaw_mode", {"goal", "keep"})
+      .number("max_yaw_rate_radps", ConfigRange::positive()).number("yaw_goal_min_distance_m", ConfigRange::nonNegative());
+  return s;
+}
+}  // namespace
+
+void checkPlannerConfigFile(const YamlReader& file) {
+  ConfigSchema s;
+  s.map("planner", plannerSchema()).required().map("node", plannerNodeSchema());
+  s.check(file);
+}
+
 DepthPyramidPlannerParams loadDepthPyramidPlannerParams(const YamlReader& r) {
+  plannerSchema().check(r);
   DepthPyramidPlannerParams p;
   InputLimits& l = p.limits;
   l.min_thrust_mps2 = r.getDouble("min_thrust_mps2", l.min_thrust_mps2);

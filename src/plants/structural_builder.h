@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "agri_fly/common/config_schema.h"
 #include "agri_fly/common/triangle_mesh.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/plant_geometry.h"
@@ -223,20 +224,15 @@ inline void rejectUnknownKeys(const YamlReader& reader, const std::vector<std::s
     if (std::find(v->begin(), v->end(), k) == v->end()) v->push_back(k);
   };
   for (const auto& k : dotted_keys) add_unique(&top, k.substr(0, k.find('.')));
-  auto join = [](const std::vector<std::string>& v) {
-    std::string out;
-    for (const auto& k : v) out += (out.empty() ? "" : ", ") + k;
-    return out;
-  };
   for (const std::string& k : reader.keys()) {
-    if (std::find(top.begin(), top.end(), k) == top.end()) reader.fail(k, "unknown key (valid: " + join(top) + ")");
+    if (std::find(top.begin(), top.end(), k) == top.end()) reader.fail(k, unknownKeyReason(k, top));
     std::vector<std::string> sub;
     for (const auto& d : dotted_keys)
       if (d.size() > k.size() + 1 && d.compare(0, k.size() + 1, k + ".") == 0) add_unique(&sub, d.substr(k.size() + 1));
     if (sub.empty()) continue;
     for (const std::string& s : reader.keys(k))
       if (std::find(sub.begin(), sub.end(), s) == sub.end())
-        reader.fail(k + "." + s, "unknown key (valid: " + join(sub) + ")");
+        reader.fail(k + "." + s, unknownKeyReason(s, sub));
   }
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "agri_fly/common/config_schema.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/mesh_builders.h"
 #include "structural_builder.h"
@@ -570,6 +571,43 @@ std::vector<Eigen::Vector3f> verticalFarmRackPlantSites(const VerticalFarmRackPa
 
 std::vector<std::string> structureTypeNames() {
   return {"bench", "greenhouse_frame", "strawberry_table", "trellis", "vertical_farm_rack"};
+}
+
+void addStructureKeys(const std::string& type, ConfigSchema* schema) {
+  // The keys each load*Params reads, in its order: numbers, integers, colours ([r, g, b]).
+  struct Keys {
+    std::vector<const char*> numbers, integers, colors;
+  };
+  Keys k;
+  if (type == "trellis") {
+    k = {{"row_length_m", "post_spacing_m", "post_height_m", "post_radius_m", "end_post_radius_m", "wire_radius_m",
+          "crossarm_width_m"},
+         {},
+         {"post_color", "wire_color"}};
+    ConfigSchema wire;
+    wire.number("height_m").required().number("lateral_offset_m");
+    schema->numbers("wire_heights_m").mapList("wires", wire);
+  } else if (type == "greenhouse_frame") {
+    k = {{"length_m", "span_width_m", "post_spacing_m", "gutter_height_m", "ridge_height_m", "post_width_m",
+          "gutter_width_m", "gutter_depth_m", "member_width_m"},
+         {"spans", "roof_segments"},
+         {"color"}};
+  } else if (type == "bench") {
+    k = {{"length_m", "width_m", "top_height_m", "top_thickness_m", "leg_spacing_m", "leg_width_m"}, {}, {"color"}};
+  } else if (type == "strawberry_table") {
+    k = {{"length_m", "trough_spacing_m", "trough_width_m", "trough_depth_m", "rim_height_m", "wall_thickness_m",
+          "substrate_below_rim_m", "leg_spacing_m", "leg_width_m"},
+         {"troughs"},
+         {"color", "substrate_color"}};
+  } else if (type == "vertical_farm_rack") {
+    k = {{"length_m", "depth_m", "first_tier_height_m", "tier_spacing_m", "tray_thickness_m", "upright_width_m",
+          "upright_spacing_m", "top_light_gap_m", "light_thickness_m", "light_width_m"},
+         {"tiers", "lights_per_tier"},
+         {"frame_color", "tray_color", "light_color"}};
+  }
+  for (const char* key : k.numbers) schema->number(key);
+  for (const char* key : k.integers) schema->integer(key);
+  for (const char* key : k.colors) schema->numbers(key, 3, ConfigRange::closed(0, 255));
 }
 
 PlantGeometry generateStructure(const std::string& type, const YamlReader& reader, const PlantDetailParams& detail) {

@@ -4,6 +4,7 @@
 #include <sstream>
 
 #include "agri_fly/common/config_error.h"
+#include "agri_fly/common/config_schema.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/weber_penn.h"
 
@@ -47,9 +48,7 @@ Rgb8 readColor(const YamlReader& r, const std::string& key, Rgb8 fallback) {
 void rejectUnknownKeys(const YamlReader& r, const std::string& map_key, const std::set<std::string>& known) {
   for (const std::string& k : r.keys(map_key)) {
     if (known.count(k)) continue;
-    std::string valid;
-    for (const auto& n : known) valid += (valid.empty() ? "" : ", ") + n;
-    r.fail(map_key.empty() ? k : map_key + "." + k, "unknown key (valid: " + valid + ")");
+    r.fail(map_key.empty() ? k : map_key + "." + k, unknownKeyReason(k, {known.begin(), known.end()}));
   }
 }
 

@@ -4,7 +4,9 @@
 #include <set>
 #include <sstream>
 
+#include "agri_fly/common/config_schema.h"
 #include "agri_fly/common/random.h"
+#include "agri_fly/common/timing_contract.h"
 #include "agri_fly/common/yaml_reader.h"
 
 namespace agri_fly {
@@ -111,7 +113,36 @@ CameraConfig loadCamera(const YamlReader& y) {
 
 }  // namespace
 
+namespace {
+// Names and types (and the ranges no validate() covers); cross-key rules stay in the loaders.
+ConfigSchema camerasSchema() {
+  ConfigSchema effects;
+  effects.number("depth_noise_sigma_const_m").number("depth_noise_sigma_at_1m_m").number("depth_edge_hole_probability")
+      .number("depth_edge_relative_step").number("depth_blur_sigma_px").number("rgb_noise_sigma")
+      .number("rgb_blur_sigma_px");
+  ConfigSchema camera;
+  camera.string("name").required().number("rate_hz", ConfigRange::positive()).required()
+      .integer("width_px", ConfigRange::positive()).required().integer("height_px", ConfigRange::positive()).required()
+      .number("hfov_deg").number("fx_px").number("fy_px").number("cx_px").number("cy_px").number("near_m")
+      .number("far_m").number("clip_near_m").number("view_distance_m").numbers("position_m", 3)
+      .numbers("rpy_deg", 3).numbers("rpy_rad", 3).string("frame_id").boolean("rgb").boolean("depth")
+      .boolean("instance").boolean("dataset").boolean("full_detail").map("effects", effects);
+  ConfigSchema thinned;
+  thinned.number("from_distance_m").required().number("leaf_keep_fraction", {0.0, 1.0, true, false}).required()
+      .boolean("octahedral_fruit");
+  ConfigSchema renderer;
+  renderer.numbers("sun_direction", 3).number("ambient").number("diffuse").numbers("sky_color", 3, ConfigRange::closed(0, 255))
+      .boolean("frustum_culling").boolean("level_of_detail").integer("llvmpipe_threads").number("lod_distance_scale")
+      .number("cull_cell_size_m").integer("raster_flush_triangles").mapList("thinned_lods", thinned);
+  ConfigSchema s;
+  s.number("tick_s", ConfigRange::positive()).integer("seed", ConfigRange::nonNegative()).map("renderer", renderer)
+      .mapList("cameras", camera).required();
+  return s;
+}
+}  // namespace
+
 RendererConfig loadRendererConfig(const YamlReader& y) {
+  camerasSchema().check(y);
   RendererConfig cfg;
   cfg.tick_s = y.getDouble("tick_s", cfg.tick_s);
   if (!(cfg.tick_s > 0.0)) y.fail("tick_s", "must be > 0");
@@ -170,6 +201,13 @@ RendererConfig loadRendererConfig(const YamlReader& y) {
 
 std::uint64_t frameNoiseSeed(std::uint64_t config_seed, std::size_t camera_index, std::int64_t tick) {
   return Random::deriveSeed(Random::deriveSeed(config_seed, camera_index), static_cast<std::uint64_t>(tick));
+}
+
+void checkRendererTiming(const RendererConfig& config, const TimingContract& timing, const std::string& file) {
+  timing.require("tick_s", config.tick_s, file, "tick_s");
+  for (std::size_t i = 0; i < config.cameras.size(); ++i)
+    if (config.cameras[i].intrinsics.name == timing.depth_camera)
+      timing.require("depth_rate_hz", config.cameras[i].rate_hz, file, "cameras[" + std::to_string(i) + "].rate_hz");
 }
 
 }  // namespace agri_fly

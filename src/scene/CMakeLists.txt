@@ -8,16 +8,14 @@ else()
 endif()
 
 agri_fly_add_module(scene
-  SOURCES scene_params.cpp scene.cpp bvh.cpp scene_mesh_io.cpp scene_export.cpp
+  SOURCES scene_params.cpp scene_manager_config.cpp scene.cpp bvh.cpp scene_mesh_io.cpp scene_export.cpp
   DEPS agri_fly_plants ${AGRI_FLY_ASSIMP_TARGET} nlohmann_json::nlohmann_json Threads::Threads)
 
 # Command-line tools, built by default (scripts/generate_scene and scripts/bench_scene wrap them).
 add_executable(generate_scene_tool generate_scene_tool.cpp)
 target_link_libraries(generate_scene_tool agri_fly_scene)
-target_compile_definitions(generate_scene_tool PRIVATE AGRI_FLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(bench_scene_tool bench_scene_tool.cpp)
 target_link_libraries(bench_scene_tool agri_fly_scene)
-target_compile_definitions(bench_scene_tool PRIVATE AGRI_FLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(NOT AGRI_FLY_CORE_ONLY)
   install(TARGETS generate_scene_tool bench_scene_tool RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()

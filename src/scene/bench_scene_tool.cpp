@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "agri_fly/common/package_paths.h"
 #include "agri_fly/common/config_error.h"
 #include "agri_fly/common/random.h"
 #include "agri_fly/common/yaml_reader.h"
@@ -37,8 +38,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::string mode = argv[1], scene_arg = argv[2];
-  std::string models_dir = std::string(AGRI_FLY_SOURCE_DIR) + "/models";
-  std::string scenes_dir = std::string(AGRI_FLY_SOURCE_DIR) + "/scenes";
+  std::string models_dir, scenes_dir;  // default: the package data (packageDataDir)
   int n = 1000000, threads = -1;
   for (int i = 3; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
@@ -48,9 +48,9 @@ int main(int argc, char** argv) {
     else if (a == "--scenes") scenes_dir = v;
   }
   try {
-    SceneParams params = loadSceneParams(YamlReader::fromFile(resolveScenePath(scene_arg, scenes_dir)));
+    SceneParams params = loadSceneParams(YamlReader::fromFile(resolveScenePath(scene_arg, packageDataPath("scenes", scenes_dir))));
     if (threads > 0) params.build_threads = threads;
-    PlantFactory factory(models_dir);
+    PlantFactory factory(packageDataPath("models", models_dir));
     const double t0 = now();
     Scene scene(params, factory);
     const double build_s = now() - t0;

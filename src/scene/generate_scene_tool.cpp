@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "agri_fly/common/package_paths.h"
 #include "agri_fly/common/config_error.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/plant_factory.h"
@@ -31,8 +32,7 @@ int usage(const char* argv0) {
 int main(int argc, char** argv) {
   using namespace agri_fly;
   std::string scene_arg, export_dir, formats = "obj,ply,gltf";
-  std::string models_dir = std::string(AGRI_FLY_SOURCE_DIR) + "/models";
-  std::string scenes_dir = std::string(AGRI_FLY_SOURCE_DIR) + "/scenes";
+  std::string models_dir, scenes_dir;  // default: the package data (packageDataDir)
   std::optional<std::uint64_t> seed;
   int lod = 0, threads = -1;
   for (int i = 1; i < argc; ++i) {
@@ -66,11 +66,11 @@ int main(int argc, char** argv) {
   if (scene_arg.empty()) return usage(argv[0]);
   try {
     const auto start = std::chrono::steady_clock::now();
-    const std::string path = resolveScenePath(scene_arg, scenes_dir);
+    const std::string path = resolveScenePath(scene_arg, packageDataPath("scenes", scenes_dir));
     SceneParams params = loadSceneParams(YamlReader::fromFile(path));
     if (seed) params.seed = *seed;
     if (threads > 0) params.build_threads = threads;
-    PlantFactory factory(models_dir);
+    PlantFactory factory(packageDataPath("models", models_dir));
     Scene scene(params, factory);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     std::cout << "scene '" << params.name << "' from " << path << ": " << scene.plants().size() << " plants, "

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "agri_fly/common/config_error.h"
+#include "agri_fly/common/config_schema.h"
 #include "agri_fly/common/yaml_reader.h"
 
 namespace agri_fly {
@@ -12,6 +13,41 @@ namespace agri_fly {
 namespace {
 
 bool finitePositive(double x) { return std::isfinite(x) && x > 0.0; }
+
+// The keys of a scene file. Ranges are the params' validate(); structure entries are checked by
+// readStructure (their keys depend on their type).
+ConfigSchema detailKeys() {
+  ConfigSchema s;
+  s.integer("trunk_facets").integer("branch_facets").integer("max_meshed_level").boolean("leaves")
+      .boolean("leaf_single_quad").integer("fruit_subdivisions");
+  return s;
+}
+
+ConfigSchema blockSchema() {
+  ConfigSchema lod = detailKeys();
+  lod.number("max_distance_m");
+  ConfigSchema trellis;
+  trellis.boolean("enabled").number("end_overhang_m");
+  addStructureKeys("trellis", &trellis);
+  ConfigSchema s;
+  s.string("name").any("species").required().integer("rows").integer("plants_per_row").number("row_spacing_m")
+      .number("plant_spacing_m").numbers("origin_m", 3).number("row_direction_deg").numbers("tier_heights_m")
+      .number("scale_mean").number("scale_sigma").number("yaw_jitter_deg").number("position_jitter_m")
+      .number("missing_probability").mapList("lods", lod).map("trellis", trellis);
+  return s;
+}
+
+ConfigSchema sceneSchema() {
+  ConfigSchema ground;
+  ground.boolean("enabled").numbers("center_m", 2).numbers("size_m", 2).numbers("color", 3, ConfigRange::closed(0, 255));
+  ConfigSchema import;
+  import.string("file").required().string("species").numbers("origin_m", 3).number("yaw_deg").number("scale")
+      .boolean("z_up");
+  ConfigSchema s;
+  s.string("name").required().number("seed").integer("build_threads").map("ground", ground)
+      .mapList("blocks", blockSchema()).any("structures").mapList("imports", import);
+  return s;
+}
 
 Rgb8 readColor(const YamlReader& r, const std::string& key, Rgb8 fallback) {
   if (!r.has(key)) return fallback;
@@ -74,11 +110,7 @@ PlantBlockParams readBlock(const YamlReader& r, int index) {
       SceneLodParams lod;
       lod.detail = readDetail(lr, previous);  // each LOD starts from the one before: list only what changes
       lod.max_distance_m = static_cast<float>(lr.getDouble("max_distance_m", 1e9));
-      const std::string reason = lod.detail.validate();  // "key: reason"
-      if (!reason.empty()) {
-        const auto colon = reason.find(':');
-        lr.fail(reason.substr(0, colon), reason.substr(colon + 2));
-      }
+      lr.throwIfInvalid(lod.detail.validate());
       previous = lod.detail;
       b.lods.push_back(lod);
     }
@@ -88,21 +120,31 @@ PlantBlockParams readBlock(const YamlReader& r, int index) {
     b.trellis.enabled = t.getBool("enabled", true);
     b.trellis.end_overhang_m = t.getDouble("end_overhang_m", b.trellis.end_overhang_m);
     b.trellis.trellis = loadTrellisParams(t);
-    const std::string reason = b.trellis.validate();
-    if (!reason.empty()) t.fail("", reason);
+    t.throwIfInvalid(b.trellis.validate());
   }
   return b;
 }
 
 StructureParams readStructure(const YamlReader& r) {
   StructureParams s;
+  if (!r.has("type")) {
+    // Which keys are valid depends on the type: without one, only a misspelt `type` can be named.
+    for (const std::string& k : r.keys()) {
+      const std::string reason = unknownKeyReason(k, {"type"});
+      if (reason.find("did you mean") != std::string::npos) r.fail(k, reason);
+    }
+  }
   s.type = r.getString("type");
+  ConfigSchema keys;
+  keys.string("type").numbers("origin_m", 3).number("yaw_deg");
   const std::vector<std::string> types = structureTypeNames();
   if (std::find(types.begin(), types.end(), s.type) == types.end()) {
     std::string valid;
     for (const auto& t : types) valid += (valid.empty() ? "" : ", ") + t;
     r.fail("type", "unknown structure type '" + s.type + "'; valid types: " + valid);
   }
+  addStructureKeys(s.type, &keys);
+  keys.check(r);
   s.origin_m = r.getVector3("origin_m", s.origin_m);
   s.yaw_deg = r.getDouble("yaw_deg", s.yaw_deg);
   if (s.type == "greenhouse_frame") s.greenhouse_frame = loadGreenhouseFrameParams(r);
@@ -205,6 +247,7 @@ std::string SceneParams::validate() const {
 }
 
 SceneParams loadSceneParams(const YamlReader& r) {
+  sceneSchema().check(r);
   SceneParams p;
   p.name = r.getString("name");
   const double seed = r.getDouble("seed", 1.0);
@@ -231,22 +274,14 @@ SceneParams loadSceneParams(const YamlReader& r) {
     for (std::size_t i = 0; i < blocks.size(); ++i) {
       PlantBlockParams b = readBlock(blocks[i], static_cast<int>(i));
       // Report a block's error under its own key prefix (e.g. blocks[0].row_spacing_m).
-      const std::string reason = b.validate();
-      if (!reason.empty()) {
-        const auto colon = reason.find(':');
-        blocks[i].fail(reason.substr(0, colon), reason.substr(colon + 2));
-      }
+      blocks[i].throwIfInvalid(b.validate());
       p.blocks.push_back(std::move(b));
     }
   }
   if (r.has("structures")) {
     for (const YamlReader& sr : r.sequence("structures")) {
       StructureParams s = readStructure(sr);
-      const std::string reason = s.validate();
-      if (!reason.empty()) {
-        const auto colon = reason.find(':');
-        sr.fail(reason.substr(0, colon), reason.substr(colon + 2));
-      }
+      sr.throwIfInvalid(s.validate());
       p.structures.push_back(std::move(s));
     }
   }
@@ -265,11 +300,7 @@ SceneParams loadSceneParams(const YamlReader& r) {
       m.file = path.string();
       std::error_code ec;
       if (!std::filesystem::is_regular_file(path, ec)) ir.fail("file", "mesh file not found: " + m.file);
-      const std::string reason = m.validate();
-      if (!reason.empty()) {
-        const auto colon = reason.find(':');
-        ir.fail(reason.substr(0, colon), reason.substr(colon + 2));
-      }
+      ir.throwIfInvalid(m.validate());
       p.imports.push_back(std::move(m));
     }
   }

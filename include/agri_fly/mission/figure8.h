@@ -27,6 +27,16 @@ struct Figure8Params {
   std::string validate() const;
 };
 
+class YamlReader;
+
+/// config/figure8.yaml: the flight and the run's time limit.
+struct Figure8Config {
+  Figure8Params flight;        ///< start_m is left at zero: the node sets it from the airframe
+  double time_limit_s = 60.0;  ///< sim seconds; the run fails if it has not landed by then
+};
+/// Reads a figure-8 file (every Figure8Params key and time_limit_s required). Throws ConfigError.
+Figure8Config loadFigure8Config(const YamlReader& reader);
+
 /// The whole demo flight. Throws std::invalid_argument if params.validate() fails.
 PolynomialTrajectory makeFigure8Trajectory(const Figure8Params& params);
 

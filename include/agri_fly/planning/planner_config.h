@@ -12,4 +12,8 @@ class YamlReader;
 /// documented defaults; malformed or out-of-range ones throw ConfigError naming file and key.
 DepthPyramidPlannerParams loadDepthPyramidPlannerParams(const YamlReader& reader);
 
+/// Checks a whole planner file: its `planner` map and the depth_planner node's `node` map.
+/// Throws ConfigError "file: key: reason" for an unknown, malformed or out-of-range key.
+void checkPlannerConfigFile(const YamlReader& file);
+
 }  // namespace agri_fly

@@ -162,6 +162,11 @@ PlantGeometry generateVerticalFarmRack(const VerticalFarmRackParams& params, con
 /// vertical_farm_rack (sorted).
 std::vector<std::string> structureTypeNames();
 
+class ConfigSchema;
+/// Adds the keys the loader of structure `type` reads (load*Params above) to `schema`, so a
+/// scene's structure entry is checked for typos (nothing for an unknown type).
+void addStructureKeys(const std::string& type, ConfigSchema* schema);
+
 /// Loads `reader` (the structure's map in a scene file) with the loader of `type` and generates
 /// it. Throws ConfigError naming reader's file and `<prefix>.type` for an unknown type (listing
 /// the valid ones), or the bad key.

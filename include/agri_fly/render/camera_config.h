@@ -48,6 +48,12 @@ struct RendererConfig {
 /// and key of a missing or bad value (zero resolution, FOV >= 180 deg, duplicate names, ...).
 RendererConfig loadRendererConfig(const YamlReader& yaml);
 
+struct TimingContract;
+/// Throws ConfigError naming `file` (the cameras config) and the timing contract's file unless
+/// the config's tick_s and the contract's depth camera's rate_hz agree with the contract (a
+/// camera the config does not have is not checked: the renderer then serves no depth frames).
+void checkRendererTiming(const RendererConfig& config, const TimingContract& timing, const std::string& file);
+
 /// Noise seed of one camera frame: independent across cameras and ticks, fixed by the config seed.
 std::uint64_t frameNoiseSeed(std::uint64_t config_seed, std::size_t camera_index, std::int64_t tick);
 

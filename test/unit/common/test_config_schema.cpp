@@ -2,6 +2,7 @@
 
 #include "agri_fly/common/config_schema.h"
 #include "agri_fly/common/yaml_reader.h"
+#include "config_test_support.h"
 
 using agri_fly::ConfigError;
 using agri_fly::ConfigRange;
@@ -11,12 +12,7 @@ using agri_fly::YamlReader;
 namespace {
 template <typename F>
 std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return agri_fly::test_support::configErrorOf(f);
 }
 
 std::string check(const ConfigSchema& schema, const std::string& yaml) {

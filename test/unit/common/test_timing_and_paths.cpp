@@ -6,6 +6,7 @@
 #include "agri_fly/common/package_paths.h"
 #include "agri_fly/common/timing_contract.h"
 #include "agri_fly/common/yaml_reader.h"
+#include "config_test_support.h"
 
 using agri_fly::ConfigError;
 using agri_fly::TimingContract;
@@ -15,12 +16,7 @@ namespace fs = std::filesystem;
 namespace {
 template <typename F>
 std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return agri_fly::test_support::configErrorOf(f);
 }
 
 const std::string kContract =

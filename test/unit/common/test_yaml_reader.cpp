@@ -4,6 +4,7 @@
 #include <fstream>
 
 #include "agri_fly/common/yaml_reader.h"
+#include "config_test_support.h"
 
 using agri_fly::ConfigError;
 using agri_fly::YamlReader;
@@ -12,12 +13,7 @@ namespace {
 // Returns the message of the ConfigError thrown by f, or "" if none was thrown.
 template <typename F>
 std::string errorOf(F f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "";
+  return agri_fly::test_support::configErrorOf(f);
 }
 }  // namespace
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/mission/figure8.h"
 
 using namespace agri_fly;
@@ -57,4 +58,37 @@ TEST(Figure8, RejectsImpossibleParameters) {
   p = Figure8Params();
   p.loops = 0;
   EXPECT_NE(p.validate(), "");
+}
+
+TEST(Figure8Config, ShippedFileIsTheDocumentedFlight) {
+  const agri_fly::Figure8Config c = agri_fly::loadFigure8Config(
+      agri_fly::YamlReader::fromFile(std::string(AGRI_FLY_SOURCE_DIR) + "/config/figure8.yaml"));
+  // The defaults of Figure8Params document the demo; the shipped file flies it.
+  const agri_fly::Figure8Params d;
+  EXPECT_DOUBLE_EQ(c.flight.peak_speed_mps, d.peak_speed_mps);
+  EXPECT_DOUBLE_EQ(c.flight.altitude_m, d.altitude_m);
+  EXPECT_EQ(c.flight.loops, d.loops);
+  EXPECT_DOUBLE_EQ(c.time_limit_s, 60.0);
+}
+
+TEST(Figure8Config, ErrorsNameFileAndKey) {
+  auto errorOf = [](const std::string& text) {
+    try {
+      agri_fly::loadFigure8Config(agri_fly::YamlReader::fromString(text, "figure8.yaml"));
+    } catch (const agri_fly::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string ok =
+      "start_time_s: 1\naltitude_m: 2\nx_amplitude_m: 3\ny_amplitude_m: 2\npeak_speed_mps: 2\nloops: 1\n"
+      "ramp_duration_s: 2\ntakeoff_duration_s: 3\nhover_duration_s: 1\nlanding_speed_mps: 0.5\n"
+      "landing_overshoot_m: 0.15\nknot_interval_s: 0.2\ntime_limit_s: 60\n";
+  EXPECT_EQ(errorOf(ok), "");
+  EXPECT_EQ(errorOf(ok + "loop: 2\n"), "figure8.yaml: loop: unknown key; did you mean 'loops'?");
+  std::string fast = ok;
+  fast.replace(fast.find("peak_speed_mps: 2"), 17, "peak_speed_mps: 12");
+  EXPECT_EQ(errorOf(fast), "figure8.yaml: peak_speed_mps: must be in (0, 10] m/s, got 12");
+  std::string no_limit = ok.substr(0, ok.find("time_limit_s"));
+  EXPECT_EQ(errorOf(no_limit), "figure8.yaml: time_limit_s: missing");
 }

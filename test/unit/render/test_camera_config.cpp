@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "agri_fly/common/tick_clock.h"
+#include "agri_fly/common/timing_contract.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/render/camera_config.h"
 
@@ -146,6 +147,41 @@ TEST(FrameSchedule, InterpolatedPoseIsExactForUniformMotion) {
   EXPECT_NEAR(Eigen::AngleAxisd(m.linear()).angle(), 0.15, 1e-12);
   EXPECT_TRUE(interpolatePose(a, b, 0.0).isApprox(a));
   EXPECT_TRUE(interpolatePose(a, b, 1.0).isApprox(b));
+}
+
+TEST(CameraConfig, TimingContractMismatchIsAStartUpError) {
+  const std::string source = AGRI_FLY_SOURCE_DIR;
+  const TimingContract timing = loadTimingContractFile(source + "/config/timing.yaml");
+  const RendererConfig shipped = loadRendererConfig(YamlReader::fromFile(source + "/config/cameras.yaml"));
+  EXPECT_NO_THROW(checkRendererTiming(shipped, timing, "cameras.yaml"));
+  // The front camera's rate changed alone: the simulator would wait for 30 Hz frames forever.
+  RendererConfig slower = shipped;
+  const std::size_t front = static_cast<std::size_t>(slower.find("front") - slower.cameras.data());
+  slower.cameras[front].rate_hz = 20.0;
+  try {
+    checkRendererTiming(slower, timing, "cameras.yaml");
+    ADD_FAILURE() << "a 20 Hz depth camera against a 30 Hz contract was accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()), "cameras.yaml: cameras[" + std::to_string(front) +
+                                         "].rate_hz: 20 Hz disagrees with the timing contract " + source +
+                                         "/config/timing.yaml: depth_rate_hz = 30 Hz (leave the key out to use the "
+                                         "contract, or change the contract)");
+  }
+  RendererConfig other_tick = shipped;
+  other_tick.tick_s = 0.001;
+  EXPECT_THROW(checkRendererTiming(other_tick, timing, "cameras.yaml"), ConfigError);
+  // Other cameras may run at any rate; a config without the depth camera is not checked for it.
+  RendererConfig side = shipped;
+  for (auto& c : side.cameras)
+    if (c.intrinsics.name != "front") c.rate_hz = 7.0;
+  EXPECT_NO_THROW(checkRendererTiming(side, timing, "cameras.yaml"));
+}
+
+TEST(CameraConfig, MisspeltKeysNameTheNearestValidKey) {
+  EXPECT_EQ(errorOf(replaced("hfov_deg: 87", "hfov_dg: 87")),
+            "cams.yaml: cameras[0].hfov_dg: unknown key; did you mean 'hfov_deg'?");
+  EXPECT_EQ(errorOf(std::string("tick_ms: 2\n") + kMinimal),
+            "cams.yaml: tick_ms: unknown key; did you mean 'tick_s'? (in s)");
 }
 
 }  // namespace

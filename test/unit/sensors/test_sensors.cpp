@@ -139,7 +139,8 @@ TEST(SensorConfig, LoadsAndRejectsBadValues) {
     FAIL() << "negative noise accepted";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.file(), "sensors.yaml");
-    EXPECT_EQ(e.key(), "imu");
+    EXPECT_EQ(e.key(), "imu.accel_noise_stddev_mps2");
+    EXPECT_EQ(e.reason(), "must be >= 0 m/s^2, got -1");
   }
   const auto nan_key = YamlReader::fromString("gps:\n  rate_hz: abc\n", "sensors.yaml");
   try {

@@ -1,0 +1,34 @@
+#include "agri_fly/scene/scene_manager_config.h"
+
+#include "agri_fly/common/config_schema.h"
+#include "agri_fly/common/yaml_reader.h"
+
+namespace agri_fly {
+
+std::string SceneManagerParams::validate() const {
+  if (frame_id.empty()) return "frame_id: must not be empty";
+  if (build_threads < 1) return "build_threads: must be >= 1";
+  if (markers_lod < -1) return "markers.lod: must be >= -1";
+  if (markers_max_triangles < 0) return "markers.max_triangles: must be >= 0";
+  return "";
+}
+
+SceneManagerParams loadSceneManagerParams(const YamlReader& r) {
+  ConfigSchema markers;
+  markers.boolean("enabled").integer("lod", ConfigRange::atLeast(-1)).boolean("leaves")
+      .number("max_triangles", ConfigRange::closed(0, 2e9));
+  ConfigSchema schema;
+  schema.string("frame_id").integer("build_threads", ConfigRange::atLeast(1)).map("markers", markers);
+  schema.check(r);
+  SceneManagerParams p;
+  p.frame_id = r.getString("frame_id", p.frame_id);
+  p.build_threads = r.getInt("build_threads", p.build_threads);
+  p.markers_enabled = r.getBool("markers.enabled", p.markers_enabled);
+  p.markers_lod = r.getInt("markers.lod", p.markers_lod);
+  p.markers_leaves = r.getBool("markers.leaves", p.markers_leaves);
+  p.markers_max_triangles = static_cast<long>(r.getDouble("markers.max_triangles", p.markers_max_triangles));
+  r.throwIfInvalid(p.validate());
+  return p;
+}
+
+}  // namespace agri_fly
