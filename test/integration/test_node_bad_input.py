@@ -60,3 +60,28 @@ def test_controller_rejects_missing_gain(roscore, tmp_path):
     assert result.returncode != 0
     assert str(bad) in result.stdout + result.stderr
     assert "natural_frequency_radps: missing" in result.stdout + result.stderr
+
+
+def test_sim_refuses_a_misspelt_key(roscore, tmp_path):
+    bad = tmp_path / "sim.yaml"
+    text = (REPO / "config/sim.yaml").read_text()
+    assert "\ntf_rate_hz:" in text
+    bad.write_text(text.replace("\ntf_rate_hz:", "\ntf_rat_hz:"))
+    result = run_node(roscore, "quadcopter_sim", sim_params(config=bad))
+    assert result.returncode != 0
+    assert f"{bad}: tf_rat_hz: unknown key; did you mean 'tf_rate_hz'?" in result.stdout + result.stderr
+
+
+def test_renderer_refuses_a_depth_rate_off_the_timing_contract(roscore, tmp_path):
+    """The front camera's rate changed alone: a start-up error naming both files, not a simulator
+    waiting forever for 30 Hz frames."""
+    bad = tmp_path / "cameras.yaml"
+    text = (REPO / "config/cameras.yaml").read_text()
+    front = "  - name: front\n    rate_hz: 30\n"
+    assert front in text
+    bad.write_text(text.replace(front, "  - name: front\n    rate_hz: 20\n"))
+    result = run_node(roscore, "renderer", {"config": bad, "scene": "vertical_farm"})
+    out = result.stdout + result.stderr
+    assert result.returncode != 0
+    assert f"{bad}: cameras[0].rate_hz: 20 Hz disagrees with the timing contract" in out, out
+    assert "config/timing.yaml: depth_rate_hz = 30 Hz" in out, out
