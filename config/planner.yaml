@@ -38,7 +38,7 @@ planner:
 # Node-only settings.
 node:
   seed: 1                         # per-frame seed = deriveSeed(seed, frame stamp in ns)
-  plan_latency_s: 0.02            # trajectory start_time = depth stamp + this [s]
+  # plan_latency_s and goal_latency_s: config/timing.yaml (given here, they must agree with it)
   divergence_threshold_m: 0.5     # restart from odometry when the reference is this far off [m]
   wall_clock_cap_s: 0.0           # > 0: also stop searching after this much wall time (non-deterministic)
   world_frame: world
@@ -48,7 +48,6 @@ node:
   tf_timeout_s: 2.0
   marker_trajectory_samples: 30
   planner_class: ""               # "" = the built-in replanner; else a pluginlib class of base agri_fly::Planner
-  goal_latency_s: 0.05            # a goal stamped t applies to frames >= t + this [s]
   # Yaw policy: look where you fly.
   yaw_mode: goal                  # goal: turn the camera toward the goal; keep: publish no yaw
   max_yaw_rate_radps: 1.0         # peak yaw rate of a turn [rad/s]

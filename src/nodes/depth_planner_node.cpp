@@ -393,11 +393,19 @@ int main(int argc, char** argv) {
   agri_fly::NodeSettings settings;
   try {
     const agri_fly::YamlReader file = agri_fly::YamlReader::fromFile(config);
+    agri_fly::checkPlannerConfigFile(file);
     params = agri_fly::loadDepthPyramidPlannerParams(file.child("planner"));
     if (file.has("node")) {
       settings = agri_fly::loadSettings(file.child("node"));
       replanner = agri_fly::loadReplannerParams(file.child("node"));
     }
+    // The latencies are the timing contract's; a planner file that gives them must agree.
+    const agri_fly::TimingContract timing = agri_fly::ros_conversions::loadTimingContractParam();
+    replanner.plan_latency_s = timing.agreed("plan_latency_s", file, "node.plan_latency_s");
+    replanner.goal_latency_s = timing.agreed("goal_latency_s", file, "node.goal_latency_s");
+    double latency_override = 0.0;
+    if (pnh.getParam("plan_latency_s", latency_override))
+      timing.require("plan_latency_s", latency_override, "ROS parameter server", pnh.resolveName("plan_latency_s"));
   } catch (const agri_fly::ConfigError& e) {
     ROS_FATAL("%s: %s", me.c_str(), e.what());
     return agri_fly::startupFailure();
@@ -407,7 +415,6 @@ int main(int argc, char** argv) {
   if (pnh.getParam("seed", seed)) settings.seed = static_cast<std::uint64_t>(seed);
   pnh.param("base_frame", settings.base_frame, settings.base_frame);
   pnh.param("camera_frame", settings.camera_frame, settings.camera_frame);
-  pnh.param("plan_latency_s", replanner.plan_latency_s, replanner.plan_latency_s);
   pnh.param("planner_class", settings.planner_class, settings.planner_class);
   // The mission launches size the planning sphere to the airframe they fly (collision radius x margin).
   if (pnh.getParam("vehicle_radius_m", params.vehicle_radius_m) && !(params.vehicle_radius_m > 0.0)) {

@@ -17,4 +17,8 @@ DepthPyramidPlannerParams loadDepthPyramidPlannerParams(const YamlReader& reader
 /// config/planner.yaml: latencies, yaw policy, recovery). Same error rules.
 ReplannerParams loadReplannerParams(const YamlReader& reader);
 
+/// Checks a whole planner file: its `planner` map and the depth_planner node's `node` map.
+/// Throws ConfigError "file: key: reason" for an unknown, malformed or out-of-range key.
+void checkPlannerConfigFile(const YamlReader& file);
+
 }  // namespace agri_fly
