@@ -4,6 +4,12 @@
 tick_s: 0.002   # frames on the 2 ms control grid, where ground truth and estimates exist
 seed: 1                      # sensor-noise seed (streams per camera and tick are derived from it)
 
+# Dataset cameras (dataset: true) annotate these part types in annotations.json: any of fruit,
+# trunk, branch, leaf. Leaf and branch masks are off by default: in a canopy frame they are
+# thousands of annotations, megabytes per image.
+dataset:
+  annotate: [fruit, trunk]
+
 renderer:
   sun_direction: [0.35, 0.25, 0.9]   # towards the sun, world frame
   ambient: 0.45

@@ -15,6 +15,7 @@ agri_fly_add_gtest(test_render
   SOURCES ${PROJECT_SOURCE_DIR}/test/unit/render/test_renderer.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_sensor_effects.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_visibility_and_dataset.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/render/test_dataset_writer.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_camera_config.cpp
   DEPS agri_fly_render)
 
@@ -30,3 +31,7 @@ endif()
 add_executable(render_bench bench_render.cpp)
 target_link_libraries(render_bench ${AGRI_FLY_RENDER_BENCH_DEPS})
 target_compile_definitions(render_bench PRIVATE AGRI_FLY_SOURCE_DIR="${PROJECT_SOURCE_DIR}" ${AGRI_FLY_RENDER_BENCH_DEFS})
+
+# rosrun agri_fly merge_dataset DIR: repair and merge a dataset an interrupted renderer left.
+add_executable(merge_dataset merge_dataset_main.cpp)
+target_link_libraries(merge_dataset agri_fly_render)

@@ -154,6 +154,16 @@ RendererConfig loadRendererConfig(const YamlReader& y) {
     }
     throwIfInvalid(p.validate(), y.file(), r.prefix());
   }
+  if (y.has("dataset.annotate")) {
+    cfg.dataset_annotate.clear();
+    for (const YamlReader& a : y.sequence("dataset.annotate")) {
+      const std::string what = a.getString("");
+      if (what != "fruit" && what != "trunk" && what != "branch" && what != "leaf") {
+        y.fail("dataset.annotate", "unknown '" + what + "' (fruit, trunk, branch, leaf)");
+      }
+      cfg.dataset_annotate.push_back(what);
+    }
+  }
   const std::vector<YamlReader> cams = y.sequence("cameras");
   if (cams.empty()) y.fail("cameras", "needs at least one camera");
   for (const auto& c : cams) {

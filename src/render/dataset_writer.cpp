@@ -5,6 +5,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <condition_variable>
 #include <deque>
@@ -17,6 +20,8 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
+#include <set>
 #include <stdexcept>
 
 #include "agri_fly/render/camera_model.h"
@@ -28,7 +33,9 @@ namespace fs = std::filesystem;
 
 std::string DatasetWriterParams::validate() const {
   if (min_visible_px < 1) return "min_visible_px must be >= 1";
-  if (flush_every_frames < 1) return "flush_every_frames must be >= 1";
+  for (const auto& a : annotate) {
+    if (a.empty()) return "annotate: names must not be empty";
+  }
   if (max_queued_frames < 0) return "max_queued_frames must be >= 0";
   for (const auto& c : categories) {
     if (c.empty()) return "category names must not be empty";
@@ -84,21 +91,186 @@ std::string stemOf(const std::string& camera_name, std::int64_t stamp_ns) {
   return camera_name + "_" + std::to_string(stamp_ns);
 }
 
+
+bool isPlantOrgan(const std::string& category) {
+  return category == "leaf" || category == "branch" || category == "trunk";
+}
+
+// Appends `line` (ending in '\n') to the file open as `fd` in one write where the kernel allows;
+// a kill between two partial writes leaves a line without '\n', which repairDataset drops.
+void appendLine(int fd, const std::string& line, const std::string& path) {
+  const char* p = line.data();
+  std::size_t left = line.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, p, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error("dataset: cannot append to " + path + ": " + std::strerror(errno));
+    p += n;
+    left -= static_cast<std::size_t>(n);
+  }
+}
+
+const char* const kLines = "annotations.jsonl";
+const char* const kImageDirs[] = {"images", "depth", "instance"};
+
+// The files a line names, relative to the dataset dir (rgb first).
+std::vector<std::string> filesOf(const nlohmann::json& image) {
+  std::vector<std::string> files{image.at("file_name").get<std::string>()};
+  for (const char* key : {"depth_file", "instance_file"}) {
+    if (image.contains(key)) files.push_back(image[key].get<std::string>());
+  }
+  return files;
+}
+
+void renameOver(const std::string& tmp, const std::string& path) {
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(tmp.c_str());
+    throw std::runtime_error("dataset: cannot rename " + tmp + " to " + path + ": " + reason);
+  }
+}
+
 }  // namespace
+
+DatasetRepair repairDataset(const std::string& dir) {
+  DatasetRepair r;
+  const std::string lines_path = dir + "/" + kLines;
+  std::set<std::string> referenced;
+  if (fs::exists(lines_path)) {
+    // Pass 1: which lines are whole, readable and have their images; the last one per image wins.
+    struct Line {
+      bool keep = false;
+      std::string file_name;
+    };
+    std::vector<Line> lines;
+    std::map<std::string, std::size_t> last_of_file;
+    {
+      std::ifstream in(lines_path, std::ios::binary);
+      if (!in) throw std::runtime_error("dataset: cannot read " + lines_path);
+      std::string text;
+      while (std::getline(in, text)) {
+        Line l;
+        const bool complete = !in.eof();  // getline stopped at '\n', not at the end of a cut file
+        if (complete) {
+          try {
+            const nlohmann::json j = nlohmann::json::parse(text);
+            const std::vector<std::string> files = filesOf(j.at("image"));
+            l.file_name = files.front();
+            l.keep = j.at("annotations").is_array() && j.contains("pose") &&
+                     std::all_of(files.begin(), files.end(), [&](const std::string& f) { return fs::exists(dir + "/" + f); });
+          } catch (const nlohmann::json::exception&) {
+            l.keep = false;
+          }
+        }
+        if (l.keep) last_of_file[l.file_name] = lines.size();
+        lines.push_back(l);
+      }
+    }
+    bool changed = false;
+    for (std::size_t i = 0; i < lines.size(); ++i) {
+      if (lines[i].keep && last_of_file[lines[i].file_name] != i) lines[i].keep = false;
+      changed = changed || !lines[i].keep;
+    }
+    if (changed) {  // pass 2: copy the kept lines
+      const std::string tmp = lines_path + ".tmp";
+      {
+        std::ifstream in(lines_path, std::ios::binary);
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) throw std::runtime_error("dataset: cannot open " + tmp + ": " + std::strerror(errno));
+        std::string text;
+        for (std::size_t i = 0; i < lines.size() && std::getline(in, text); ++i) {
+          if (lines[i].keep) out << text << '\n';
+        }
+        out.flush();
+        if (!out) throw std::runtime_error("dataset: cannot write " + tmp);
+      }
+      renameOver(tmp, lines_path);
+    }
+    std::ifstream in(lines_path, std::ios::binary);
+    std::string text;
+    while (std::getline(in, text)) {
+      for (const std::string& f : filesOf(nlohmann::json::parse(text).at("image"))) referenced.insert(f);
+      ++r.frames;
+    }
+    r.dropped_lines = lines.size() - r.frames;
+  }
+  // Images the lines do not name (written just before a kill), and temporary files.
+  std::error_code ec;
+  for (const char* sub : kImageDirs) {
+    if (!fs::is_directory(dir + "/" + sub)) continue;
+    for (const auto& e : fs::directory_iterator(dir + "/" + sub)) {
+      const std::string rel = std::string(sub) + "/" + e.path().filename().string();
+      if (e.is_regular_file() && !referenced.count(rel) && fs::remove(e.path(), ec)) ++r.removed_files;
+    }
+  }
+  if (fs::is_directory(dir)) {
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.is_regular_file() && e.path().extension() == ".tmp" && fs::remove(e.path(), ec)) ++r.removed_files;
+    }
+  }
+  return r;
+}
+
+DatasetRepair mergeDataset(const std::string& dir, const std::vector<std::string>& categories_in) {
+  const DatasetRepair r = repairDataset(dir);
+  std::vector<std::string> categories = categories_in;
+  auto category_id = [&categories](const std::string& name) {
+    auto it = std::find(categories.begin(), categories.end(), name);
+    if (it != categories.end()) return static_cast<int>(it - categories.begin()) + 1;
+    categories.push_back(name);
+    return static_cast<int>(categories.size());
+  };
+  // Streamed: annotations are most of the bytes and never held all at once. Keys in sorted order
+  // (annotations, categories, images, info, licenses), as nlohmann::json::dump() orders them.
+  const std::string path = dir + "/annotations.json", tmp = path + ".tmp";
+  nlohmann::json images = nlohmann::json::array(), poses = nlohmann::json::array();
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("dataset: cannot open " + tmp + ": " + std::strerror(errno));
+    out << "{\"annotations\":[";
+    std::ifstream in(dir + "/" + kLines, std::ios::binary);
+    std::string text;
+    std::size_t annotation_id = 1;
+    while (std::getline(in, text)) {
+      nlohmann::json line = nlohmann::json::parse(text);
+      const std::size_t image_id = images.size() + 1;
+      for (nlohmann::json& a : line["annotations"]) {
+        a["id"] = annotation_id;
+        a["image_id"] = image_id;
+        a["category_id"] = category_id(a["category"].get<std::string>());
+        a.erase("category");
+        out << (annotation_id > 1 ? "," : "") << a.dump();
+        ++annotation_id;
+      }
+      line["image"]["id"] = image_id;
+      line["pose"]["image_id"] = image_id;
+      images.push_back(std::move(line["image"]));
+      poses.push_back(std::move(line["pose"]));
+    }
+    nlohmann::json cats = nlohmann::json::array();
+    for (std::size_t i = 0; i < categories.size(); ++i) {
+      cats.push_back({{"id", i + 1}, {"name", categories[i]}, {"supercategory", isPlantOrgan(categories[i]) ? "plant" : "fruit"}});
+    }
+    const nlohmann::json info = {{"description", "agri_fly synthetic dataset"}, {"version", "1"}};
+    out << "],\"categories\":" << cats.dump() << ",\"images\":" << images.dump() << ",\"info\":" << info.dump()
+        << ",\"licenses\":[]}";
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("dataset: cannot write " + tmp);
+    }
+  }
+  renameOver(tmp, path);
+  writeFileAtomically(dir + "/camera_poses.json", nlohmann::json({{"frames", poses}}).dump(1));
+  return r;
+}
 
 struct DatasetWriter::Impl {
   std::string dir;
   CategoryResolver resolver;
   DatasetWriterParams params;
-  std::vector<std::string> categories;
-  nlohmann::json images = nlohmann::json::array();
-  // Each annotation serialised once, when its frame is written: a frame of a canopy holds
-  // thousands of them with long RLE arrays, and rebuilding and re-serialising the whole tree at
-  // every flush cost more than encoding the PNGs.
-  std::vector<std::string> annotations;
-  nlohmann::json poses = nlohmann::json::array();
-  std::size_t next_annotation_id = 1;
-  int frames_since_flush = 0;
+  int lines_fd = -1;  // annotations.jsonl, append-only
+  std::size_t frames_written = 0, annotations_written = 0;
 
   // Background writer. The fields above are touched only by the thread writing frames (the
   // worker, or the caller when synchronous or after waitIdle under `mutex`).
@@ -111,6 +283,8 @@ struct DatasetWriter::Impl {
   std::string error;     // first failure not yet reported, + a count of later ones
   int later_errors = 0;
   std::thread worker;
+
+  ~Impl() { closeLines(); }
 
   void recordError(const std::string& what) {
     if (error.empty()) {
@@ -155,38 +329,26 @@ struct DatasetWriter::Impl {
 
   void write(const Job& job);
 
-  int categoryId(const std::string& name) {
-    auto it = std::find(categories.begin(), categories.end(), name);
-    if (it == categories.end()) {
-      categories.push_back(name);
-      return static_cast<int>(categories.size());
-    }
-    return static_cast<int>(it - categories.begin()) + 1;
+  bool annotated(const std::string& category) const {
+    const auto& a = params.annotate;
+    return std::find(a.begin(), a.end(), category) != a.end() ||
+           (!isPlantOrgan(category) && std::find(a.begin(), a.end(), "fruit") != a.end());
   }
 
-  void flush() {
-    nlohmann::json cats = nlohmann::json::array();
-    for (std::size_t i = 0; i < categories.size(); ++i) {
-      const std::string& name = categories[i];
-      const bool plant_organ = (name == "leaf" || name == "branch" || name == "trunk");
-      cats.push_back({{"id", i + 1}, {"name", name}, {"supercategory", plant_organ ? "plant" : "fruit"}});
-    }
-    // The bytes nlohmann::json::dump() gives for the whole object (keys in sorted order, no spaces).
-    const nlohmann::json info = {{"description", "agri_fly synthetic dataset"}, {"version", "1"}};
-    std::size_t size = 256;
-    for (const std::string& a : annotations) size += a.size() + 1;
-    std::string coco;
-    coco.reserve(size);
-    coco += "{\"annotations\":[";
-    for (std::size_t i = 0; i < annotations.size(); ++i) {
-      if (i > 0) coco += ',';
-      coco += annotations[i];
-    }
-    coco += "],\"categories\":" + cats.dump() + ",\"images\":" + images.dump() + ",\"info\":" + info.dump() +
-            ",\"licenses\":[]}";
-    writeFileAtomically(dir + "/annotations.json", coco);
-    writeFileAtomically(dir + "/camera_poses.json", nlohmann::json({{"frames", poses}}).dump(1));
-    frames_since_flush = 0;
+  void openLines() {
+    const std::string path = dir + "/" + kLines;
+    lines_fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (lines_fd < 0) throw std::runtime_error("dataset: cannot open " + path + ": " + std::strerror(errno));
+  }
+  void closeLines() {
+    if (lines_fd >= 0) ::close(lines_fd);
+    lines_fd = -1;
+  }
+  // The repair may replace annotations.jsonl: reopen it afterwards unless closing.
+  void merge(bool reopen) {
+    closeLines();
+    mergeDataset(dir, params.categories);
+    if (reopen) openLines();
   }
 };
 
@@ -198,13 +360,18 @@ DatasetWriter::DatasetWriter(std::string dir, CategoryResolver resolver, const D
   impl_->dir = dir;
   impl_->resolver = std::move(resolver);
   impl_->params = params;
-  impl_->categories = params.categories;
   std::error_code ec;
   for (const char* sub : {"", "/images", "/depth", "/instance"}) {
     fs::create_directories(dir + sub, ec);
     if (ec || !fs::is_directory(dir + sub)) {
       throw std::runtime_error("dataset: cannot create directory " + dir + sub + ": " + ec.message());
     }
+  }
+  // An earlier writer may have been killed: make its dataset whole before adding to it.
+  if (fs::exists(dir + "/" + kLines)) {
+    impl_->merge(true);
+  } else {
+    impl_->openLines();
   }
   if (params.max_queued_frames > 0) impl_->worker = std::thread([this] { impl_->run(); });
 }
@@ -230,12 +397,10 @@ void DatasetWriter::close() {
       d.worker.join();
       lock.lock();
     }
-    if (!d.images.empty()) {
-      try {
-        d.flush();
-      } catch (const std::exception& e) {
-        d.recordError(e.what());
-      }
+    try {
+      d.merge(false);
+    } catch (const std::exception& e) {
+      d.recordError(e.what());
     }
   }
   d.throwPendingError();
@@ -244,13 +409,13 @@ void DatasetWriter::close() {
 std::size_t DatasetWriter::frameCount() const {
   std::unique_lock<std::mutex> lock(impl_->mutex);
   impl_->waitIdle(lock);
-  return impl_->images.size();
+  return impl_->frames_written;
 }
 
 std::size_t DatasetWriter::annotationCount() const {
   std::unique_lock<std::mutex> lock(impl_->mutex);
   impl_->waitIdle(lock);
-  return impl_->annotations.size();
+  return impl_->annotations_written;
 }
 
 void DatasetWriter::flush() {
@@ -258,7 +423,7 @@ void DatasetWriter::flush() {
   std::unique_lock<std::mutex> lock(d.mutex);
   d.waitIdle(lock);
   d.throwPendingError();
-  d.flush();
+  if (!d.closed) d.merge(true);
 }
 
 std::string DatasetWriter::addFrame(const std::string& camera_name, std::int64_t stamp_ns,
@@ -336,7 +501,11 @@ void DatasetWriter::Impl::write(const Job& job) {
       if (id != last_id) {  // parts come in runs down a column: look up once per run
         last_id = id;
         auto cat = category_of.find(id);
-        if (cat == category_of.end()) cat = category_of.emplace(id, d.resolver(id)).first;
+        if (cat == category_of.end()) {
+          std::string name = d.resolver(id);
+          if (!name.empty() && !d.annotated(name)) name.clear();
+          cat = category_of.emplace(id, std::move(name)).first;
+        }
         last = cat->second.empty() ? nullptr : &parts[id];  // unordered_map references survive rehashing
       }
       if (!last) continue;
@@ -364,12 +533,12 @@ void DatasetWriter::Impl::write(const Job& job) {
   }
   std::sort(ids.begin(), ids.end());
 
-  const std::size_t image_id = d.images.size() + 1;
-  for (PartId id : ids) {
+  // One line per frame, ids assigned by mergeDataset: the line needs nothing of earlier frames.
+  std::string line = "{\"annotations\":[";
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const PartId id = ids[k];
     PartPixels& p = parts[id];
-    nlohmann::json a = {{"id", d.next_annotation_id++},
-                        {"image_id", image_id},
-                        {"category_id", d.categoryId(category_of[id])},
+    nlohmann::json a = {{"category", category_of[id]},
                         {"bbox", {p.min_u, p.min_v, p.max_u - p.min_u + 1, p.max_v - p.min_v + 1}},
                         {"area", p.count},
                         {"iscrowd", 0}};
@@ -381,26 +550,27 @@ void DatasetWriter::Impl::write(const Job& job) {
       p.rle.push_back(static_cast<std::uint32_t>(n - p.end));
       a["segmentation"] = {{"size", {h, w}}, {"counts", p.rle}};
     }
-    d.annotations.push_back(a.dump());
+    if (k > 0) line += ',';
+    line += a.dump();
   }
 
   const Eigen::Quaterniond q(world_T_optical.linear());
   const Eigen::Vector3d t = world_T_optical.translation();
   nlohmann::json pose = {{"position_m", {t.x(), t.y(), t.z()}}, {"orientation_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
   nlohmann::json intrinsics = {{"fx", camera.fx_px}, {"fy", camera.fy_px}, {"cx", camera.cx_px}, {"cy", camera.cy_px}};
-  nlohmann::json image = {{"id", image_id},   {"file_name", rgb_rel}, {"width", w},
-                          {"height", h},      {"camera", camera_name}, {"stamp_ns", stamp_ns}};
+  nlohmann::json image = {{"file_name", rgb_rel}, {"width", w}, {"height", h}, {"camera", camera_name}, {"stamp_ns", stamp_ns}};
   if (has_depth) image["depth_file"] = "depth/" + stem + ".png";
   if (d.params.write_instance) image["instance_file"] = "instance/" + stem + ".png";
-  d.images.push_back(image);
-  d.poses.push_back({{"image_id", image_id},
-                     {"file_name", rgb_rel},
-                     {"camera", camera_name},
-                     {"stamp_ns", stamp_ns},
-                     {"frame", "world_T_optical (optical: z forward, x right, y down)"},
-                     {"pose", pose},
-                     {"intrinsics", intrinsics}});
-  if (++d.frames_since_flush >= d.params.flush_every_frames) d.flush();
+  const nlohmann::json frame_pose = {{"file_name", rgb_rel},
+                                     {"camera", camera_name},
+                                     {"stamp_ns", stamp_ns},
+                                     {"frame", "world_T_optical (optical: z forward, x right, y down)"},
+                                     {"pose", pose},
+                                     {"intrinsics", intrinsics}};
+  line += "],\"image\":" + image.dump() + ",\"pose\":" + frame_pose.dump() + "}\n";
+  appendLine(d.lines_fd, line, d.dir + "/" + kLines);
+  ++d.frames_written;
+  d.annotations_written += ids.size();
 }
 
 }  // namespace agri_fly

@@ -39,6 +39,9 @@ struct RendererConfig {
   std::uint64_t seed = 1;                ///< sensor-effect noise seed (per camera and tick streams are derived)
   RendererParams renderer;
   std::vector<CameraConfig> cameras;
+  /// `dataset.annotate`: what dataset frames annotate, of fruit, trunk, branch, leaf (leaf and
+  /// branch masks are most of a canopy frame's annotation bytes).
+  std::vector<std::string> dataset_annotate = {"fruit", "trunk"};
 
   const CameraConfig* find(const std::string& name) const;
   std::string validate() const;

@@ -1,11 +1,15 @@
 #pragma once
 // Writes annotated image datasets: per frame an RGB PNG, a depth PNG (uint16 millimetres, 0 = no
-// data), an instance PNG (part id = R + 256 G + 65536 B, as COCO panoptic) and, for the whole set,
-// COCO-style annotations.json (bbox, area, RLE segmentation, iscrowd = 0, attributes visibility and
-// part_id) plus camera_poses.json. Every file is written to a temporary name and renamed, so an
-// error never leaves a half-written file behind. Encoding and writing run on a background thread
-// (bounded queue, frames in submission order) so that the render thread does not wait for PNG
-// compression; the files are the same bytes as when written synchronously.
+// data), an instance PNG (part id = R + 256 G + 65536 B, as COCO panoptic) and one line of
+// annotations.jsonl (the frame's image entry, camera pose and annotations: bbox, area, RLE
+// segmentation, iscrowd = 0, attributes visibility and part_id). The PNGs are written to temporary
+// names and renamed, then the line is appended in one write: a process killed at any point leaves
+// at most one image without its line, or a truncated last line, which repairDataset() removes.
+// mergeDataset() (at close(), flush(), on the next open, or `merge_dataset DIR`) turns the lines
+// into COCO annotations.json and camera_poses.json; nothing is rewritten while frames come in.
+// Encoding and writing run on a background thread (bounded queue, frames in submission order) so
+// that the render thread does not wait for PNG compression; the files are the same bytes as when
+// written synchronously.
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <functional>
@@ -25,12 +29,13 @@ struct DatasetWriterParams {
   /// Category names in id order (COCO ids start at 1). Names a resolver returns that are not here
   /// are appended in order of first appearance.
   std::vector<std::string> categories = {"almond", "apple", "grape", "strawberry", "tomato", "leaf", "branch", "trunk"};
+  /// What is annotated: category names, plus "fruit" for every category that is not leaf, branch
+  /// or trunk. Leaf and branch masks are most of a canopy frame's annotations (megabytes each).
+  std::vector<std::string> annotate = {"fruit", "trunk"};
   int min_visible_px = 4;        ///< parts with fewer visible pixels are not annotated
   bool write_depth = true;
   bool write_instance = true;
   bool write_segmentation = true;  ///< uncompressed COCO RLE per annotation
-  /// annotations.json is rewritten every this many frames (and on flush / destruction).
-  int flush_every_frames = 10;
   /// Frames waiting for the background writer; addFrame blocks while the queue is full (nothing
   /// is dropped). 0: encode and write synchronously in addFrame.
   int max_queued_frames = 4;
@@ -43,7 +48,9 @@ class DatasetWriter {
   /// Maps a part id to its category name ("" = do not annotate this part).
   using CategoryResolver = std::function<std::string(PartId)>;
 
-  /// Creates `dir`, dir/images, dir/depth, dir/instance. Throws std::runtime_error if it cannot.
+  /// Creates `dir`, dir/images, dir/depth, dir/instance. A dataset already there is repaired and
+  /// merged (repairDataset, mergeDataset) and new frames are added to it; a frame with the stem
+  /// (camera, stamp) of an earlier one replaces it. Throws std::runtime_error if it cannot.
   DatasetWriter(std::string dir, CategoryResolver resolver, const DatasetWriterParams& params = DatasetWriterParams());
   /// close(); an error it reports is printed to stderr (a destructor cannot throw: call close()
   /// to receive it as an exception).
@@ -61,19 +68,38 @@ class DatasetWriter {
   std::string addFrame(const std::string& camera_name, std::int64_t stamp_ns, const PinholeCameraParams& camera,
                        const Eigen::Isometry3d& world_T_optical, RenderedFrame frame,
                        std::unordered_map<PartId, double> visible_fraction);
-  /// Waits for the queued frames, then writes annotations.json and camera_poses.json now.
+  /// Waits for the queued frames, then merges annotations.json and camera_poses.json now.
   /// Throws std::runtime_error on a failure (of this write or of a queued frame's).
   void flush();
-  /// Waits for the queued frames, writes the JSON files if any frame was added and stops the
-  /// background thread; later addFrame calls throw. Throws like flush. Idempotent.
+  /// Waits for the queued frames, stops the background thread and merges the JSON files; later
+  /// addFrame calls throw. Throws like flush. Idempotent.
   void close();
-  std::size_t frameCount() const;       ///< frames written (waits for the queued ones)
-  std::size_t annotationCount() const;  ///< annotations written (waits for the queued frames)
+  std::size_t frameCount() const;       ///< frames this writer wrote (waits for the queued ones)
+  std::size_t annotationCount() const;  ///< annotations this writer wrote (waits for the queued frames)
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
+
+/// What repairDataset found and removed.
+struct DatasetRepair {
+  std::size_t frames = 0;          ///< frames (lines) kept
+  std::size_t dropped_lines = 0;   ///< truncated, unreadable, superseded or missing an image
+  std::size_t removed_files = 0;   ///< images without a line and temporary files
+};
+
+/// Makes the dataset in `dir` consistent after any interruption: keeps the complete lines of
+/// annotations.jsonl whose image files all exist (the last line per image file), then deletes
+/// the PNGs under images/, depth/, instance/ that no kept line names and every *.tmp. Throws
+/// std::runtime_error naming the file on an I/O failure. A directory without a dataset: no-op.
+DatasetRepair repairDataset(const std::string& dir);
+
+/// repairDataset, then writes COCO annotations.json (image ids in line order from 1, categories
+/// `categories` in order, then new names in order of first appearance) and camera_poses.json
+/// atomically. Returns the repair's account. Throws like repairDataset.
+DatasetRepair mergeDataset(const std::string& dir,
+                           const std::vector<std::string>& categories = DatasetWriterParams().categories);
 
 /// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
 /// Throws std::runtime_error naming the path on failure.

@@ -88,6 +88,16 @@ TEST(CameraConfig, BadInputNamesTheFileAndKey) {
             std::string::npos);
 }
 
+TEST(CameraConfig, DatasetAnnotatesFruitAndTrunksUnlessToldOtherwise) {
+  const auto load = [](const std::string& yaml) { return loadRendererConfig(YamlReader::fromString(yaml, "cams.yaml")); };
+  EXPECT_EQ(load(kMinimal).dataset_annotate, (std::vector<std::string>{"fruit", "trunk"}));
+  EXPECT_EQ(load(std::string(kMinimal) + "dataset: {annotate: [fruit, leaf, branch]}\n").dataset_annotate,
+            (std::vector<std::string>{"fruit", "leaf", "branch"}));
+  EXPECT_NE(errorOf(std::string(kMinimal) + "dataset: {annotate: [fruit, leaves]}\n")
+                .find("cams.yaml: dataset.annotate: unknown 'leaves' (fruit, trunk, branch, leaf)"),
+            std::string::npos);
+}
+
 TEST(CameraConfig, MalformedOrMissingFileIsAConfigError) {
   EXPECT_THROW(YamlReader::fromFile("/nonexistent/cameras.yaml"), ConfigError);
   EXPECT_THROW(loadRendererConfig(YamlReader::fromString("cameras: [", "broken.yaml")), ConfigError);

@@ -238,6 +238,8 @@ TEST(DatasetWriter, WritesCocoAnnotationsConsistentWithTheImages) {
 
   const std::string dir = tempDir("coco");
   {
+    DatasetWriterParams with_leaves;
+    with_leaves.annotate = {"fruit", "trunk", "leaf"};
     DatasetWriter writer(dir, [&](PartId id) -> std::string {
       switch (s.types.at(id)) {
         case PartType::kFruit: return "almond";
@@ -245,7 +247,7 @@ TEST(DatasetWriter, WritesCocoAnnotationsConsistentWithTheImages) {
         case PartType::kTrunk: return "trunk";
         default: return "";
       }
-    });
+    }, with_leaves);
     EXPECT_EQ(writer.addFrame("left", 1500000000, c, pose, frame, fractions), "images/left_1500000000.png");
     writer.addFrame("left", 1833333333, c, pose, frame, fractions);
     EXPECT_EQ(writer.frameCount(), 2u);
@@ -351,7 +353,7 @@ TEST(DatasetWriter, BackgroundWriterWritesExactlyTheFilesOfTheSynchronousOne) {
   DatasetWriterParams sync_params, async_params;
   sync_params.max_queued_frames = 0;
   async_params.max_queued_frames = 2;  // smaller than the frame count: addFrame has to wait
-  async_params.flush_every_frames = sync_params.flush_every_frames = 3;
+  async_params.annotate = sync_params.annotate = {"fruit", "leaf"};
   const std::string sync_dir = tempDir("sync"), async_dir = tempDir("async");
   {
     DatasetWriter sync_writer(sync_dir, category, sync_params), async_writer(async_dir, category, async_params);
@@ -371,7 +373,7 @@ TEST(DatasetWriter, BackgroundWriterWritesExactlyTheFilesOfTheSynchronousOne) {
     EXPECT_GT(async_writer.annotationCount(), 20u);
   }  // both close: the JSON is rewritten once more
   const auto sync_files = filesUnder(sync_dir), async_files = filesUnder(async_dir);
-  EXPECT_EQ(sync_files.size(), 7u * 3u + 2u);  // rgb, depth, instance per frame + 2 JSON
+  EXPECT_EQ(sync_files.size(), 7u * 3u + 3u);  // rgb, depth, instance per frame + JSON lines + 2 JSON
   ASSERT_EQ(sync_files.size(), async_files.size());
   for (const auto& kv : sync_files) {
     ASSERT_TRUE(async_files.count(kv.first)) << kv.first;
@@ -388,7 +390,7 @@ TEST(DatasetWriter, ABackgroundWriteFailureIsReportedByTheNextCall) {
   frame.height_px = 6;
   frame.rgb.assign(8 * 6 * 3, 100);
   frame.instance.assign(8 * 6, 1);
-  DatasetWriter w(dir, [](PartId) { return std::string("leaf"); });
+  DatasetWriter w(dir, [](PartId) { return std::string("almond"); });
   w.addFrame("c", 1, PinholeCameraParams(), Eigen::Isometry3d::Identity(), frame, {});
   w.flush();
   std::filesystem::remove_all(dir + "/images");  // the next frame's RGB PNG cannot be written
@@ -406,8 +408,11 @@ TEST(DatasetWriter, ABackgroundWriteFailureIsReportedByTheNextCall) {
   w.close();
   EXPECT_EQ(w.frameCount(), 2u);
   EXPECT_THROW(w.addFrame("c", 4, PinholeCameraParams(), Eigen::Isometry3d::Identity(), frame, {}), std::runtime_error);
+  // Frame 1's image went with the deleted directory: the merge keeps only frame 3, whose files exist.
   std::ifstream in(dir + "/annotations.json");
-  EXPECT_EQ(nlohmann::json::parse(in)["images"].size(), 2u);
+  const nlohmann::json images = nlohmann::json::parse(in)["images"];
+  ASSERT_EQ(images.size(), 1u);
+  EXPECT_EQ(images[0]["file_name"], "images/c_3.png");
   std::filesystem::remove_all(dir);
 }
 
