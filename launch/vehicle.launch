@@ -75,5 +75,8 @@
     </node>
   </group>
 
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher">
+    <!-- no warning about base_link's inertia at every start (the file says why) -->
+    <env name="ROSCONSOLE_CONFIG_FILE" value="$(find agri_fly)/config/robot_state_publisher.rosconsole"/>
+  </node>
 </launch>

@@ -15,7 +15,12 @@
 #include <ros/ros.h>
 #include <std_msgs/UInt32.h>
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <chrono>
+#include <fstream>
+#include <iterator>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -272,6 +277,7 @@ class MissionManagerNode {
     const double simulated_s = first_stamp_s_ >= 0.0 ? t - first_stamp_s_ : 0.0;
     nlohmann::json report = {
         {"mission", spec_.name},
+        {"max_speed_mps", spec_.max_speed_mps},  // the plots' speed limit (scripts/analyze_bag)
         {"success", manager_.succeeded()},
         {"reason", manager_.succeeded() ? "landed" : manager_.abortReason()},
         {"collisions", collisions_},
@@ -344,15 +350,53 @@ class MissionManagerNode {
 }  // namespace
 }  // namespace agri_fly
 
+namespace agri_fly {
+namespace {
+
+// The end of a mission ends the launch. A renderer writing a dataset says on the latched
+// dataset/closed when its files are complete; leaving before that would have roslaunch kill it
+// mid-write. Waits at most `timeout_s` (wall).
+void waitForDataset(const ros::Subscriber& sub, const bool& closed, double timeout_s) {
+  if (sub.getNumPublishers() == 0) return;
+  ROS_INFO("mission_manager: waiting for the renderer to complete the dataset");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (ros::ok() && !closed && std::chrono::steady_clock::now() < deadline) {
+    ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.05));
+  }
+  if (!closed) ROS_WARN("mission_manager: the renderer did not report its dataset complete within %.0f s", timeout_s);
+}
+
+// A required node that exits makes roslaunch print "REQUIRED process has died" even on success.
+// Under roslaunch, a mission that succeeded instead asks its parent to shut down as Ctrl-C does
+// (every node gets SIGINT, a bag is closed) and exits when its turn comes.
+bool askRoslaunchToShutDown() {
+  const pid_t parent = ::getppid();
+  std::ifstream cmdline("/proc/" + std::to_string(parent) + "/cmdline");
+  std::string args((std::istreambuf_iterator<char>(cmdline)), std::istreambuf_iterator<char>());
+  if (args.find("/roslaunch") == std::string::npos) return false;
+  if (::kill(parent, SIGINT) != 0) return false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (ros::ok() && std::chrono::steady_clock::now() < deadline) ros::WallDuration(0.05).sleep();
+  return true;
+}
+
+}  // namespace
+}  // namespace agri_fly
+
 int main(int argc, char** argv) {
   ros::init(argc, argv, "mission_manager");
   ros::NodeHandle nh, pnh("~");
   try {
     agri_fly::MissionManagerNode node(nh, pnh);
+    bool dataset_closed = false;
+    const ros::Subscriber dataset_sub = nh.subscribe<std_msgs::UInt32>(
+        "dataset/closed", 1, [&dataset_closed](const std_msgs::UInt32::ConstPtr&) { dataset_closed = true; });
     while (ros::ok() && !node.finished()) {
       ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.05));
       node.writeReportWhenDue();
     }
+    agri_fly::waitForDataset(dataset_sub, dataset_closed, 120.0);
+    if (node.finished() && node.exitCode() == 0) agri_fly::askRoslaunchToShutDown();
     return node.exitCode();
   } catch (const std::exception& e) {
     ROS_FATAL("mission_manager: %s", e.what());

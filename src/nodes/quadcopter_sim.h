@@ -257,8 +257,14 @@ class QuadcopterSimNode {
       }
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();
       if (waited > next_log) {
-        ROS_WARN("quadcopter_sim: waiting to start: %s", missing ? ("no acknowledgement from " + *missing).c_str()
-                                                                 : "no rotor command publisher / imu subscriber yet");
+        // Nodes building their scene take tens of seconds: expected, so info until half the
+        // time-out has gone, a warning after.
+        const std::string what = missing ? "no acknowledgement from " + *missing : "no rotor command publisher / imu subscriber yet";
+        if (waited < 0.5 * config_.timeout_s) {
+          ROS_INFO("quadcopter_sim: waiting to start (%.0f s): %s", waited, what.c_str());
+        } else {
+          ROS_WARN("quadcopter_sim: waiting to start (%.0f s of %.0f): %s", waited, config_.timeout_s, what.c_str());
+        }
         next_log += 5.0;
       }
       if (waited > config_.timeout_s) {

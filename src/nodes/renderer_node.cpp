@@ -19,6 +19,7 @@
 #include <std_msgs/UInt32.h>
 
 #include <algorithm>
+#include <csignal>
 #include <chrono>
 #include <map>
 #include <unordered_set>
@@ -158,8 +159,13 @@ class RendererNode {
                c.effects.any() ? ", sensor effects on" : "");
     }
     if (!s_.dataset_dir.empty()) {
-      dataset_ = std::make_unique<DatasetWriter>(s_.dataset_dir, sceneCategoryResolver(*scene_, s_.models_dir));
+      DatasetWriterParams params;
+      params.annotate = s_.config.dataset_annotate;
+      dataset_ = std::make_unique<DatasetWriter>(s_.dataset_dir, sceneCategoryResolver(*scene_, s_.models_dir), params);
       ROS_INFO("renderer: writing a COCO dataset to %s", s_.dataset_dir.c_str());
+      // Latched once the dataset is complete: the mission manager waits for it before it ends
+      // the launch, so that no shutdown cuts a write short.
+      dataset_closed_pub_ = nh_.advertise<std_msgs::UInt32>("dataset/closed", 1, /*latch=*/true);
     }
     ack_pub_ = nh_.advertise<agri_fly::LockstepAck>("lockstep/ack", 100);
     fruits_pub_ = nh_.advertise<std_msgs::UInt32>("dataset/fruits_imaged", 1, /*latch=*/true);
@@ -167,6 +173,14 @@ class RendererNode {
       ros::NodeHandle status_nh(nh_);
       status_nh.setCallbackQueue(&status_queue_);
       status_sub_ = status_nh.subscribe("mission/status", 1000, &RendererNode::onMissionStatus, this);
+      // Statuses are otherwise read only when a dataset frame is due; the final one must close
+      // the dataset although no frame follows it.
+      if (dataset_) {
+        final_status_timer_ = nh_.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) {
+          status_queue_.callAvailable();
+          if (mission_over_) closeDataset();
+        });
+      }
     }
     odom_sub_ = nh_.subscribe("ground_truth/odometry", 1000, &RendererNode::onOdometry, this,
                               ros::TransportHints().tcpNoDelay());
@@ -218,7 +232,7 @@ class RendererNode {
     const ros::Time stamp = tickToStamp(due.tick, tick_ns_);
     for (std::size_t index : due.cameras) {
       const CameraConfig& c = s_.config.cameras[index];
-      const bool capture = c.dataset && dataset_ && capturing(c.intrinsics.name, due.tick);
+      const bool capture = c.dataset && dataset_ && !dataset_closed_ && capturing(c.intrinsics.name, due.tick);
       if (!needed(index, capture)) continue;
       const Eigen::Isometry3d world_T_optical = world_T_base * c.baseToOptical();
       RenderRequest request;
@@ -396,14 +410,21 @@ class RendererNode {
   }
 
  public:
-  /// Writes what the dataset writer still holds; a failure is logged.
+  /// Writes what the dataset writer still holds and merges annotations.json, then publishes
+  /// dataset/closed (frames written). Idempotent; a failure is logged.
   void closeDataset() {
-    if (!dataset_) return;
+    if (!dataset_ || dataset_closed_) return;
+    dataset_closed_ = true;
+    final_status_timer_.stop();
     try {
       dataset_->close();
+      ROS_INFO("renderer: dataset complete: %zu frames in %s", dataset_->frameCount(), s_.dataset_dir.c_str());
     } catch (const std::exception& e) {
       ROS_ERROR("renderer: dataset: %s", e.what());
     }
+    std_msgs::UInt32 frames;
+    frames.data = static_cast<std::uint32_t>(dataset_->frameCount());
+    dataset_closed_pub_.publish(frames);
   }
 
  private:
@@ -417,7 +438,9 @@ class RendererNode {
   std::vector<CameraTopics> topics_;
   std::vector<double> rates_;
   std::unique_ptr<DatasetWriter> dataset_;
-  ros::Publisher ack_pub_, fruits_pub_;
+  bool dataset_closed_ = false;
+  ros::WallTimer final_status_timer_;
+  ros::Publisher ack_pub_, fruits_pub_, dataset_closed_pub_;
   ros::CallbackQueue status_queue_;
   ros::Subscriber status_sub_;
   std::map<std::uint64_t, agri_fly::MissionStatus::ConstPtr> statuses_;  // stamp [ns] ->
@@ -436,6 +459,9 @@ class RendererNode {
 
 int main(int argc, char** argv) {
   ros::init(argc, argv, "renderer");
+  // roslaunch escalates to SIGTERM when a node outlives its SIGINT timeout: shut down the same
+  // way (the dataset is closed below) instead of dying on the default action.
+  std::signal(SIGTERM, [](int) { ros::requestShutdown(); });
   ros::NodeHandle nh, pnh("~");
   std::unique_ptr<agri_fly::RendererNode> node;
   try {

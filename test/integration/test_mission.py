@@ -44,6 +44,10 @@ def test_orchard_mission_completes_and_its_bag_analyses(ros_env, tmp_path):
     assert report["min_clearance_m"] > 0.0
     # Flew the corridor: at least the straight-line distance start -> waypoints (1.5 m up and down).
     assert report["path_length_m"] > (55.0 - -4.0) + 2 * 1.5
+    # A success ends quietly: no roslaunch banner for the mission manager, no URDF inertia warning.
+    output = result.stdout + result.stderr
+    assert "REQUIRED process" not in output, output[-3000:]
+    assert "has an inertia specified" not in output
 
     bag = run / "mission.bag"
     info = subprocess.run(["rosbag", "info", "--yaml", str(bag)], capture_output=True, text=True, env=ros_env)
