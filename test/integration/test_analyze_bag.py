@@ -1,7 +1,8 @@
 """scripts/analyze_bag on synthetic bags with closed-form answers, and its pure functions.
 
 The bag: 10 s of straight flight along +x at 1.5 m/s, 2 m up (ground truth at 100 Hz); the estimate
-is the truth offset by (0.3, -0.4, 0) (|offset| 0.5 m); the trajectories put the reference 0.2 m to
+is the truth offset by (0.3, -0.4, 0) (|offset| 0.5 m) once the estimator has aligned at 1 s (before,
+it reports initialising and publishes its guess, the origin, metres away); the trajectories put the reference 0.2 m to
 the side of the flown line, switching plans in the controller's way (a queued plan superseded, an
 invalid one ignored); the clearance is 0.4 + 0.1 (t - 6.2)^2 (minimum 0.4 m at 6.2 s).
 
@@ -34,6 +35,7 @@ SCRIPT = REPO / "scripts" / "analyze_bag"
 SPEED = 1.5
 DURATION = 10.0
 OFFSET = np.array([0.3, -0.4, 0.0])
+SETTLE = 1.0  # the estimator reports initialising before this [s]
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
@@ -49,7 +51,7 @@ def agri_fly_message(name):
 
 
 MSG = {name: agri_fly_message(name) for name in ("Trajectory", "MissionStatus", "Collision", "PlantArray",
-                                                 "Clearance")}
+                                                 "Clearance", "EstimatorStatus")}
 
 
 def new(type_name, **fields):
@@ -119,7 +121,14 @@ def write_bag(path, skip=()):
             t = k / 100.0
             write(bag, "ground_truth/odometry", odometry(t, truth_position(t)), t)
             sigma = 0.1 if k < 0.4 * (n + 1) else 0.5  # y offset 0.4 > 3 * 0.1: outside for the first 40 %
-            write(bag, "odometry", odometry(t, truth_position(t) + OFFSET, sigma), t)
+            settling = t < SETTLE
+            write(bag, "odometry", odometry(t, np.zeros(3) if settling else truth_position(t) + OFFSET,
+                                            3.0 if settling else sigma), t)
+        for t in (0.0, 0.5, SETTLE, 5.0):
+            status = new("EstimatorStatus", status=0 if t < SETTLE else 1,
+                         status_name="initialising" if t < SETTLE else "ok")
+            status.header.stamp = rospy.Time.from_sec(t)
+            write(bag, "estimator/status", status, t)
         for k in range(int(DURATION * 50) + 1):
             t = k / 50.0
             c = new("Clearance", clearance_m=0.4 + 0.1 * (t - 6.2) ** 2, distance_m=0.0, part_id=7)
@@ -179,8 +188,14 @@ def test_summary_matches_the_closed_form(full):
     assert s["mean_speed_mps"] == pytest.approx(SPEED)
     assert s["tracking_rmse_m"] == pytest.approx(0.2, abs=1e-9)
     assert s["tracking_max_error_m"] == pytest.approx(0.2, abs=1e-9)
+    # The settling phase (the origin guess, > 3 m off) is not in the error: it is the offset throughout.
+    assert s["estimation_start_s"] == pytest.approx(SETTLE)
+    assert s["estimation_settling_excluded_s"] == pytest.approx(SETTLE)
     assert s["estimation_rmse_m"] == pytest.approx(np.linalg.norm(OFFSET), abs=1e-9)
-    assert s["estimation_outside_3sigma_fraction"] == pytest.approx(0.4, abs=0.01)
+    assert s["estimation_max_error_m"] == pytest.approx(np.linalg.norm(OFFSET), abs=1e-9)
+    aligned = [k for k in range(1001) if k / 100.0 >= SETTLE]
+    outside = [k for k in aligned if k < 0.4 * 1001]
+    assert s["estimation_outside_3sigma_fraction"] == pytest.approx(len(outside) / len(aligned), abs=1e-9)
     assert s["min_clearance_m"] == pytest.approx(0.4, abs=1e-9)
     assert s["min_clearance_time_s"] == pytest.approx(6.2, abs=1e-6)
     assert s["min_clearance_part_id"] == 7
@@ -190,6 +205,7 @@ def test_summary_matches_the_closed_form(full):
     assert s["waypoints_source"] == "mission/goal"
     assert s["waypoints"] == [[5.0, 0.0, 2.0], [10.0, 0.0, 2.0], [15.0, 0.0, 2.0]]
     assert s["plants"] == 2 and s["scene"] == "test_row"
+    assert s["speed_limit_mps"] is None  # neither --mission nor a report.json beside the bag
     assert s["notes"] == []
 
 
@@ -203,6 +219,26 @@ def test_every_figure_is_a_png_and_the_markdown_has_the_numbers(full):
     assert "| path length | 15.00 m |" in md
     assert "| min clearance | 0.400 m at 6.20 s |" in md
     assert sorted(p.name for p in out.iterdir()) == sorted(names + ["summary.json", "summary.md"])
+
+
+def test_without_estimator_status_the_settling_is_in_the_error_and_a_note_says_so(tmp_path):
+    bag = write_bag(tmp_path / "flight.bag", skip=("estimator/status",))
+    result = run(bag, "--out", tmp_path / "out")
+    assert result.returncode == 0, result.stderr
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert s["estimation_start_s"] is None
+    # The last guess before alignment (at the origin) is the farthest from the vehicle.
+    assert s["estimation_max_error_m"] == pytest.approx(np.linalg.norm(truth_position(SETTLE - 0.01)), abs=1e-9)
+    assert any("estimator/status" in n for n in s["notes"])
+
+
+def test_the_speed_limit_comes_from_the_report_beside_the_bag(tmp_path):
+    bag = write_bag(tmp_path / "flight.bag")
+    (tmp_path / "report.json").write_text(json.dumps({"success": True, "max_speed_mps": 1.2}))
+    result = run(bag, "--out", tmp_path / "out")
+    assert result.returncode == 0, result.stderr
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert (s["speed_limit_mps"], s["speed_limit_source"]) == (1.2, "report.json")
 
 
 def test_missing_topics_are_skipped_with_a_note(tmp_path):
