@@ -70,9 +70,12 @@
     <param name="scene" value="$(arg scene)"/>
   </node>
 
+  <arg name="camera_topics" if="$(arg record_cameras)"
+       value="front/image front/camera_info front/depth/image front/depth/camera_info left/image right/image chase/image"/>
+  <arg name="camera_topics" unless="$(arg record_cameras)" value=""/>
   <node if="$(arg record)" pkg="agri_fly" type="record_bag" name="record" output="log"
         args="-O $(arg run_dir)/mission.bag ground_truth/odometry odometry imu gps/fix command/rotor_speeds trajectory
-              mission/goal mission/status planner/diagnostics estimator/status collisions ground_truth/clearance
-              dataset/fruits_imaged scene/plants scene/parts tf tf_static"/>
+              mission/goal mission/status planner/diagnostics planner/markers estimator/status collisions
+              ground_truth/clearance dataset/fruits_imaged scene/plants scene/parts tf tf_static $(arg camera_topics)"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find agri_fly)/rviz/mission.rviz"/>
 </launch>

@@ -13,6 +13,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include <chrono>
+#include <filesystem>
 #include <memory>
 
 #include "agri_fly/common/config_error.h"
@@ -20,6 +21,7 @@
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/scene/scene.h"
 #include "agri_fly/scene/scene_export.h"
+#include "agri_fly/scene/scene_params.h"
 #include "ros_conversions.h"
 #include "startup_failure.h"
 
@@ -104,8 +106,11 @@ void appendPart(const Part& p, agri_fly::PlantParts* m) {
 
 class SceneManager {
  public:
-  SceneManager(ros::NodeHandle& nh, ros::NodeHandle& pnh, SceneManagerParams params, Scene scene)
-      : params_(std::move(params)), scene_(std::move(scene)) {
+  SceneManager(ros::NodeHandle& nh, ros::NodeHandle& pnh, SceneManagerParams params, Scene scene,
+               const std::string& scene_file)
+      : params_(std::move(params)), scene_(std::move(scene)),
+        scene_file_(std::filesystem::absolute(scene_file).lexically_normal().string()),
+        scene_file_digest_(sceneFileDigest(scene_file)) {
     const auto t0 = std::chrono::steady_clock::now();
     buildPartMessages();
     plants_pub_ = nh.advertise<agri_fly::PlantArray>("scene/plants", 1, true);
@@ -158,6 +163,8 @@ class SceneManager {
     msg.header = header();
     msg.scene = scene_.params().name;
     msg.seed = scene_.params().seed;
+    msg.scene_file = scene_file_;
+    msg.scene_file_digest = scene_file_digest_;
     msg.part_count = static_cast<std::uint32_t>(scene_.parts().size());
     for (const PlacedPlant& p : scene_.plants()) msg.plants.push_back(toPlantInfo(p));
     for (const PlacedPlant& p : scene_.fixtures()) msg.fixtures.push_back(toPlantInfo(p));
@@ -273,6 +280,7 @@ class SceneManager {
   }
 
   SceneManagerParams params_;
+  std::string scene_file_, scene_file_digest_;  // recorded in bags: replay.launch rebuilds from them
   Scene scene_;
   std::vector<agri_fly::PlantParts> part_messages_;
   ros::Publisher plants_pub_, parts_pub_, markers_pub_;
@@ -305,7 +313,7 @@ int main(int argc, char** argv) {
     Scene scene(scene_params, PlantFactory(models_dir));
     ROS_INFO("scene_manager: built '%s' from %s in %.2f s", scene_params.name.c_str(), path.c_str(),
              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    manager = std::make_unique<SceneManager>(nh, pnh, params, std::move(scene));
+    manager = std::make_unique<SceneManager>(nh, pnh, params, std::move(scene), path);
   } catch (const ConfigError& e) {
     ROS_FATAL("scene_manager: %s", e.what());
     return agri_fly::startupFailure();

@@ -2,7 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 
 #include "agri_fly/common/config_error.h"
 #include "agri_fly/common/yaml_reader.h"
@@ -285,6 +288,22 @@ std::vector<std::string> sceneNames(const std::string& scenes_dir) {
     if (e.is_regular_file() && e.path().extension() == ".yaml") names.push_back(e.path().stem().string());
   std::sort(names.begin(), names.end());
   return names;
+}
+
+std::string sceneFileDigest(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(path, "", "cannot read the scene file");
+  std::uint64_t hash = 0xcbf29ce484222325ull;  // FNV-1a 64 offset basis and prime
+  char buffer[4096];
+  while (in.read(buffer, sizeof(buffer)) || in.gcount() > 0) {
+    for (std::streamsize i = 0; i < in.gcount(); ++i) {
+      hash ^= static_cast<unsigned char>(buffer[i]);
+      hash *= 0x100000001b3ull;
+    }
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(hash));
+  return std::string("fnv1a64:") + hex;
 }
 
 std::string resolveScenePath(const std::string& name_or_path, const std::string& scenes_dir) {

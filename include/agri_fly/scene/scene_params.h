@@ -110,6 +110,11 @@ SceneParams loadSceneParams(const YamlReader& scene_file);
 /// .yaml suffix is a path. Throws ConfigError when the file does not exist (listing known scenes).
 std::string resolveScenePath(const std::string& name_or_path, const std::string& scenes_dir);
 
+/// Digest of a scene file's bytes: "fnv1a64:" + the 64-bit FNV-1a hash in 16 lower-case hex
+/// digits. Recorded with the scene (scene/plants) so that a replay can tell the file changed.
+/// Throws ConfigError naming the path when it cannot be read.
+std::string sceneFileDigest(const std::string& path);
+
 /// Scene names (file stems) in scenes_dir, sorted.
 std::vector<std::string> sceneNames(const std::string& scenes_dir);
 

@@ -131,6 +131,18 @@ TEST(SceneParams, ResolvesNamesAndListsKnownScenesWhenMissing) {
   }
 }
 
+TEST(SceneParams, FileDigestIsFnv1a64OfTheBytes) {
+  const std::string dir = ::testing::TempDir();
+  // Published FNV-1a 64 test vectors: "" and "foobar".
+  for (const auto& [text, digest] : {std::pair<std::string, std::string>{"", "fnv1a64:cbf29ce484222325"},
+                                     {"foobar", "fnv1a64:85944171f73967e8"}}) {
+    const std::string path = dir + "/digest_test.yaml";
+    std::ofstream(path, std::ios::binary) << text;
+    EXPECT_EQ(sceneFileDigest(path), digest) << text;
+  }
+  EXPECT_THROW(sceneFileDigest(dir + "/no_such_scene.yaml"), ConfigError);
+}
+
 TEST(SceneParams, UnknownSpeciesInASceneListsTheValidOnes) {
   test_support::StickModels models;
   const PlantFactory factory = models.factory();
