@@ -15,6 +15,7 @@ agri_fly_add_gtest(test_render
   SOURCES ${PROJECT_SOURCE_DIR}/test/unit/render/test_renderer.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_sensor_effects.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_visibility_and_dataset.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/render/test_dataset_writer.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_camera_config.cpp
   DEPS agri_fly_render)
 
@@ -29,3 +30,10 @@ endif()
 
 # Benchmark: frames per second of the configured cameras, per-phase profile (scripts/bench_render).
 agri_fly_add_bench(render DEPS ${AGRI_FLY_RENDER_BENCH_DEPS} DEFINITIONS ${AGRI_FLY_RENDER_BENCH_DEFS})
+
+# rosrun agri_fly merge_dataset DIR: repair and merge a dataset an interrupted renderer left.
+add_executable(merge_dataset merge_dataset_main.cpp)
+target_link_libraries(merge_dataset agri_fly_render)
+if(NOT AGRI_FLY_CORE_ONLY)
+  install(TARGETS merge_dataset RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
