@@ -137,6 +137,19 @@ class MissionManagerNode {
   }
   int exitCode() const { return manager_.succeeded() ? 0 : 2; }
 
+  /// The launch is going down before the mission ended (Ctrl-C, a required node died, a wall-clock
+  /// time-out): the report says so, with everything measured up to the last tick.
+  void writeInterruptedReport() {
+    if (written_ || first_stamp_s_ < 0.0) return;
+    std::ostringstream why;
+    why << "interrupted at " << last_tick_s_ << " s (" << missionPhaseName(manager_.phase())
+        << "): the launch was shut down (Ctrl-C, a required node died, or a time-out) before the mission ended";
+    interrupted_ = why.str();
+    while (!truth_.empty() && truth_.back().stamp_s > last_tick_s_ + 1e-9) truth_.pop_back();
+    writeReport(last_tick_s_);
+  }
+
+
  private:
   static MissionManagerParams withAirframe(MissionManagerParams p, const ros::NodeHandle& pnh) {
     p.landing_gear_height_m = loadAirframeUrdf(ros_conversions::requiredParam(pnh, "airframe_urdf")).landing_gear_height_m;
@@ -265,6 +278,7 @@ class MissionManagerNode {
       in.consecutive_planner_fallbacks = consecutive_fallbacks_;
       in.planner_exhausted = planner_exhausted_;
       const MissionCommand c = manager_.tick(in);
+      last_tick_s_ = t;
       publish(c, msg->header.stamp);
       estimates_.erase(estimates_.begin());
       if (manager_.finished()) {
@@ -312,6 +326,8 @@ class MissionManagerNode {
   }
 
   void writeReport(double t) {
+    const bool success = manager_.succeeded() && interrupted_.empty();
+    const std::string reason = !interrupted_.empty() ? interrupted_ : success ? "landed" : manager_.abortReason();
     const double duration = manager_.startTime() >= 0.0 ? t - manager_.startTime() : 0.0;
     // Simulated over wall time from the first estimate to now: how fast the whole system ran.
     const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - first_wall_).count();
@@ -319,9 +335,9 @@ class MissionManagerNode {
     nlohmann::json report = {
         {"mission", spec_.name},
         {"max_speed_mps", spec_.max_speed_mps},  // the plots' speed limit (scripts/analyze_bag)
-        {"success", manager_.succeeded()},
-        {"reason", manager_.succeeded() ? "landed" : manager_.abortReason()},
-        {"end_reason", missionEndCodeName(manager_.endCode())},
+        {"success", success},
+        {"reason", reason},
+        {"end_reason", interrupted_.empty() ? missionEndCodeName(manager_.endCode()) : "interrupted"},
         {"planner_fallback_frames", fallback_frames_},
         {"route_goals_passed", manager_.intermediateGoalsPassed()},
         {"route_problem", manager_.routeProblem()},
@@ -345,7 +361,7 @@ class MissionManagerNode {
     std::ostringstream md;
     md << "# Mission report: " << spec_.name << "\n\n"
        << "| | |\n|---|---|\n"
-       << "| result | " << (manager_.succeeded() ? "success" : "FAILED: " + manager_.abortReason()) << " |\n"
+       << "| result | " << (success ? "success" : "FAILED: " + reason) << " |\n"
        << "| waypoints | " << manager_.waypointsReached() << " of " << spec_.waypoints.size() << " |\n"
        << "| collisions | " << collisions_ << " |\n"
        << "| duration | " << duration << " s |\n"
@@ -359,8 +375,7 @@ class MissionManagerNode {
     md << " |\n"
        << "| fruits imaged | " << fruits_imaged_ << " |\n";
     writeFileAtomically(run_dir_ + "/report.md", md.str());
-    ROS_INFO("mission_manager: %s; report %s/report.json", manager_.succeeded() ? "success" : "FAILED",
-             run_dir_.c_str());
+    ROS_INFO("mission_manager: %s; report %s/report.json", success ? "success" : "FAILED", run_dir_.c_str());
     written_ = true;
   }
 
@@ -389,6 +404,8 @@ class MissionManagerNode {
   std::uint32_t min_clearance_part_ = 0;
   std::uint32_t fruits_imaged_ = 0;
   double first_stamp_s_ = -1.0;
+  double last_tick_s_ = 0.0;      // the newest mission tick [s]
+  std::string interrupted_;       // why the report was written before the mission ended
   std::chrono::steady_clock::time_point first_wall_;  // distinct fruits annotated in the dataset (renderer)
   std::string last_collision_;
   int consecutive_fallbacks_ = 0;
@@ -447,6 +464,10 @@ int main(int argc, char** argv) {
     while (ros::ok() && !node.finished()) {
       ros::getGlobalCallbackQueue()->callAvailable(ros::WallDuration(0.05));
       node.writeReportWhenDue();
+    }
+    if (!node.finished()) {
+      node.writeInterruptedReport();
+      return 2;
     }
     agri_fly::waitForDataset(dataset_sub, dataset_closed, 120.0);
     if (node.finished() && node.exitCode() == 0) agri_fly::askRoslaunchToShutDown();

@@ -1,6 +1,9 @@
 """The built-in autonomy flies what users write: every shipped scene mission, a row switch from a
 start facing the wrong way, and a user's C++ planner loaded by class name (navigation-only cameras)."""
 import json
+import signal
+import subprocess
+import time
 
 import pytest
 
@@ -44,16 +47,34 @@ def test_cpp_planner_plugin_swaps_in(ros_env, tmp_path):
     assert "agri_fly/LinePlanner" in result.stdout  # the node says which planner it loaded
 
 
-def test_mission_through_an_aisle_too_narrow_is_refused_before_flight(ros_env, tmp_path):
-    # The aisle between two strawberry tables is ~1.2 m wide: narrower than the vehicle (0.75 m)
-    # plus margin. Refused at start-up, naming the file and the waypoint; nothing flies.
-    spec = {"name": "strawberry_aisle", "scene": "greenhouse",
-            "start": {"position": [-2.0, 1.75, 0.0], "yaw_deg": 0.0}, "takeoff_altitude_m": 1.5,
-            "waypoints": [{"position": [8.0, 1.75, 1.5]}, {"position": [16.0, 1.75, 1.5]}]}
-    path = tmp_path / "aisle.json"
+def test_mission_to_a_walled_in_waypoint_is_refused_before_flight(ros_env, tmp_path):
+    # The waypoint stands 3 m clear of everything, but four benches wall it in: no route keeps the
+    # vehicle plus margin clear of them. Refused at start-up, naming the file and the waypoint.
+    scene = REPO / "test/fixtures/scenes/walled_plot.yaml"
+    spec = {"name": "walled", "scene": "walled_plot", "start": {"position": [-9.0, 0.0, 0.0], "yaw_deg": 0.0},
+            "takeoff_altitude_m": 1.0, "waypoints": [{"position": [0.0, 0.0, 1.0]}]}
+    path = tmp_path / "walled.json"
     path.write_text(json.dumps(spec))
-    result, report = mission(ros_env, tmp_path / "run", *NAV, "scene:=greenhouse", f"mission:={path}", timeout=300)
+    result, report = mission(ros_env, tmp_path / "run", *NAV, f"scene:={scene}", f"mission:={path}", timeout=300)
     assert report is None
     out = result.stdout + result.stderr
     assert f"{path}: waypoints[0]: no route" in out, out[-3000:]
-    assert "narrower than the vehicle plus margin" in out
+    assert "narrower than the vehicle plus margin, or walled in" in out
+
+
+def test_ctrl_c_mid_mission_still_writes_a_report(ros_env, tmp_path):
+    run = tmp_path / "run"
+    launch = subprocess.Popen(["roslaunch", "-p", ros_env["AGRI_FLY_TEST_PORT"], "agri_fly", "orchard_mission.launch",
+                               f"run_dir:={run}", f"mission:={SHORT}", *NAV], env=ros_env, stdin=subprocess.DEVNULL,
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    deadline = time.time() + 600
+    for line in launch.stdout:  # until the vehicle is on its way
+        if "flying to waypoint 1" in line or time.time() > deadline:
+            break
+    launch.send_signal(signal.SIGINT)  # what Ctrl-C sends
+    launch.communicate(timeout=120)
+    report = json.loads((run / "report.json").read_text())
+    assert report["success"] is False
+    assert report["end_reason"] == "interrupted"
+    assert "flying" in report["reason"]
+    assert report["simulated_s"] > 0 and (run / "ground_truth.csv").stat().st_size > 0
