@@ -135,8 +135,10 @@ ConfigSchema camerasSchema() {
       .boolean("frustum_culling").boolean("level_of_detail").integer("llvmpipe_threads").number("lod_distance_scale")
       .number("cull_cell_size_m").integer("raster_flush_triangles").mapList("thinned_lods", thinned);
   ConfigSchema s;
+  ConfigSchema dataset;
+  dataset.strings("annotate");
   s.number("tick_s", ConfigRange::positive()).integer("seed", ConfigRange::nonNegative()).map("renderer", renderer)
-      .mapList("cameras", camera).required();
+      .map("dataset", dataset).mapList("cameras", camera).required();
   return s;
 }
 }  // namespace

@@ -105,9 +105,11 @@ class DepthPlannerInputs(unittest.TestCase):
             assert trajs[-1].source == "row_planner", "the source is the node's name (lockstep acks use it)"
             assert not trajs[-1].is_fallback, "frame %d (%s) fell back: %s" % (i, enc, diags[-1].fallback_reason)
             assert abs((trajs[-1].start_time - t).to_sec() - 0.02) < 1e-6
-        seg = trajs[-1].segments[0]
-        T = seg.duration_s
-        end = [float(fa.polynomial(ax, T)) for ax in (seg.x, seg.y, seg.z)]
+        # The plan may come in pieces (the yaw turn ends before the position does): its end is the
+        # last segment's.
+        seg, last = trajs[-1].segments[0], trajs[-1].segments[-1]
+        T = sum(s.duration_s for s in trajs[-1].segments)
+        end = [float(fa.polynomial(ax, last.duration_s)) for ax in (last.x, last.y, last.z)]
         start = [ax[0] for ax in (seg.x, seg.y, seg.z)]
         print("trajectory world start %s end %s over %.2f s" % (["%.2f" % v for v in start], ["%.2f" % v for v in end], T))
         assert abs(start[0]) < 0.05 and abs(start[2] - 1.5) < 0.05, "starts at the vehicle (reference continuity)"
