@@ -4,6 +4,8 @@
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "startup_failure.h"
+
 #include <memory>
 #include <thread>
 
@@ -27,6 +29,7 @@ class QuadcopterSimNodelet : public nodelet::Nodelet {
                                                             sim_node::loadConfig(getPrivateNodeHandle()));
     } catch (const std::exception& e) {
       NODELET_FATAL("quadcopter_sim: %s", e.what());
+      agri_fly::startupFailure();  // lingers: roslaunch may still be starting other nodes
       ros::shutdown();
       return;
     }
@@ -95,6 +98,7 @@ class VehicleNodelet : public nodelet::Nodelet {
                                                                       controller_node::loadConfig(controller_pnh));
     } catch (const std::exception& e) {
       NODELET_FATAL("vehicle: %s", e.what());
+      agri_fly::startupFailure();  // lingers: roslaunch may still be starting other nodes
       ros::shutdown();
       return;
     }
