@@ -27,7 +27,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 
 set(AGRI_FLY_MESSAGE_DEPS std_msgs geometry_msgs sensor_msgs nav_msgs visualization_msgs)
-set(AGRI_FLY_ROS_COMPONENTS roscpp roslib rosbag tf2 tf2_ros tf2_eigen cv_bridge image_transport nodelet pluginlib
+set(AGRI_FLY_ROS_COMPONENTS roscpp roslib rosbag topic_tools tf2 tf2_ros tf2_eigen cv_bridge image_transport nodelet pluginlib
     message_generation ${AGRI_FLY_MESSAGE_DEPS})
 
 if(NOT AGRI_FLY_CORE_ONLY)

@@ -19,6 +19,7 @@
   <depend>roscpp</depend>
   <depend>roslib</depend>
   <depend>rosbag</depend>
+  <depend>topic_tools</depend>
   <depend>std_msgs</depend>
   <depend>geometry_msgs</depend>
   <depend>sensor_msgs</depend>

@@ -13,6 +13,10 @@
   <arg name="run_dir" default="$(env HOME)/.ros/agri_fly/runs/figure8"/>
   <arg name="figure8_config" default="$(find agri_fly)/config/figure8.yaml"/>
 
+  <arg name="record_start_gate" value=", record" if="$(arg record)"/>
+  <arg name="record_start_gate" value="" unless="$(arg record)"/>
+  <arg name="record_requirement" value=", {source: record, rate_hz: 10.0, latency_s: 1.0}" if="$(arg record)"/>
+  <arg name="record_requirement" value="" unless="$(arg record)"/>
   <include file="$(find agri_fly)/launch/vehicle.launch">
     <arg name="airframe" value="$(arg airframe)"/>
     <arg name="seed" value="$(arg seed)"/>
@@ -20,9 +24,9 @@
     <arg name="lockstep" value="$(arg lockstep)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="nodelets" value="$(arg nodelets)"/>
-    <arg name="start_gate" value="[controller, figure8_mission]"/>
-    <!-- The recorder may lag at most 1 s of simulated time: nothing it records is ever dropped. -->
-    <arg name="lockstep_requirements" value="[{source: figure8_mission/recorded, rate_hz: 10.0, latency_s: 1.0}]"/>
+    <arg name="start_gate" value="[controller, figure8_mission $(arg record_start_gate)]"/>
+    <!-- The recorders may lag at most 1 s of simulated time: nothing they record is ever dropped. -->
+    <arg name="lockstep_requirements" value="[{source: figure8_mission/recorded, rate_hz: 10.0, latency_s: 1.0} $(arg record_requirement)]"/>
   </include>
 
   <node pkg="agri_fly" type="figure8_mission" name="figure8_mission" output="screen" required="true">
@@ -31,8 +35,8 @@
     <param name="run_dir" value="$(arg run_dir)"/>
   </node>
 
-  <node if="$(arg record)" pkg="agri_fly" type="record_bag" name="record" output="log"
-        args="-O $(arg run_dir)/figure8.bag ground_truth/odometry odometry imu gps/fix gps/velocity command/rotor_speeds trajectory collisions tf tf_static"/>
+  <node if="$(arg record)" pkg="agri_fly" type="bag_recorder" name="record" output="log" required="true"
+        args="-O $(arg run_dir)/figure8.bag --ack record ground_truth/odometry odometry imu gps/fix gps/velocity command/rotor_speeds trajectory collisions tf tf_static"/>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find agri_fly)/rviz/figure8.rviz"/>
 </launch>

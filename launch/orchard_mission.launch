@@ -34,6 +34,12 @@
   <!-- Lockstep: the simulator waits for every rendered frame, every planner answer (received by the
        controller), every mission tick (goal received by the planner, trajectory by the controller);
        rates and latencies are the timing contract's roles (docs/configuration.md). -->
+  <!-- The recorder (src/nodes/bag_recorder_node.cpp) is a lockstep participant: the simulator stays
+       at most 1 s of simulated time ahead of it, so a fast run drops nothing from the bag. -->
+  <arg name="record_start_gate" value=", record" if="$(arg record)"/>
+  <arg name="record_start_gate" value="" unless="$(arg record)"/>
+  <arg name="record_requirement" value=", {source: record, rate_hz: 10.0, latency_s: 1.0}" if="$(arg record)"/>
+  <arg name="record_requirement" value="" unless="$(arg record)"/>
   <include file="$(find agri_fly)/launch/vehicle.launch">
     <arg name="airframe" value="$(arg airframe)"/>
     <arg name="seed" value="$(arg seed)"/>
@@ -44,12 +50,12 @@
     <arg name="mission" value="$(arg mission)"/>
     <arg name="scene" value="$(arg scene)"/>
     <arg name="sim_required" value="true"/>
-    <arg name="start_gate" value="[controller, renderer, mission_manager, '$(arg planner)']"/>
+    <arg name="start_gate" value="[controller, renderer, mission_manager, '$(arg planner)' $(arg record_start_gate)]"/>
     <arg name="lockstep_requirements" value="[
       {source: renderer, timing: depth_frames},
       {source: 'controller/$(arg planner)', timing: plans},
       {source: controller/mission_manager, timing: mission_ticks},
-      {source: '$(arg planner)/goal', timing: goals}]"/>
+      {source: '$(arg planner)/goal', timing: goals} $(arg record_requirement)]"/>
   </include>
 
   <node pkg="agri_fly" type="renderer" name="renderer" output="screen" required="true">
@@ -83,8 +89,8 @@
   <arg name="camera_topics" if="$(arg record_cameras)"
        value="front/image front/camera_info front/depth/image front/depth/camera_info left/image right/image chase/image"/>
   <arg name="camera_topics" unless="$(arg record_cameras)" value=""/>
-  <node if="$(arg record)" pkg="agri_fly" type="record_bag" name="record" output="log"
-        args="-O $(arg run_dir)/mission.bag ground_truth/odometry odometry imu gps/fix command/rotor_speeds trajectory
+  <node if="$(arg record)" pkg="agri_fly" type="bag_recorder" name="record" output="log" required="true"
+        args="-O $(arg run_dir)/mission.bag --ack record ground_truth/odometry odometry imu gps/fix command/rotor_speeds trajectory
               mission/goal mission/status planner/diagnostics planner/markers estimator/status collisions
               ground_truth/clearance dataset/fruits_imaged scene/plants scene/parts tf tf_static $(arg camera_topics)"/>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find agri_fly)/rviz/mission.rviz"/>
