@@ -1,7 +1,7 @@
 agri_fly_add_module(common
   SOURCES yaml_reader.cpp config_schema.cpp package_paths.cpp timing_contract.cpp
           polynomial_trajectory.cpp geodetic.cpp tick_clock.cpp part.cpp triangle_mesh.cpp
-          atomic_file.cpp pinhole_intrinsics.cpp
+          atomic_file.cpp pinhole_intrinsics.cpp content_digest.cpp
   DEPS Eigen3::Eigen yaml-cpp)
 
 agri_fly_add_gtest(test_common

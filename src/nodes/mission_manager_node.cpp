@@ -159,7 +159,7 @@ class MissionManagerNode {
   // With a `scene` parameter, waypoints off the ground or in the wood stop the mission before it
   // starts (ConfigError naming the mission file and the waypoint).
   void checkAgainstScene(const ros::NodeHandle& pnh) {
-    const std::unique_ptr<Scene> scene = loadSceneParam(pnh);
+    const std::unique_ptr<Scene> scene = loadSceneParam(pnh, "mission_manager");
     if (!scene) return;
     std::string problem = checkMissionInScene(spec_, *scene, config_.scene_check);
     if (problem.empty() && config_.route) {

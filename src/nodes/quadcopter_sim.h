@@ -192,7 +192,7 @@ class QuadcopterSimNode {
   // With a `scene` parameter the vehicle sphere is checked against the scene's trunks, branches
   // and structures (the ground is the dynamics' own contact model).
   void loadSceneForCollisions(const ros::NodeHandle& pnh) {
-    scene_ = loadSceneParam(pnh);
+    scene_ = loadSceneParam(pnh, "quadcopter_sim");
     if (!scene_) return;
     sim_.setObstacleQuery([this](const Eigen::Vector3d& c, double r) -> std::optional<ObstacleContact> {
       const auto contact = scene_->sphereCollision(c.cast<float>(), static_cast<float>(r));
@@ -232,6 +232,9 @@ class QuadcopterSimNode {
         // Let the remaining subscriptions (e.g. the estimator's odometry to the controller) connect.
         ros::WallDuration(0.3).sleep();
         inputs_.callAvailable();
+        // scripts/bench_startup times the launch up to this line.
+        ROS_INFO("quadcopter_sim: start gate open after %.1f s: first tick",
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count());
         return true;
       }
       const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count();

@@ -38,6 +38,7 @@
 #include "agri_fly/render/sensor_effects.h"
 #include "agri_fly/scene/scene.h"
 #include "ros_conversions.h"
+#include "scene_param.h"
 #include "startup_failure.h"
 
 namespace agri_fly {
@@ -464,11 +465,9 @@ int main(int argc, char** argv) {
   std::unique_ptr<agri_fly::RendererNode> node;
   try {
     agri_fly::NodeSettings settings = agri_fly::loadSettings(pnh);
-    agri_fly::PlantFactory factory(settings.models_dir);
     std::optional<std::uint64_t> seed;
     if (settings.scene_seed >= 0) seed = static_cast<std::uint64_t>(settings.scene_seed);
-    auto scene = std::make_unique<agri_fly::Scene>(
-        agri_fly::Scene::load(settings.scene, settings.scenes_dir, factory, seed));
+    std::unique_ptr<agri_fly::Scene> scene = agri_fly::loadSceneLogged(pnh, "renderer", settings.scene, seed);
     node = std::make_unique<agri_fly::RendererNode>(nh, std::move(settings), std::move(scene));
   } catch (const agri_fly::ConfigError& e) {
     ROS_FATAL("renderer: %s", e.what());

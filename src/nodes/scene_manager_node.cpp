@@ -25,6 +25,7 @@
 #include "agri_fly/scene/scene_manager_config.h"
 #include "agri_fly/scene/scene_params.h"
 #include "ros_conversions.h"
+#include "scene_param.h"
 #include "startup_failure.h"
 
 namespace agri_fly {
@@ -269,19 +270,15 @@ int main(int argc, char** argv) {
     std::string config;
     if (pnh.getParam("config", config)) params = loadSceneManagerParams(YamlReader::fromFile(config));
     const std::string scene_arg = ros_conversions::requiredParam(pnh, "scene");
-    const std::string models_dir = packageDataPath("models", pnh.param<std::string>("models_dir", ""));
     const std::string scenes_dir = packageDataPath("scenes", pnh.param<std::string>("scenes_dir", ""));
     int seed = -1;
     pnh.param("seed", seed, -1);
     const std::string path = resolveScenePath(scene_arg, scenes_dir);
-    SceneParams scene_params = loadSceneParams(YamlReader::fromFile(path));
-    if (seed >= 0) scene_params.seed = static_cast<std::uint64_t>(seed);
-    scene_params.build_threads = params.build_threads;
-    const auto t0 = std::chrono::steady_clock::now();
-    Scene scene(scene_params, PlantFactory(models_dir));
-    ROS_INFO("scene_manager: built '%s' from %s in %.2f s", scene_params.name.c_str(), path.c_str(),
-             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    manager = std::make_unique<SceneManager>(nh, pnh, params, std::move(scene), path);
+    std::unique_ptr<Scene> scene =
+        loadSceneLogged(pnh, "scene_manager", scene_arg,
+                        seed >= 0 ? std::optional<std::uint64_t>(static_cast<std::uint64_t>(seed)) : std::nullopt,
+                        params.build_threads);
+    manager = std::make_unique<SceneManager>(nh, pnh, params, std::move(*scene), path);
   } catch (const ConfigError& e) {
     ROS_FATAL("scene_manager: %s", e.what());
     return agri_fly::startupFailure();

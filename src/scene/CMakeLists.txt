@@ -7,8 +7,27 @@ else()
   set(AGRI_FLY_ASSIMP_TARGET ${ASSIMP_LIBRARIES})
 endif()
 
+# The scene cache's key includes a digest of the code that builds scenes (scene_code_digest.h):
+# regenerated whenever one of these files changes.
+file(GLOB_RECURSE AGRI_FLY_SCENE_CODE CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/scene/*.cpp ${PROJECT_SOURCE_DIR}/src/scene/*.h
+     ${PROJECT_SOURCE_DIR}/src/plants/*.cpp ${PROJECT_SOURCE_DIR}/src/plants/*.h
+     ${PROJECT_SOURCE_DIR}/src/common/*.cpp
+     ${PROJECT_SOURCE_DIR}/include/agri_fly/scene/*.h ${PROJECT_SOURCE_DIR}/include/agri_fly/plants/*.h
+     ${PROJECT_SOURCE_DIR}/include/agri_fly/common/*.h)
+list(SORT AGRI_FLY_SCENE_CODE)
+string(REPLACE ";" "\n" AGRI_FLY_SCENE_CODE_LINES "${AGRI_FLY_SCENE_CODE}")
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/scene_code_files.txt "${AGRI_FLY_SCENE_CODE_LINES}\n")
+add_custom_command(OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/scene_code_digest.cpp
+  COMMAND ${CMAKE_COMMAND} -DLIST=${CMAKE_CURRENT_BINARY_DIR}/scene_code_files.txt -DROOT=${PROJECT_SOURCE_DIR}
+          -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/scene_code_digest.cpp -DFUNCTION=sceneCodeDigest
+          -P ${PROJECT_SOURCE_DIR}/cmake/code_digest.cmake
+  DEPENDS ${AGRI_FLY_SCENE_CODE} ${PROJECT_SOURCE_DIR}/cmake/code_digest.cmake
+  COMMENT "Digest of the scene-building code (scene cache key)")
+
 agri_fly_add_module(scene
   SOURCES scene_params.cpp scene_manager_config.cpp scene.cpp bvh.cpp scene_mesh_io.cpp scene_export.cpp
+          scene_cache.cpp ${CMAKE_CURRENT_BINARY_DIR}/scene_code_digest.cpp
   DEPS agri_fly_plants ${AGRI_FLY_ASSIMP_TARGET} nlohmann_json::nlohmann_json Threads::Threads)
 
 # The command-line tool wrapped by scripts/generate_scene, built by default.

@@ -15,6 +15,7 @@
 #include "agri_fly/scene/scene_mesh_io.h"
 #include "bvh.h"
 #include "geometry_queries.h"
+#include "scene_impl.h"
 #include "agri_fly/plants/structures.h"
 
 namespace agri_fly {
@@ -195,53 +196,44 @@ PlantGeometry buildStructure(const StructureParams& s) {
 
 }  // namespace
 
-struct Scene::Impl {
-  SceneParams params;
-  std::vector<PlacedPlant> plants;
-  std::vector<PlacedPlant> fixtures;
-  std::vector<Part> parts;
-  std::vector<SceneChunk> chunks;
-  std::vector<Capsule> capsules;
-  /// Per-chunk triangle BVHs, built on first use (a scene that is only rendered never pays
-  /// for them) or all at once by buildIndices(); call_once keeps concurrent queries safe.
-  mutable std::vector<Bvh> chunk_bvh;
-  mutable std::unique_ptr<std::once_flag[]> chunk_bvh_once;
-  Bvh top_bvh;
-  Bvh structure_top_bvh;                    ///< over structure chunks only: sphere tests skip plants
-  std::vector<std::uint32_t> structure_chunks;  ///< chunk index of each structure_top_bvh primitive
-  Bvh capsule_bvh;
-  std::vector<Capsule> capsules_in_bvh_order;  ///< contiguous per leaf, for the sphere test
-  PartId ground_id = kNoPart;
-  Eigen::AlignedBox2f ground_extent;
+Scene::Scene(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 
-  const Bvh& chunkBvh(std::size_t c) const {
-    std::call_once(chunk_bvh_once[c], [&]() {
-      const TriangleMesh& m = chunks[c].lods[0];
-      std::vector<Eigen::AlignedBox3f> boxes(m.triangles.size());
-      for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-        const Eigen::Vector3i& tri = m.triangles[t];
-        boxes[t] = Eigen::AlignedBox3f(m.vertices_m[tri[0]]);
-        boxes[t].extend(m.vertices_m[tri[1]]);
-        boxes[t].extend(m.vertices_m[tri[2]]);
-      }
-      chunk_bvh[c] = Bvh(boxes);
-    });
-    return chunk_bvh[c];
+void Scene::Impl::index() {
+  Impl& s = *this;
+  // Spatial indices: a pure function of the chunks and capsules.
+  s.chunk_bvh.resize(s.chunks.size());
+  s.chunk_bvh_once = std::make_unique<std::once_flag[]>(s.chunks.size());
+  std::vector<Eigen::AlignedBox3f> chunk_boxes;
+  for (const auto& c : s.chunks) chunk_boxes.push_back(c.bounds);
+  s.top_bvh = Bvh(chunk_boxes, 1);
+  std::vector<Eigen::AlignedBox3f> structure_boxes;
+  for (std::uint32_t c = 0; c < s.chunks.size(); ++c) {
+    if (s.chunks[c].kind != PartType::kStructure) continue;
+    s.structure_chunks.push_back(c);
+    structure_boxes.push_back(s.chunks[c].bounds);
   }
-
-  bool soft(PartId id) const {
-    const PartType t = parts[id - 1].type;
-    return t == PartType::kLeaf || t == PartType::kFruit || t == PartType::kFlower;
+  s.structure_top_bvh = Bvh(structure_boxes, 1);
+  std::vector<Eigen::AlignedBox3f> capsule_boxes;
+  for (const auto& c : s.capsules) {
+    Eigen::AlignedBox3f box(c.a_m.cwiseMin(c.b_m), c.a_m.cwiseMax(c.b_m));
+    box.min().array() -= c.radius_m;
+    box.max().array() += c.radius_m;
+    capsule_boxes.push_back(box);
   }
-};
+  s.capsule_bvh = Bvh(capsule_boxes, 4);
+  for (std::uint32_t i : s.capsule_bvh.order()) s.capsules_in_bvh_order.push_back(s.capsules[i]);
+}
 
-Scene::Scene(const SceneParams& params, const PlantFactory& factory) : impl_(std::make_unique<Impl>()) {
+Scene::Scene(const SceneParams& params, const PlantFactory& factory, const SceneBuildProgress& progress)
+    : impl_(std::make_unique<Impl>()) {
   Impl& s = *impl_;
   throwIfInvalid(params.validate(), params.name + " (scene)");
   s.params = params;
   std::vector<PlannedObject> plan = planScene(params);
 
   // Phase 1: geometry of every object and LOD, in parallel (pure function of the plan).
+  std::mutex progress_mutex;
+  std::size_t built = 0;
   parallelFor(plan.size(), params.build_threads, [&](std::size_t i) {
     PlannedObject& o = plan[i];
     switch (o.kind) {
@@ -272,6 +264,10 @@ Scene::Scene(const SceneParams& params, const PlantFactory& factory) : impl_(std
       checkPlantGeometry(o.lods[l], o.species);
       if (o.lods[l].parts.size() != o.lods[0].parts.size())
         throw std::runtime_error(o.species + ": the part table must not depend on the level of detail");
+    }
+    if (progress) {
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      progress(++built, plan.size());
     }
   });
 
@@ -379,28 +375,7 @@ Scene::Scene(const SceneParams& params, const PlantFactory& factory) : impl_(std
     s.capsules.insert(s.capsules.end(), object_capsules[k].begin(), object_capsules[k].end());
   }
 
-  // Phase 4: spatial indices.
-  s.chunk_bvh.resize(s.chunks.size());
-  s.chunk_bvh_once = std::make_unique<std::once_flag[]>(s.chunks.size());
-  std::vector<Eigen::AlignedBox3f> chunk_boxes;
-  for (const auto& c : s.chunks) chunk_boxes.push_back(c.bounds);
-  s.top_bvh = Bvh(chunk_boxes, 1);
-  std::vector<Eigen::AlignedBox3f> structure_boxes;
-  for (std::uint32_t c = 0; c < s.chunks.size(); ++c) {
-    if (s.chunks[c].kind != PartType::kStructure) continue;
-    s.structure_chunks.push_back(c);
-    structure_boxes.push_back(s.chunks[c].bounds);
-  }
-  s.structure_top_bvh = Bvh(structure_boxes, 1);
-  std::vector<Eigen::AlignedBox3f> capsule_boxes;
-  for (const auto& c : s.capsules) {
-    Eigen::AlignedBox3f box(c.a_m.cwiseMin(c.b_m), c.a_m.cwiseMax(c.b_m));
-    box.min().array() -= c.radius_m;
-    box.max().array() += c.radius_m;
-    capsule_boxes.push_back(box);
-  }
-  s.capsule_bvh = Bvh(capsule_boxes, 4);
-  for (std::uint32_t i : s.capsule_bvh.order()) s.capsules_in_bvh_order.push_back(s.capsules[i]);
+  s.index();
 }
 
 void Scene::buildIndices(int threads) const {

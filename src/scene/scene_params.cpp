@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "agri_fly/common/config_error.h"
+#include "agri_fly/common/content_digest.h"
 #include "agri_fly/common/config_schema.h"
 #include "agri_fly/common/yaml_reader.h"
 
@@ -322,19 +323,9 @@ std::vector<std::string> sceneNames(const std::string& scenes_dir) {
 }
 
 std::string sceneFileDigest(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw ConfigError(path, "", "cannot read the scene file");
-  std::uint64_t hash = 0xcbf29ce484222325ull;  // FNV-1a 64 offset basis and prime
-  char buffer[4096];
-  while (in.read(buffer, sizeof(buffer)) || in.gcount() > 0) {
-    for (std::streamsize i = 0; i < in.gcount(); ++i) {
-      hash ^= static_cast<unsigned char>(buffer[i]);
-      hash *= 0x100000001b3ull;
-    }
-  }
-  char hex[17];
-  std::snprintf(hex, sizeof(hex), "%016llx", static_cast<unsigned long long>(hash));
-  return std::string("fnv1a64:") + hex;
+  ContentDigest digest;
+  if (!digest.addFile(path)) throw ConfigError(path, "", "cannot read the scene file");
+  return "fnv1a64:" + digest.hex();
 }
 
 std::string resolveScenePath(const std::string& name_or_path, const std::string& scenes_dir) {

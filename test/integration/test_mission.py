@@ -79,14 +79,26 @@ def test_orchard_mission_completes_and_its_bag_analyses(ros_env, tmp_path):
         assert (out / png).stat().st_size > 1000
 
 
+def scene_loads(output, scene):
+    """(built, read) counts of the nodes' "scene '<scene>' built / read from the cache" lines."""
+    return output.count(f"scene '{scene}' built in"), output.count(f"scene '{scene}' read from the cache in")
+
+
 def test_same_seed_same_mission_other_seed_differs(ros_env, tmp_path):
+    # A fresh scene cache: the first launch's four scene users (simulator, renderer, scene manager,
+    # mission manager) build the scene once and share it; every later launch reads it. Flight "b"
+    # (scene read from the cache) must be flight "a" (scene built) bit for bit.
+    env = dict(ros_env, AGRI_FLY_SCENE_CACHE=str(tmp_path / "scene_cache"))
+    scene = json.loads(SHORT.read_text())["scene"]
     digests = []
     # The vehicle as one nodelet (the default) and as separate processes fly the same flight.
     for name, seed, nodelets in (("a", 3, "true"), ("b", 3, "true"), ("c", 4, "true"), ("d", 3, "false")):
-        result, report = mission(ros_env, tmp_path / name, *NAV, f"mission:={SHORT}", f"seed:={seed}",
+        result, report = mission(env, tmp_path / name, *NAV, f"mission:={SHORT}", f"seed:={seed}",
                                  f"nodelets:={nodelets}")
         assert report and report["success"], result.stdout[-4000:]
         digests.append(digest(tmp_path / name / "ground_truth.csv"))
+        built, read = scene_loads(result.stdout + result.stderr, scene)
+        assert (built, read) == ((1, 3) if name == "a" else (0, 4)), (name, built, read, result.stdout[-3000:])
     assert digests[0] == digests[1]
     assert digests[0] != digests[2]
     assert digests[0] == digests[3]

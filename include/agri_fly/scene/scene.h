@@ -4,7 +4,9 @@
 // Same scene file + seed => identical scene in every process, whatever the thread count.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -54,10 +56,14 @@ struct RayHit {
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();  ///< unit, facing the ray origin
 };
 
+/// Called while a scene is built, from the builder's threads (one call at a time): objects
+/// (plants, structures, imports) whose geometry is built so far, of `total`.
+using SceneBuildProgress = std::function<void(std::size_t built, std::size_t total)>;
+
 class Scene {
  public:
   /// Builds the scene a file describes. Throws ConfigError for a bad scene file or species.
-  Scene(const SceneParams& params, const PlantFactory& factory);
+  Scene(const SceneParams& params, const PlantFactory& factory, const SceneBuildProgress& progress = {});
   /// Reads scenes_dir/<name>.yaml (or a path), optionally overriding its seed, and builds it.
   static Scene load(const std::string& name_or_path, const std::string& scenes_dir, const PlantFactory& factory,
                     std::optional<std::uint64_t> seed_override = std::nullopt);
@@ -107,6 +113,8 @@ class Scene {
 
  private:
   struct Impl;
+  friend class SceneCacheAccess;  // scene_cache.cpp: writes and reads a built scene
+  explicit Scene(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -1,5 +1,6 @@
 // bench_scene build <scene> [--models DIR] [--scenes DIR] [--threads N]
-//   -> "build_<scene>: <seconds> s" and "peak_rss_<scene>: <MB> MB"
+//   -> "build_<scene>: <seconds> s", "peak_rss_<scene>: <MB> MB" and the scene cache entry's size,
+//      write and read times ("cache_entry_<scene>: ...")
 // bench_scene queries <scene> [--n N] [...]
 //   -> sphere collision, woody distance and ray-cast queries per second on random points in the
 //      scene's flight volume (fixed seed), last line "bench_scene: <N> collision queries/s".
@@ -8,6 +9,8 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
+#include <optional>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -18,6 +21,7 @@
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/scene/scene.h"
+#include "agri_fly/scene/scene_cache.h"
 
 namespace {
 
@@ -70,8 +74,21 @@ int main(int argc, char** argv) {
       scene.buildIndices(params.build_threads);
       std::printf("index_build_%s: %.3f s (triangle BVHs, built lazily unless asked for)\n", name.c_str(), now() - t_index);
       std::printf("peak_rss_%s: %.0f MB\n", name.c_str(), peakRssMb());
+      // The scene cache's costs (scene_cache.h): what a node pays instead of building.
+      const std::string scene_file = resolveScenePath(scene_arg, packageDataPath("scenes", scenes_dir));
+      const std::string key = sceneCacheKey(scene_file, params, packageDataPath("models", models_dir));
+      const std::string entry = (std::filesystem::temp_directory_path() / ("bench_scene_" + key + ".scene")).string();
+      const double t_write = now();
+      writeSceneFile(scene, key, entry);
+      const double write_s = now() - t_write;
+      const double t_read = now();
+      const std::optional<Scene> read = readSceneFile(entry, key, params);
+      const double read_s = now() - t_read;
+      std::printf("cache_entry_%s: %.0f MB, written in %.3f s, read in %.3f s%s\n", name.c_str(),
+                  std::filesystem::file_size(entry) / 1e6, write_s, read_s, read ? "" : " (READ FAILED)");
+      std::filesystem::remove(entry);
       std::printf("build_%s: %.3f s\n", name.c_str(), build_s);
-      return 0;
+      return read ? 0 : 1;
     }
     const double t_index = now();
     scene.buildIndices(params.build_threads);
