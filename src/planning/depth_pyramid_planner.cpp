@@ -426,6 +426,7 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   near_field_depth_m_ = std::min(min_depth_m_ - params_.vehicle_radius_m, params_.near_field_max_depth_m);
   faceNormals(k, -0.5, k.width - 0.5, -0.5, k.height - 0.5, fov_normals_);
   fov_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, near_field_depth_m_);
+  local_fov_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, params_.near_field_max_depth_m);
   near_tiles_.clear();
   near_tile_ids_.clear();
   if (params_.local_near_field && near_field_depth_m_ < params_.near_field_max_depth_m) buildNearTiles(k);
@@ -605,31 +606,37 @@ bool DepthPyramidPlanner::cellOf(double x, double y, double z, int& cu, int& cv)
 }
 
 bool DepthPyramidPlanner::sectionFree(const Quintics& q, double t1, double t2) {
-  if (sectionFreeWithNearField(q, t1, t2, near_field_depth_m_, false)) return true;
+  const SectionVerdict global = sectionFreeWithNearField(q, t1, t2, near_field_depth_m_, false, true);
+  if (global == SectionVerdict::kFree) return true;
   // The near field bounded by the nearest pixel anywhere is shallower than it may be: try the
   // local one, proven against the tiles of observed points, down to its full depth.
   if (!params_.local_near_field || !(near_field_depth_m_ < params_.near_field_max_depth_m)) return false;
   const double z1 = evalQuintic(q.c[2], t1), z2 = evalQuintic(q.c[2], t2);
   if (!(std::min(z1, z2) < params_.near_field_max_depth_m)) return false;
-  return sectionFreeWithNearField(q, t1, t2, params_.near_field_max_depth_m, true);
+  // The pyramid part keeps its deep end, the seed a new pyramid grows from: if the first try got
+  // that far it already grew (or could not grow) that pyramid, and growing it again would scan
+  // the image for the same answer.
+  const bool may_build = global == SectionVerdict::kNearFieldBlocked;
+  return sectionFreeWithNearField(q, t1, t2, params_.near_field_max_depth_m, true, may_build) == SectionVerdict::kFree;
 }
 
-bool DepthPyramidPlanner::sectionFreeWithNearField(const Quintics& q, double t1, double t2, double nf, bool local) {
+DepthPyramidPlanner::SectionVerdict DepthPyramidPlanner::sectionFreeWithNearField(const Quintics& q, double t1,
+                                                                                  double t2, double nf, bool local,
+                                                                                  bool may_build) {
   SectionHull hull;
   const double* zc = q.c[2];
   const double z1 = evalQuintic(zc, t1), z2 = evalQuintic(zc, t2);
   // Near field: inside the field of view widened by near_field_margin_m (the start sits just
   // behind the camera), and shallower than every observed point minus the radius (global) or
   // at least the radius from each observed point (local).
-  const PyramidPlanes near_planes =
-      local ? pyramidPlanes(fov_normals_, -params_.near_field_margin_m, nf) : fov_planes_;
+  const PyramidPlanes& near_planes = local ? local_fov_planes_ : fov_planes_;
   auto near_free = [&](const SectionHull& h) {
     if (!sectionInside(h, near_planes)) return false;
     return !local || hullClearOfTiles(h.b, near_tile_ids_.data(), static_cast<int>(near_tile_ids_.size()), 4);
   };
   if (std::max(z1, z2) <= nf) {
     sectionHull(q, t1, t2, hull);
-    return near_free(hull);
+    return near_free(hull) ? SectionVerdict::kFree : SectionVerdict::kNearFieldBlocked;
   }
   double ta = t1, tb = t2;
   if (std::min(z1, z2) < nf) {
@@ -642,12 +649,16 @@ bool DepthPyramidPlanner::sectionFreeWithNearField(const Quintics& q, double t1,
       sectionHull(q, tc, t2, hull);
       tb = tc;
     }
-    if (!near_free(hull)) return false;
+    // Without building, the pyramid lookup changes nothing and costs a fraction of the tile
+    // bounds: try it first (the verdict is the same either way).
+    if (!may_build && !sectionInPyramids(q, ta, tb, false)) return SectionVerdict::kNotInPyramids;
+    if (!near_free(hull)) return SectionVerdict::kNearFieldBlocked;
+    if (!may_build) return SectionVerdict::kFree;
   }
-  return sectionInPyramids(q, ta, tb);
+  return sectionInPyramids(q, ta, tb, may_build) ? SectionVerdict::kFree : SectionVerdict::kNotInPyramids;
 }
 
-bool DepthPyramidPlanner::sectionInPyramids(const Quintics& q, double ta, double tb) {
+bool DepthPyramidPlanner::sectionInPyramids(const Quintics& q, double ta, double tb, bool may_build) {
   SectionHull hull;
   sectionHull(q, ta, tb, hull);
   const int deep = hull.b[2][0] > hull.b[2][5] ? 0 : 5;
@@ -677,7 +688,7 @@ bool DepthPyramidPlanner::sectionInPyramids(const Quintics& q, double ta, double
       }
     }
   }
-  if (n >= params_.max_pyramids) return false;
+  if (!may_build || n >= params_.max_pyramids) return false;
   const Eigen::Vector3d deepest(hull.b[0][deep], hull.b[1][deep], hull.b[2][deep]);
   // A pyramid grown from a seed that an existing pyramid already holds would cover much the same
   // free space the section just failed to fit in: skip the (image-scanning) build.

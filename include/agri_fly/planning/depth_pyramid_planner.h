@@ -206,11 +206,15 @@ class DepthPyramidPlanner {
 
  private:
   bool sectionFree(const detail::Quintics& trajectory, double t1, double t2);
+  /// Why a section was not proven free.
+  enum class SectionVerdict { kFree, kNearFieldBlocked, kNotInPyramids };
   /// The section with its part shallower than `near_depth_m` in the near field (local: proven by
-  /// the tile distance bounds) and the rest in an inflated pyramid.
-  bool sectionFreeWithNearField(const detail::Quintics& trajectory, double t1, double t2, double near_depth_m, bool local);
+  /// the tile distance bounds) and the rest in an inflated pyramid; `may_build`: a new pyramid may
+  /// be grown for it.
+  SectionVerdict sectionFreeWithNearField(const detail::Quintics& trajectory, double t1, double t2, double near_depth_m,
+                                          bool local, bool may_build);
   /// The pyramid part of a section (already split off the near field).
-  bool sectionInPyramids(const detail::Quintics& trajectory, double t1, double t2);
+  bool sectionInPyramids(const detail::Quintics& trajectory, double t1, double t2, bool may_build);
   /// True when every point of the hull lies at least the radius from every observed point of
   /// each near tile in `tiles` (indices into near_tiles_), subdividing up to `depth` times.
   bool hullClearOfTiles(const double (&b)[3][6], const int* tiles, int count, int depth) const;
@@ -228,6 +232,7 @@ class DepthPyramidPlanner {
   double near_field_depth_m_ = 0;  ///< sections below this depth are free of every observed point
   Eigen::Vector3d fov_normals_[4];
   detail::PyramidPlanes fov_planes_{};  ///< the near field: FOV widened by the margin, base at its depth
+  detail::PyramidPlanes local_fov_planes_{};  ///< the same, base at near_field_max_depth_m (local near field)
   int valid_pixels_ = 0;
   /// An image tile of observed points for the local near field: every point in it lies in the
   /// cone (axis, half-angle) at depth >= depth_m and range >= range_m.
