@@ -56,7 +56,8 @@ node:
   world_frame: world
   body_frame: base_link
   publish_tf: true
-  status_rate_hz: 10.0                    # estimator/status (also published on every health change)
+  status_rate_hz: 10.0                    # estimator/status on this grid of stamps and on every health change;
+                                          # a multiple of timing.yaml mission_rate_hz (the mission waits for it)
   # quadcopter_sim publishes gps/fix (NO_FIX in outages) on every GPS tick: hold each IMU message
   # until the fix of the GPS tick before it is in, so arrival order across topics cannot matter.
   gps_every_tick: true

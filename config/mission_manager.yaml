@@ -11,8 +11,6 @@ landed_speed_mps: 0.15
 max_consecutive_fallbacks: 900     # planner frames in a row without a plan before aborting (30 s: a backstop;
                                    # the built-in planner recovers, then reports 'exhausted')
 yaw_tolerance_deg: 15.0            # a waypoint with a yaw is reached when the heading is within this too
-estimator_ok_position_stddev_m: 1.5   # the estimate counts as usable below this position sigma
-estimator_diverged_position_stddev_m: 10.0
 # The route layer: goals inserted round row ends and through gaps, from the scene's layout (plant
 # positions and canopy widths, structures), never its leaves or branches (docs/mission.md).
 route: true

@@ -16,8 +16,6 @@ void checkMissionManagerConfig(const YamlReader& reader) {
       .number("ground_height_m")
       .number("landed_speed_mps", ConfigRange::positive())
       .integer("max_consecutive_fallbacks", ConfigRange::atLeast(1))
-      .number("estimator_ok_position_stddev_m", ConfigRange::positive())
-      .number("estimator_diverged_position_stddev_m", ConfigRange::positive())
       .number("planner_rate_hz", ConfigRange::nonNegative())
       .number("frame_tick_s", ConfigRange::positive())
       .number("min_waypoint_clearance_m", ConfigRange::nonNegative())

@@ -5,6 +5,7 @@
 // exits (a required node: the launch ends with it).
 #include <agri_fly/Clearance.h>
 #include <agri_fly/Collision.h>
+#include <agri_fly/EstimatorStatus.h>
 #include <agri_fly/MissionStatus.h>
 #include <agri_fly/PlannerDiagnostics.h>
 #include <agri_fly/Trajectory.h>
@@ -30,6 +31,7 @@
 #include "agri_fly/common/tick_clock.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/dynamics/airframe.h"
+#include "agri_fly/mission/estimator_health_source.h"
 #include "agri_fly/mission/flight_log.h"
 #include "agri_fly/mission/mission_manager.h"
 #include "agri_fly/mission/mission_manager_config.h"
@@ -45,7 +47,7 @@ namespace {
 
 struct MissionNodeConfig {
   MissionManagerParams manager;
-  double ok_stddev_m = 1.5, diverged_stddev_m = 10.0, planner_rate_hz = 30.0;
+  double planner_rate_hz = 30.0;
   double frame_tick_s = 0.002;  ///< base tick of the depth-frame schedule (the control period)
   double goal_latency_s = 0.05; ///< a tick waits for the diagnostics of frames at least this old
   MissionSceneCheckParams scene_check;
@@ -68,8 +70,6 @@ MissionNodeConfig loadConfig(const YamlReader& r, const TimingContract& timing =
   p.landed_speed_mps = r.getDouble("landed_speed_mps", p.landed_speed_mps);
   p.max_consecutive_fallbacks = r.getInt("max_consecutive_fallbacks", p.max_consecutive_fallbacks);
   p.yaw_tolerance_rad = r.getDouble("yaw_tolerance_deg", p.yaw_tolerance_rad * 180.0 / M_PI) * M_PI / 180.0;
-  c.ok_stddev_m = r.getDouble("estimator_ok_position_stddev_m", c.ok_stddev_m);
-  c.diverged_stddev_m = r.getDouble("estimator_diverged_position_stddev_m", c.diverged_stddev_m);
   const bool no_planner = r.has("planner_rate_hz") && r.getDouble("planner_rate_hz") == 0.0;
   c.planner_rate_hz = no_planner ? 0.0 : timing.agreed("depth_rate_hz", r, "planner_rate_hz");
   c.frame_tick_s = timing.agreed("tick_s", r, "frame_tick_s");
@@ -90,8 +90,6 @@ MissionNodeConfig loadConfig(const YamlReader& r, const TimingContract& timing =
     const auto colon = reason.find(": ");
     r.fail(reason.substr(0, colon), colon == std::string::npos ? reason : reason.substr(colon + 2));
   }
-  if (!(c.ok_stddev_m > 0.0) || !(c.diverged_stddev_m > c.ok_stddev_m))
-    r.fail("estimator_diverged_position_stddev_m", "must exceed estimator_ok_position_stddev_m > 0");
   if (!(c.planner_rate_hz >= 0.0)) r.fail("planner_rate_hz", "must be >= 0");
   return c;
 }
@@ -99,7 +97,7 @@ MissionNodeConfig loadConfig(const YamlReader& r, const TimingContract& timing =
 class MissionManagerNode {
  public:
   MissionManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
-      : ready_(nh, "mission_manager", [this] { return odometry_sub_.getNumPublishers() > 0; }),
+      : ready_(nh, "mission_manager", [this] { return inputsConnected(); }),
         spec_(loadMissionFile(ros_conversions::requiredParam(pnh, "mission"))),
         config_(loadConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config")),
                            ros_conversions::loadTimingContractParam())),
@@ -112,6 +110,8 @@ class MissionManagerNode {
     status_pub_ = nh.advertise<agri_fly::MissionStatus>("mission/status", 10, /*latch=*/true);
     path_pub_ = nh.advertise<nav_msgs::Path>("mission/flown_path", 1, /*latch=*/true);
     odometry_sub_ = nh.subscribe("odometry", 0, &MissionManagerNode::onOdometry, this, hints);
+    status_sub_ = nh.subscribe("estimator/status", 0, &MissionManagerNode::onEstimatorStatus, this, hints);
+    status_timer_ = nh.createWallTimer(ros::WallDuration(0.25), [this](const ros::WallTimerEvent&) { processReadyTicks(); });
     truth_sub_ = nh.subscribe("ground_truth/odometry", 0, &MissionManagerNode::onTruth, this, hints);
     diagnostics_sub_ = nh.subscribe("planner/diagnostics", 0, &MissionManagerNode::onDiagnostics, this, hints);
     collision_sub_ = nh.subscribe("collisions", 100, &MissionManagerNode::onCollision, this, hints);
@@ -190,6 +190,63 @@ class MissionManagerNode {
     min_clearance_part_ = msg->part_id;
   }
 
+  // Ready for the simulator once the estimate is connected, and the estimator's status too when
+  // anyone advertises it: every status from the first step on must arrive, or the health of the
+  // first ticks would depend on when the connection came up.
+  bool inputsConnected() const {
+    if (odometry_sub_.getNumPublishers() == 0) return false;
+    if (status_sub_.getNumPublishers() > 0) return true;
+    ros::master::V_TopicInfo topics;
+    if (!ros::master::getTopics(topics)) return false;
+    for (const ros::master::TopicInfo& t : topics)
+      if (t.name == status_sub_.getTopic()) return false;  // advertised, not connected yet
+    return true;
+  }
+
+  void onEstimatorStatus(const agri_fly::EstimatorStatus::ConstPtr& msg) {
+    status_track_.add(msg->header.stamp.toNSec(), static_cast<EstimatorHealth>(msg->status));
+    processReadyTicks();
+  }
+
+  // Whether the estimator's health at the tick is known: its own verdict (estimator/status) needs
+  // a status stamped at or after the tick; the fallback rule for an estimator without a status
+  // topic needs only the estimate.
+  bool estimatorHealthReady(const nav_msgs::Odometry& msg) {
+    if (!health_source_chosen_) {
+      // Chosen once, at the first tick: the start gate has waited for the status connection.
+      use_status_ = status_sub_.getNumPublishers() > 0 || !status_track_.empty();
+      health_source_chosen_ = true;
+      ROS_INFO("mission_manager: estimator health from %s", use_status_ ? "estimator/status"
+               : "the odometry covariance (nothing publishes estimator/status)");
+    }
+    const std::uint64_t stamp_ns = msg.header.stamp.toNSec();
+    if (!use_status_ || status_track_.healthAt(stamp_ns)) return true;
+    // The estimator reports at every stamp of its status schedule; a schedule that misses the
+    // mission ticks would stall the lockstep, so after a while the newest report is taken.
+    const auto now = std::chrono::steady_clock::now();
+    if (status_wait_stamp_ns_ != stamp_ns) {
+      status_wait_stamp_ns_ = stamp_ns;
+      status_wait_since_ = now;
+    }
+    if (now - status_wait_since_ < std::chrono::seconds(5)) return false;
+    ROS_WARN_THROTTLE(10.0, "mission_manager: no estimator/status stamped at or after the tick at %.3f s: using the "
+                      "newest before it (the estimator's node.status_rate_hz must be a multiple of the timing "
+                      "contract's mission_rate_hz)", msg.header.stamp.toSec());
+    return true;
+  }
+
+  // The health of a tick that estimatorHealthReady has cleared; call once per tick, in order.
+  EstimatorHealth estimatorHealth(const nav_msgs::Odometry& msg) {
+    if (!use_status_) {
+      const auto& c = msg.pose.covariance;
+      return covariance_health_.update(std::sqrt(std::max({c[0], c[7], c[14]})));
+    }
+    const std::uint64_t stamp_ns = msg.header.stamp.toNSec();
+    const EstimatorHealth health = status_track_.healthAt(stamp_ns).value_or(status_track_.latestAt(stamp_ns));
+    status_track_.dropBefore(stamp_ns);
+    return health;
+  }
+
   void onFruitsImaged(const std_msgs::UInt32::ConstPtr& msg) { fruits_imaged_ = std::max(fruits_imaged_, msg->data); }
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
@@ -264,15 +321,13 @@ class MissionManagerNode {
     while (!estimates_.empty() && report_due_s_ < 0.0) {
       const auto& [stamp_ns, msg] = *estimates_.begin();
       const double t = msg->header.stamp.toSec();
+      // The estimator's status first: diagnosticsReady consumes what it has counted.
+      if (!estimatorHealthReady(*msg)) return;  // its status will come (one at every mission tick)
       if (!diagnosticsReady(t)) return;  // its planner answers will come (lockstep contract)
       MissionInputs in;
       in.stamp_s = t;
       in.estimate = ros_conversions::fromOdometry(*msg);
-      const double sigma = std::sqrt(std::max({msg->pose.covariance[0], msg->pose.covariance[7], msg->pose.covariance[14]}));
-      in.health = sigma < config_.ok_stddev_m ? EstimatorHealth::kOk
-                  : sigma > config_.diverged_stddev_m && seen_ok_ ? EstimatorHealth::kDiverged
-                                                                  : EstimatorHealth::kInitialising;
-      seen_ok_ = seen_ok_ || in.health == EstimatorHealth::kOk;
+      in.health = estimatorHealth(*msg);
       in.collisions = collisions_;
       in.last_collision = last_collision_;
       in.consecutive_planner_fallbacks = consecutive_fallbacks_;
@@ -387,7 +442,7 @@ class MissionManagerNode {
   TickClock clock_{0.001};
   ros::Publisher goal_pub_, trajectory_pub_, status_pub_, path_pub_;
   nav_msgs::Path flown_path_;
-  ros::Subscriber odometry_sub_, truth_sub_, diagnostics_sub_, collision_sub_, clearance_sub_, fruits_sub_;
+  ros::Subscriber odometry_sub_, status_sub_, truth_sub_, diagnostics_sub_, collision_sub_, clearance_sub_, fruits_sub_;
   std::map<std::uint64_t, nav_msgs::Odometry::ConstPtr> estimates_;
   struct FrameAnswer {
     bool fallback = false;
@@ -409,7 +464,12 @@ class MissionManagerNode {
   std::chrono::steady_clock::time_point first_wall_;  // distinct fruits annotated in the dataset (renderer)
   std::string last_collision_;
   int consecutive_fallbacks_ = 0;
-  bool seen_ok_ = false;
+  CovarianceHealthRule covariance_health_;  // for an estimator without estimator/status
+  EstimatorStatusTrack status_track_;
+  bool health_source_chosen_ = false, use_status_ = false;
+  std::uint64_t status_wait_stamp_ns_ = 0;
+  std::chrono::steady_clock::time_point status_wait_since_;
+  ros::WallTimer status_timer_;  // a tick waiting for a status that never comes is taken up anyway
   bool written_ = false;
   double report_due_s_ = -1.0;
   double last_clearance_s_ = -1.0;  // the mission's last tick, once it is over [s]

@@ -20,6 +20,7 @@
 #include <memory>
 #include <string>
 
+#include "agri_fly/common/tick_clock.h"
 #include "agri_fly/estimation/estimator_config.h"
 #include "agri_fly/estimation/imu_gps_estimator.h"
 #include "ros_conversions.h"
@@ -140,10 +141,14 @@ class StateEstimatorRos {
     const EstimatorHealth health = estimator_.diagnostics().health;
     const bool changed = health != last_health_;
     if (changed) reportTransition(health);
-    if (changed || last_status_stamp_.isZero() ||
-        (msg.header.stamp - last_status_stamp_).toSec() >= 1.0 / config_.status_rate_hz - 1e-9) {
+    // The periodic reports fall on a fixed grid of stamps (the events of status_rate_hz on the
+    // millisecond tick, the rule the mission manager's ticks follow), so a mission ticking at a
+    // divisor of the rate finds a report stamped at each of its ticks (mission_manager waits for it).
+    const std::int64_t tick = status_clock_.toTick(msg.header.stamp.toSec());
+    if (changed || !status_published_ || tick >= next_status_tick_) {
       publishStatus(e, msg.header.stamp);
-      last_status_stamp_ = msg.header.stamp;
+      status_published_ = true;
+      next_status_tick_ = status_clock_.nextEventTick(config_.status_rate_hz, tick + 1);
     }
     last_health_ = health;
   }
@@ -267,7 +272,10 @@ class StateEstimatorRos {
   ros::Publisher odometry_pub_, status_pub_;
   ros::Subscriber imu_sub_, fix_sub_, velocity_sub_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
-  ros::Time last_status_stamp_, last_tf_stamp_;
+  ros::Time last_tf_stamp_;
+  const TickClock status_clock_{0.001};
+  bool status_published_ = false;
+  std::int64_t next_status_tick_ = 0;  ///< the next periodic report is due at this tick
   EstimatorHealth last_health_ = EstimatorHealth::kInitialising;
   std::uint64_t no_fix_count_ = 0;
   std::deque<sensor_msgs::Imu::ConstPtr> held_;  ///< IMU messages waiting for the fix before them
