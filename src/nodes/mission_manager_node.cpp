@@ -25,9 +25,9 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "agri_fly/common/atomic_file.h"
 #include "agri_fly/common/tick_clock.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/dynamics/airframe.h"
@@ -35,6 +35,7 @@
 #include "agri_fly/mission/flight_log.h"
 #include "agri_fly/mission/mission_manager.h"
 #include "agri_fly/mission/mission_manager_config.h"
+#include "agri_fly/mission/mission_report.h"
 #include "agri_fly/mission/mission_scene_check.h"
 #include "agri_fly/mission/mission_spec.h"
 #include "lockstep_ready.h"
@@ -381,56 +382,25 @@ class MissionManagerNode {
   }
 
   void writeReport(double t) {
-    const bool success = manager_.succeeded() && interrupted_.empty();
-    const std::string reason = !interrupted_.empty() ? interrupted_ : success ? "landed" : manager_.abortReason();
-    const double duration = manager_.startTime() >= 0.0 ? t - manager_.startTime() : 0.0;
+    MissionRunRecord run;
+    run.end_s = t;
+    run.first_stamp_s = first_stamp_s_;
     // Simulated over wall time from the first estimate to now: how fast the whole system ran.
-    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - first_wall_).count();
-    const double simulated_s = first_stamp_s_ >= 0.0 ? t - first_stamp_s_ : 0.0;
-    nlohmann::json report = {
-        {"mission", spec_.name},
-        {"max_speed_mps", spec_.max_speed_mps},  // the plots' speed limit (scripts/analyze_bag)
-        {"success", success},
-        {"reason", reason},
-        {"end_reason", interrupted_.empty() ? missionEndCodeName(manager_.endCode()) : "interrupted"},
-        {"planner_fallback_frames", fallback_frames_},
-        {"route_goals_passed", manager_.intermediateGoalsPassed()},
-        {"route_problem", manager_.routeProblem()},
-        {"planner_behaviour_frames", behaviour_frames_},
-        {"collisions", collisions_},
-        {"waypoints_reached", manager_.waypointsReached()},
-        {"waypoints_total", spec_.waypoints.size()},
-        {"duration_s", duration},
-        {"path_length_m", pathLength_m(truth_)},
-        // null when no clearance was published (no scene) or nothing woody is near
-        {"min_clearance_m", std::isfinite(min_clearance_m_) ? nlohmann::json(min_clearance_m_) : nlohmann::json()},
-        {"min_clearance_time_s", min_clearance_stamp_s_ >= 0.0 ? nlohmann::json(min_clearance_stamp_s_) : nlohmann::json()},
-        {"min_clearance_part_id", min_clearance_part_},
-        {"fruits_imaged", fruits_imaged_},
-        {"simulated_s", simulated_s},
-        {"wall_s", wall_s},
-        {"real_time_factor", wall_s > 0.0 ? simulated_s / wall_s : 0.0},
-    };
+    run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - first_wall_).count();
+    run.interrupted = interrupted_;
+    run.collisions = collisions_;
+    run.planner_fallback_frames = fallback_frames_;
+    run.planner_behaviour_frames = behaviour_frames_;
+    run.path_length_m = pathLength_m(truth_);
+    run.min_clearance_m = min_clearance_m_;
+    run.min_clearance_time_s = min_clearance_stamp_s_;
+    run.min_clearance_part_id = min_clearance_part_;
+    run.fruits_imaged = fruits_imaged_;
+    const MissionReport report = composeMissionReport(spec_, missionOutcome(manager_), run);
     writeFlightCsv(run_dir_ + "/ground_truth.csv", truth_);
-    writeFileAtomically(run_dir_ + "/report.json", report.dump(2) + "\n");
-    std::ostringstream md;
-    md << "# Mission report: " << spec_.name << "\n\n"
-       << "| | |\n|---|---|\n"
-       << "| result | " << (success ? "success" : "FAILED: " + reason) << " |\n"
-       << "| waypoints | " << manager_.waypointsReached() << " of " << spec_.waypoints.size() << " |\n"
-       << "| collisions | " << collisions_ << " |\n"
-       << "| duration | " << duration << " s |\n"
-       << "| path length | " << pathLength_m(truth_) << " m |\n"
-       << "| min clearance | ";
-    if (std::isfinite(min_clearance_m_)) {
-      md << min_clearance_m_ << " m at " << min_clearance_stamp_s_ << " s (part " << min_clearance_part_ << ")";
-    } else {
-      md << "n/a";
-    }
-    md << " |\n"
-       << "| fruits imaged | " << fruits_imaged_ << " |\n";
-    writeFileAtomically(run_dir_ + "/report.md", md.str());
-    ROS_INFO("mission_manager: %s; report %s/report.json", success ? "success" : "FAILED", run_dir_.c_str());
+    writeFileAtomically(run_dir_ + "/report.json", missionReportJson(report));
+    writeFileAtomically(run_dir_ + "/report.md", missionReportMarkdown(report));
+    ROS_INFO("mission_manager: %s; report %s/report.json", report.success ? "success" : "FAILED", run_dir_.c_str());
     written_ = true;
   }
 
