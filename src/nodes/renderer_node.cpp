@@ -31,6 +31,7 @@
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/render/camera_config.h"
+#include "agri_fly/render/capture_policy.h"
 #include "agri_fly/render/dataset_writer.h"
 #include "agri_fly/render/frame_schedule.h"
 #include "agri_fly/render/osmesa_renderer.h"
@@ -102,6 +103,18 @@ NodeSettings loadSettings(const ros::NodeHandle& pnh) {
   return s;
 }
 
+CapturePolicy capturePolicy(const NodeSettings& s) {
+  std::vector<CaptureCamera> cameras;
+  for (const CameraConfig& c : s.config.cameras) {
+    const std::string& name = c.intrinsics.name;
+    cameras.push_back({name, c.dataset, std::find(s.on_demand.begin(), s.on_demand.end(), name) != s.on_demand.end()});
+  }
+  CapturePolicyParams params;
+  params.dataset = !s.dataset_dir.empty();
+  params.capture_from_mission = s.capture_from_mission;
+  return CapturePolicy(std::move(cameras), params);
+}
+
 sensor_msgs::CameraInfo cameraInfo(const PinholeCameraParams& k, const ros::Time& stamp, const std::string& frame) {
   sensor_msgs::CameraInfo info;
   info.header.stamp = stamp;
@@ -135,7 +148,7 @@ sensor_msgs::ImagePtr image(const std::vector<T>& data, int w, int h, int channe
 class RendererNode {
  public:
   RendererNode(ros::NodeHandle nh, NodeSettings settings, std::unique_ptr<Scene> scene)
-      : nh_(nh), s_(std::move(settings)), scene_(std::move(scene)), clock_(s_.config.tick_s),
+      : nh_(nh), s_(std::move(settings)), policy_(capturePolicy(s_)), scene_(std::move(scene)), clock_(s_.config.tick_s),
         tick_ns_(static_cast<std::int64_t>(std::llround(s_.config.tick_s * 1e9))), renderer_(s_.config.renderer),
         it_(nh) {
     const std::size_t triangles = uploadScene(*scene_, &renderer_);
@@ -176,7 +189,7 @@ class RendererNode {
       if (dataset_) {
         final_status_timer_ = nh_.createWallTimer(ros::WallDuration(0.1), [this](const ros::WallTimerEvent&) {
           status_queue_.callAvailable();
-          if (mission_over_) closeDataset();
+          if (policy_.missionOver()) closeDataset();
         });
       }
     }
@@ -230,8 +243,8 @@ class RendererNode {
     const ros::Time stamp = tickToStamp(due.tick, tick_ns_);
     for (std::size_t index : due.cameras) {
       const CameraConfig& c = s_.config.cameras[index];
-      const bool capture = c.dataset && dataset_ && !dataset_closed_ && capturing(c.intrinsics.name, due.tick);
-      if (!needed(index, capture)) continue;
+      const bool capture = policy_.mayCapture(index) && capturing(index, due.tick);
+      if (!policy_.renders(index, capture, watched(index))) continue;
       const Eigen::Isometry3d world_T_optical = world_T_base * c.baseToOptical();
       RenderRequest request;
       request.rgb = c.rgb || (c.dataset && dataset_);
@@ -274,47 +287,28 @@ class RendererNode {
     latest_stamp_ = stamp;
   }
 
-  // Every camera is rendered at each of its ticks (the lockstep contract), except on-demand ones
-  // (the chase camera) and dataset cameras between captures, with nobody watching: they feed no
-  // node, so skipping them changes no flight.
-  bool needed(std::size_t index, bool capture) const {
+  bool watched(std::size_t index) const {
     const CameraConfig& c = s_.config.cameras[index];
-    if (capture) return true;
-    const bool idle_dataset_camera = c.dataset && dataset_ && s_.capture_from_mission;
-    const bool on_demand = std::find(s_.on_demand.begin(), s_.on_demand.end(), c.intrinsics.name) != s_.on_demand.end();
-    if (!idle_dataset_camera && !on_demand) return true;
     const CameraTopics& t = topics_[index];
     return (c.rgb && t.rgb.getNumSubscribers() > 0) || (c.depth && t.depth.getNumSubscribers() > 0) ||
            (c.instance && t.instance.getNumSubscribers() > 0);
   }
 
   void onMissionStatus(const agri_fly::MissionStatus::ConstPtr& msg) {
-    statuses_[msg->header.stamp.toNSec()] = msg;
-    mission_over_ = msg->phase == "landed" || msg->phase == "aborted";
+    policy_.addMissionStatus(msg->header.stamp.toNSec(), msg->capture, msg->capture_cameras,
+                             msg->phase == "landed" || msg->phase == "aborted");
   }
 
-  // Does the mission want `camera` to record at `tick`? Its decision of the last mission tick at
-  // least 100 ms before the frame: the simulator has passed that tick + 20 ms only after the
-  // controller acknowledged the tick's trajectory, which the mission manager sends after the
-  // status, so the status is on its way and waiting for it keeps the dataset deterministic.
-  bool capturing(const std::string& camera, std::int64_t tick) {
-    if (!s_.capture_from_mission) return true;
+  // Does the mission want camera `index` to record at `tick`? The policy decides from the
+  // mission's statuses by stamp; this waits (2 s at most) until the status that decides has come.
+  bool capturing(std::size_t index, std::int64_t tick) {
     const std::uint64_t frame_ns = static_cast<std::uint64_t>(tick * tick_ns_);
-    const std::uint64_t decided_ns = frame_ns >= 100000000u ? frame_ns - 100000000u : 0u;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(2);
-    // A status newer than decided - 100 ms settles which one is the last at or before `decided`.
-    auto settled = [&] { return mission_over_ || (!statuses_.empty() && statuses_.rbegin()->first + 100000000u > decided_ns); };
-    while (!settled() && ros::ok() && std::chrono::steady_clock::now() < deadline)
+    while (!policy_.decisionSettled(frame_ns) && ros::ok() && std::chrono::steady_clock::now() < deadline)
       status_queue_.callAvailable(ros::WallDuration(0.01));
-    if (!settled() && status_sub_.getNumPublishers() > 0)
-      ROS_WARN_THROTTLE(5.0, "renderer: no mission/status near %.3f s; not capturing", decided_ns * 1e-9);
-    auto it = statuses_.upper_bound(decided_ns);
-    if (it == statuses_.begin()) return false;
-    const agri_fly::MissionStatus& status = *std::prev(it)->second;
-    // Older statuses can no longer decide anything.
-    statuses_.erase(statuses_.begin(), std::prev(it));
-    return status.capture && std::find(status.capture_cameras.begin(), status.capture_cameras.end(), camera) !=
-                                 status.capture_cameras.end();
+    if (!policy_.decisionSettled(frame_ns) && status_sub_.getNumPublishers() > 0)
+      ROS_WARN_THROTTLE(5.0, "renderer: no mission/status near %.3f s; not capturing", std::max(0.0, frame_ns * 1e-9 - 0.1));
+    return policy_.captures(index, frame_ns);
   }
 
   // The frame is handed to the writer's background thread (PNG encoding does not hold up the
@@ -413,6 +407,7 @@ class RendererNode {
   void closeDataset() {
     if (!dataset_ || dataset_closed_) return;
     dataset_closed_ = true;
+    policy_.closeDataset();
     final_status_timer_.stop();
     try {
       dataset_->close();
@@ -428,6 +423,7 @@ class RendererNode {
  private:
   ros::NodeHandle nh_;
   NodeSettings s_;
+  CapturePolicy policy_;
   std::unique_ptr<Scene> scene_;
   TickClock clock_;
   std::int64_t tick_ns_;
@@ -441,8 +437,6 @@ class RendererNode {
   ros::Publisher ack_pub_, fruits_pub_, dataset_closed_pub_;
   ros::CallbackQueue status_queue_;
   ros::Subscriber status_sub_;
-  std::map<std::uint64_t, agri_fly::MissionStatus::ConstPtr> statuses_;  // stamp [ns] ->
-  bool mission_over_ = false;
   std::unordered_set<PartId> fruits_imaged_;  // distinct fruits annotated so far
   ros::Subscriber odom_sub_;
   ros::ServiceServer visibility_srv_;

@@ -7,7 +7,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 agri_fly_add_module(render
   SOURCES camera_model.cpp osmesa_renderer.cpp gl_program.cpp lod_builders.cpp culling.cpp sensor_effects.cpp visibility.cpp dataset_writer.cpp camera_config.cpp
-          frame_schedule.cpp
+          frame_schedule.cpp capture_policy.cpp
   DEPS agri_fly_common PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_include_directories(agri_fly_render PRIVATE ${OpenCV_INCLUDE_DIRS})
 
@@ -17,6 +17,7 @@ agri_fly_add_gtest(test_render
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_visibility_and_dataset.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_dataset_writer.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_camera_config.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/render/test_capture_policy.cpp
   DEPS agri_fly_render)
 
 agri_fly_has_modules(AGRI_FLY_RENDER_HAS_SCENE scene)
