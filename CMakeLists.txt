@@ -63,6 +63,13 @@ foreach(module ${AGRI_FLY_MODULES})
   endif()
 endforeach()
 
+# The rviz marker geometry is built whenever the modules it draws are (like render's scene glue),
+# not a module of its own in AGRI_FLY_MODULES.
+agri_fly_has_modules(agri_fly_visualization_inputs planning scene)
+if(agri_fly_visualization_inputs)
+  add_subdirectory(src/visualization)
+endif()
+
 if(AGRI_FLY_TESTING)
   include(cmake/header_check.cmake)
 endif()

@@ -1,4 +1,5 @@
-agri_fly_add_node(depth_planner SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/depth_planner_node.cpp MODULES common planning mission)
+agri_fly_add_node(depth_planner SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/depth_planner_node.cpp ${CMAKE_CURRENT_SOURCE_DIR}/marker_msgs.cpp
+                  MODULES common planning mission visualization)
 
 # The planners loadable by class name (planner_plugins.xml, exported in package.xml).
 agri_fly_has_modules(agri_fly_planner_plugin_modules_available common planning)

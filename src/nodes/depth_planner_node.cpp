@@ -35,7 +35,9 @@
 #include "agri_fly/planning/depth_pyramid_planner.h"
 #include "agri_fly/planning/planner_config.h"
 #include "agri_fly/planning/replanner.h"
+#include "agri_fly/visualization/planner_markers.h"
 #include "lockstep_ready.h"
+#include "marker_msgs.h"
 #include "agri_fly/mission/mission_spec.h"
 #include "ros_conversions.h"
 #include "startup_failure.h"
@@ -261,78 +263,21 @@ class DepthPlannerNode {
 
   void publishMarkers(const ros::Time& stamp, const Eigen::Isometry3d& world_from_camera, const PlannerStartState& start,
                       const PlanResult& result) {
-    visualization_msgs::MarkerArray array;
-    visualization_msgs::Marker pyr;
-    pyr.header.stamp = stamp;
-    pyr.header.frame_id = settings_.world_frame;
-    pyr.ns = "pyramids";
-    pyr.type = visualization_msgs::Marker::LINE_LIST;
-    pyr.pose.orientation.w = 1;
-    pyr.scale.x = 0.01;
-    pyr.color.r = 0.2f;
-    pyr.color.g = 0.6f;
-    pyr.color.b = 1.0f;
-    pyr.color.a = 0.6f;
-    const CameraIntrinsics& k = intrinsics_;
-    auto corner = [&](double u, double v, double z) {
-      return ros_conversions::toPoint(world_from_camera * Eigen::Vector3d((u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z));
-    };
-    const geometry_msgs::Point apex = ros_conversions::toPoint(world_from_camera.translation());
-    const DepthPyramidPlanner* depth_planner = planner_.depthPlanner();
-    static const std::vector<DepthPyramid> kNoPyramids;
-    for (const DepthPyramid& p : depth_planner ? depth_planner->pyramids() : kNoPyramids) {
-      const double z = p.base_depth_m;
-      const geometry_msgs::Point c[4] = {corner(p.u_min - 0.5, p.v_min - 0.5, z), corner(p.u_max + 0.5, p.v_min - 0.5, z),
-                                         corner(p.u_max + 0.5, p.v_max + 0.5, z), corner(p.u_min - 0.5, p.v_max + 0.5, z)};
-      for (int i = 0; i < 4; ++i) {
-        pyr.points.push_back(apex);
-        pyr.points.push_back(c[i]);
-        pyr.points.push_back(c[i]);
-        pyr.points.push_back(c[(i + 1) % 4]);
-      }
+    PlannerMarkerInputs in;
+    in.world_from_camera = world_from_camera;
+    in.intrinsics = intrinsics_;
+    if (const DepthPyramidPlanner* depth_planner = planner_.depthPlanner()) {
+      in.pyramids = depth_planner->pyramids();
+      in.candidates = depth_planner->recordedCandidates();
     }
-    pyr.action = pyr.points.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD;
-    array.markers.push_back(pyr);
-
-    visualization_msgs::Marker chosen = pyr;
-    chosen.ns = "chosen";
-    chosen.type = visualization_msgs::Marker::LINE_STRIP;
-    chosen.action = visualization_msgs::Marker::ADD;
-    chosen.points.clear();
-    chosen.scale.x = 0.04;
-    chosen.color.r = result.fallback ? 1.0f : 0.1f;
-    chosen.color.g = result.fallback ? 0.2f : 0.9f;
-    chosen.color.b = 0.1f;
-    chosen.color.a = 1.0f;
-    const int n = settings_.marker_trajectory_samples;
-    for (int i = 0; i < n; ++i) {
-      const double t = result.trajectory.duration() * i / (n - 1);
-      chosen.points.push_back(ros_conversions::toPoint(world_from_camera * result.trajectory.position(t)));
-    }
-    array.markers.push_back(chosen);
-
-    // Sampled candidates: start -> end segments coloured by the stage that rejected them.
-    visualization_msgs::Marker sampled = pyr;
-    sampled.ns = "sampled";
-    sampled.points.clear();
-    sampled.colors.clear();
-    sampled.scale.x = 0.005;
-    const geometry_msgs::Point from = ros_conversions::toPoint(world_from_camera * start.position_m);
-    static const std::vector<RecordedCandidate> kNone;
-    for (const RecordedCandidate& c : depth_planner ? depth_planner->recordedCandidates() : kNone) {
-      std_msgs::ColorRGBA col;
-      col.a = 0.5f;
-      col.r = c.stage < 2 ? 0.6f : (c.stage == 2 ? 1.0f : 0.0f);
-      col.g = c.stage < 2 ? 0.6f : (c.stage == 2 ? 0.0f : 1.0f);
-      col.b = c.stage < 2 ? 0.6f : 0.0f;
-      sampled.points.push_back(from);
-      sampled.points.push_back(ros_conversions::toPoint(world_from_camera * c.end_m));
-      sampled.colors.push_back(col);
-      sampled.colors.push_back(col);
-    }
-    sampled.action = sampled.points.empty() ? visualization_msgs::Marker::DELETE : visualization_msgs::Marker::ADD;
-    array.markers.push_back(sampled);
-    marker_pub_.publish(array);
+    in.start_m = start.position_m;
+    in.trajectory = &result.trajectory;
+    in.fallback = result.fallback;
+    in.trajectory_samples = settings_.marker_trajectory_samples;
+    std_msgs::Header header;
+    header.stamp = stamp;
+    header.frame_id = settings_.world_frame;
+    marker_pub_.publish(ros_conversions::toMarkerArray(plannerMarkers(in), header));
   }
 
   Planner& planner_;

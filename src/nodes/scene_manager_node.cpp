@@ -24,6 +24,8 @@
 #include "agri_fly/scene/scene_export.h"
 #include "agri_fly/scene/scene_manager_config.h"
 #include "agri_fly/scene/scene_params.h"
+#include "agri_fly/visualization/scene_markers.h"
+#include "marker_msgs.h"
 #include "ros_conversions.h"
 #include "startup_failure.h"
 
@@ -31,21 +33,6 @@ namespace agri_fly {
 namespace {
 
 namespace rc = ros_conversions;
-
-std_msgs::ColorRGBA typeColor(PartType t) {
-  std_msgs::ColorRGBA c;
-  c.a = 1.0f;
-  switch (t) {
-    case PartType::kGround: c.r = 0.43f, c.g = 0.35f, c.b = 0.24f; break;
-    case PartType::kTrunk: c.r = 0.35f, c.g = 0.25f, c.b = 0.15f; break;
-    case PartType::kBranch: c.r = 0.55f, c.g = 0.40f, c.b = 0.25f; break;
-    case PartType::kLeaf: c.r = 0.20f, c.g = 0.60f, c.b = 0.20f; break;
-    case PartType::kFruit: c.r = 0.90f, c.g = 0.20f, c.b = 0.15f; break;
-    case PartType::kFlower: c.r = 0.95f, c.g = 0.85f, c.b = 0.90f; break;
-    case PartType::kStructure: c.r = 0.65f, c.g = 0.65f, c.b = 0.70f; break;
-  }
-  return c;
-}
 
 agri_fly::PlantInfo toPlantInfo(const PlacedPlant& p) {
   agri_fly::PlantInfo m;
@@ -141,43 +128,13 @@ class SceneManager {
   }
 
   void publishMarkers() {
-    visualization_msgs::MarkerArray array;
-    long total = 0;
-    int id = 0;
-    for (const SceneChunk& chunk : scene_.chunks()) {
-      const std::size_t lod = params_.markers_lod < 0
-                                  ? chunk.lods.size() - 1
-                                  : std::min<std::size_t>(static_cast<std::size_t>(params_.markers_lod), chunk.lods.size() - 1);
-      const TriangleMesh& mesh = chunk.lods[lod];
-      if (params_.markers_max_triangles > 0 &&
-          total + static_cast<long>(mesh.triangleCount()) > params_.markers_max_triangles) {
-        ROS_WARN("scene_manager: markers stop at %ld triangles (markers.max_triangles)", total);
-        break;
-      }
-      visualization_msgs::Marker m;
-      m.header = header();
-      m.ns = chunk.plant_id ? "plants" : "fixtures";
-      m.id = id++;
-      m.type = visualization_msgs::Marker::TRIANGLE_LIST;
-      m.action = visualization_msgs::Marker::ADD;
-      m.pose.orientation.w = 1.0;
-      m.scale.x = m.scale.y = m.scale.z = 1.0;
-      m.color.a = 1.0f;
-      m.points.reserve(3 * mesh.triangleCount());
-      m.colors.reserve(3 * mesh.triangleCount());
-      for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-        const PartType type = scene_.part(mesh.triangle_part_ids[t]).type;
-        if (!params_.markers_leaves && type == PartType::kLeaf) continue;
-        const std_msgs::ColorRGBA c = typeColor(type);
-        for (int k = 0; k < 3; ++k) {
-          m.points.push_back(rc::toPoint(mesh.vertices_m[mesh.triangles[t][k]].cast<double>()));
-          m.colors.push_back(c);
-        }
-      }
-      total += static_cast<long>(m.points.size() / 3);
-      if (!m.points.empty()) array.markers.push_back(std::move(m));
-    }
-    markers_pub_.publish(array);
+    SceneMarkerParams params;
+    params.lod = params_.markers_lod;
+    params.leaves = params_.markers_leaves;
+    params.max_triangles = params_.markers_max_triangles;
+    const SceneMarkers markers = sceneMarkers(scene_, params);
+    if (markers.truncated) ROS_WARN("scene_manager: markers stop at %ld triangles (markers.max_triangles)", markers.triangles);
+    markers_pub_.publish(rc::toMarkerArray(markers.markers, header()));
   }
 
   bool getParts(agri_fly::GetSceneParts::Request& req, agri_fly::GetSceneParts::Response& res) {

@@ -13,6 +13,7 @@
 #include "agri_fly/common/random.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/plant_factory.h"
+#include "agri_fly/scene/scene.h"
 
 namespace agri_fly {
 namespace test_support {
@@ -132,6 +133,20 @@ class StickModels {
   }
   std::filesystem::path dir_;
 };
+
+/// Two rows of three stand-in plants (stick, twig) on a trellis, seed 3.
+inline Scene smallTrellisScene(const PlantFactory& factory, const std::string& name) {
+  SceneParams p;
+  p.name = name;
+  p.seed = 3;
+  PlantBlockParams b;
+  b.species = {{"stick", 1.0}, {"twig", 1.0}};
+  b.rows = 2;
+  b.plants_per_row = 3;
+  b.trellis.enabled = true;
+  p.blocks = {b};
+  return Scene(p, factory);
+}
 
 }  // namespace test_support
 }  // namespace agri_fly

@@ -19,18 +19,7 @@ namespace {
 
 using test_support::StickModels;
 
-Scene smallScene(const PlantFactory& factory) {
-  SceneParams p;
-  p.name = "io";
-  p.seed = 3;
-  PlantBlockParams b;
-  b.species = {{"stick", 1.0}, {"twig", 1.0}};
-  b.rows = 2;
-  b.plants_per_row = 3;
-  b.trellis.enabled = true;
-  p.blocks = {b};
-  return Scene(p, factory);
-}
+Scene smallScene(const PlantFactory& factory) { return test_support::smallTrellisScene(factory, "io"); }
 
 TriangleMesh sceneMesh(const Scene& scene) {
   TriangleMesh all;
