@@ -42,8 +42,9 @@ inline std::unique_ptr<Scene> loadSceneLogged(const ros::NodeHandle& pnh, const 
   };
   events.warning = [&](const std::string& what) { ROS_WARN("%s: %s", who.c_str(), what.c_str()); };
   LoadedScene loaded = loadSceneShared(scene, scenes_dir, models_dir, seed, cache, events, build_threads);
-  ROS_INFO("%s: scene '%s' %s in %.1f s (%zu plants)%s%s", who.c_str(), loaded.scene.params().name.c_str(),
-           loaded.from_cache ? "read from the cache" : "built", loaded.seconds, loaded.scene.plants().size(),
+  ROS_INFO("%s: scene '%s' from %s: %s in %.1f s (%zu plants)%s%s", who.c_str(), loaded.scene.params().name.c_str(),
+           loaded.scene_file.c_str(), loaded.from_cache ? "read from the cache" : "built", loaded.seconds,
+           loaded.scene.plants().size(),
            loaded.cache_path.empty() ? "" : loaded.from_cache ? ": " : ", cached as ", loaded.cache_path.c_str());
   return std::make_unique<Scene>(std::move(loaded.scene));
 }

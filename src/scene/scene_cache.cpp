@@ -424,7 +424,7 @@ LoadedScene loadSceneShared(const std::string& name_or_path, const std::string& 
   const auto warn = [&](const std::string& what) {
     if (events.warning) events.warning(what);
   };
-  if (cache.dir.empty()) return LoadedScene{build(), false, "", elapsed()};
+  if (cache.dir.empty()) return LoadedScene{build(), false, path, "", elapsed()};
 
   const std::string key = sceneCacheKey(path, params, models_dir);
   const fs::path dir(cache.dir);
@@ -435,13 +435,13 @@ LoadedScene loadSceneShared(const std::string& name_or_path, const std::string& 
   std::string why;
   if (std::optional<Scene> cached = readSceneFile(entry, key, params, &why)) {
     fs::last_write_time(entry, fs::file_time_type::clock::now(), ec);  // most recently used
-    return LoadedScene{std::move(*cached), true, entry, elapsed()};
+    return LoadedScene{std::move(*cached), true, path, entry, elapsed()};
   }
   fs::create_directories(dir, ec);
   FileLock lock((dir / (key + ".lock")).string());
   if (!lock.opened()) {
     warn("scene cache " + cache.dir + " is not writable (" + std::strerror(errno) + "): building the scene here");
-    return LoadedScene{build(), false, "", elapsed()};
+    return LoadedScene{build(), false, path, "", elapsed()};
   }
   // Polled, not blocking: the wait is reported, and a process killed while building releases the
   // lock with its file descriptor, so the next one in line builds.
@@ -456,7 +456,7 @@ LoadedScene loadSceneShared(const std::string& name_or_path, const std::string& 
   // Whoever held the lock before may have written it meanwhile.
   if (std::optional<Scene> cached = readSceneFile(entry, key, params, &why)) {
     fs::last_write_time(entry, fs::file_time_type::clock::now(), ec);
-    return LoadedScene{std::move(*cached), true, entry, elapsed()};
+    return LoadedScene{std::move(*cached), true, path, entry, elapsed()};
   }
   if (fs::exists(entry, ec)) warn("scene cache entry unusable, rebuilding it: " + why);
   Scene scene = build();
@@ -466,7 +466,7 @@ LoadedScene loadSceneShared(const std::string& name_or_path, const std::string& 
   } catch (const std::exception& e) {
     warn(std::string("scene cache not written: ") + e.what());
   }
-  return LoadedScene{std::move(scene), false, entry, elapsed()};
+  return LoadedScene{std::move(scene), false, path, entry, elapsed()};
 }
 
 }  // namespace agri_fly

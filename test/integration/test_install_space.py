@@ -90,7 +90,7 @@ def test_installed_node_finds_a_scene_in_the_install_space(install_prefix, rosco
             if not line:
                 break
             lines.append(line)
-            if "scene_manager: built" in line:
+            if "scene_manager: scene 'vertical_farm' from" in line:
                 break
     finally:
         node.terminate()

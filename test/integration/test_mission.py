@@ -3,6 +3,7 @@ analyses; one seed gives one flight; another planner can be swapped in; a GPS dr
 bad input stops everything with the file and key named."""
 import hashlib
 import json
+import re
 import math
 import pathlib
 import subprocess
@@ -81,7 +82,9 @@ def test_orchard_mission_completes_and_its_bag_analyses(ros_env, tmp_path):
 
 def scene_loads(output, scene):
     """(built, read) counts of the nodes' "scene '<scene>' built / read from the cache" lines."""
-    return output.count(f"scene '{scene}' built in"), output.count(f"scene '{scene}' read from the cache in")
+    built = len(re.findall(rf"scene '{scene}' from \S+: built in", output))
+    read = len(re.findall(rf"scene '{scene}' from \S+: read from the cache in", output))
+    return built, read
 
 
 def test_same_seed_same_mission_other_seed_differs(ros_env, tmp_path):

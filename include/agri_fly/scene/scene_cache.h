@@ -53,6 +53,7 @@ struct SceneLoadEvents {
 struct LoadedScene {
   Scene scene;
   bool from_cache = false;  ///< read from the cache (else built here)
+  std::string scene_file;   ///< the scene file it was resolved to
   std::string cache_path;   ///< the entry read or written; "" without a cache
   double seconds = 0.0;     ///< wall time spent loading, waiting included [s]
 };

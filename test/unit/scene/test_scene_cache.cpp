@@ -160,6 +160,7 @@ void expectSameScene(const Scene& built, const Scene& read) {
 TEST_F(SceneCacheTest, TheFirstLoadBuildsAndStoresTheNextReadsTheSameScene) {
   const LoadedScene first = load();
   EXPECT_FALSE(first.from_cache);
+  EXPECT_EQ(first.scene_file, scenePath());
   ASSERT_FALSE(first.cache_path.empty());
   EXPECT_TRUE(fs::is_regular_file(first.cache_path));
   EXPECT_GT(first.scene.plants().size(), 0u);
