@@ -174,7 +174,10 @@ class BagRecorder {
       known = starts_with_header_.emplace(topic, definitionStartsWithHeader(msg.getMessageDefinition())).first;
     // Serialized, a Header begins with seq (uint32), then stamp.sec and stamp.nsec (uint32, little endian).
     if (!known->second || msg.size() < 12) return std::nullopt;
-    std::vector<std::uint8_t> bytes(msg.size());
+    // ShapeShifter exposes its bytes only by writing them out: into one reused buffer, so a camera
+    // stream does not allocate a frame's worth per message.
+    std::vector<std::uint8_t>& bytes = scratch_;
+    bytes.resize(msg.size());
     ros::serialization::OStream stream(bytes.data(), static_cast<std::uint32_t>(bytes.size()));
     msg.write(stream);
     const auto u32 = [&](std::size_t at) {
@@ -219,6 +222,7 @@ class BagRecorder {
   std::string active_path_;
   rosbag::Bag bag_;
   std::vector<ros::Subscriber> subscribers_;
+  std::vector<std::uint8_t> scratch_;  ///< a message's serialized bytes (headerStamp)
   std::map<std::string, bool> starts_with_header_;  ///< per topic: its type begins with a Header
   ros::Publisher ack_pub_;
   std::unique_ptr<agri_fly::LockstepReadyAnnouncer> ready_;

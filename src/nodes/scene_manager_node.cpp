@@ -19,7 +19,6 @@
 #include "agri_fly/common/config_error.h"
 #include "agri_fly/common/package_paths.h"
 #include "agri_fly/common/yaml_reader.h"
-#include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/scene/scene.h"
 #include "agri_fly/scene/scene_export.h"
 #include "agri_fly/scene/scene_manager_config.h"

@@ -433,10 +433,13 @@ LoadedScene loadSceneShared(const std::string& name_or_path, const std::string& 
   // An entry appears whole (written aside, then renamed): readers need no lock, so the processes
   // of a launch read a cached scene at once, side by side.
   std::string why;
-  if (std::optional<Scene> cached = readSceneFile(entry, key, params, &why)) {
+  const auto read_entry = [&]() -> std::optional<LoadedScene> {
+    std::optional<Scene> cached = readSceneFile(entry, key, params, &why);
+    if (!cached) return std::nullopt;
     fs::last_write_time(entry, fs::file_time_type::clock::now(), ec);  // most recently used
     return LoadedScene{std::move(*cached), true, path, entry, elapsed()};
-  }
+  };
+  if (std::optional<LoadedScene> loaded = read_entry()) return std::move(*loaded);
   fs::create_directories(dir, ec);
   FileLock lock((dir / (key + ".lock")).string());
   if (!lock.opened()) {
@@ -454,10 +457,7 @@ LoadedScene loadSceneShared(const std::string& name_or_path, const std::string& 
     }
   }
   // Whoever held the lock before may have written it meanwhile.
-  if (std::optional<Scene> cached = readSceneFile(entry, key, params, &why)) {
-    fs::last_write_time(entry, fs::file_time_type::clock::now(), ec);
-    return LoadedScene{std::move(*cached), true, path, entry, elapsed()};
-  }
+  if (std::optional<LoadedScene> loaded = read_entry()) return std::move(*loaded);
   if (fs::exists(entry, ec)) warn("scene cache entry unusable, rebuilding it: " + why);
   Scene scene = build();
   try {
