@@ -32,7 +32,8 @@ std::string LettuceParams::validate() const {
 
 LettuceParams loadLettuceParams(const YamlReader& f) {
   LettuceParams p;
-  const std::vector<structural::DoubleField> doubles = {
+  SpeciesFields fields;
+  fields.doubles = {
       {"core.radius_m", "core_radius_m", &p.core_radius_m},
       {"core.height_m", "core_height_m", &p.core_height_m},
       {"leaves.outer_length_m", "outer_leaf_length_m", &p.outer_leaf_length_m},
@@ -44,51 +45,38 @@ LettuceParams loadLettuceParams(const YamlReader& f) {
       {"leaves.azimuth_step_rad", "azimuth_step_rad", &p.azimuth_step_rad},
       {"leaves.azimuth_spread_rad", "azimuth_spread_rad", &p.azimuth_spread_rad},
   };
-  const std::vector<structural::IntField> ints = {{"leaves.count", "leaf_count", &p.leaf_count}};
-  const std::vector<structural::ColorField> colors = {{"wood_color", &p.colors.wood}, {"leaves.color", &p.colors.leaf}};
-  p.species = structural::readSpeciesFile(f, "lettuce", doubles, ints, colors, {});
-  structural::throwValidation(f, p.validate(), doubles, ints);
+  fields.ints = {{"leaves.count", "leaf_count", &p.leaf_count}};
+  fields.colors = {{"wood_color", &p.colors.wood}, {"leaves.color", &p.colors.leaf}};
+  p.species = readSpeciesFile(f, "lettuce", fields);
+  throwValidation(f, p.validate(), fields);
   return p;
 }
 
 PlantGeometry generateLettuce(const LettuceParams& p, std::uint64_t seed, const PlantDetailParams& detail) {
-  requireValid(p.validate(), "LettuceParams");
-  requireValid(detail.validate(), "PlantDetailParams");
-  PlantGeometry g;
-  g.species = p.species;
-  PartTableBuilder table(&g);
-  TriangleMesh* mesh = &g.mesh;
-  const MeshPolicy policy(detail);
-  Random leaf_rng(Random::deriveSeed(seed, kStreamLeaves));
-
+  StructuralBuild b(p.validate(), "LettuceParams", p.species, seed, detail);
   const float cr = static_cast<float>(p.core_radius_m), chh = static_cast<float>(p.core_height_m);
-  const std::vector<Vector3f> core_pts = {Vector3f::Zero(), Vector3f(0, 0, chh)};
-  const std::vector<float> core_r = {cr, 0.7f * cr};
-  const PartId core = table.add(PartType::kTrunk, 0, kNoPart, Vector3f::Zero(), Eigen::Quaternionf::Identity(),
-                                Vector3f(2 * cr, 2 * cr, chh));
-  table.capsulePolyline(core_pts, core_r, core);
-  meshStem(mesh, policy, 0, core_pts, core_r, core, p.colors.wood);
+  const PartId core = addTrunk(&b, chh, cr, 0.7f * cr, p.colors.wood);
 
   const int n = p.leaf_count;
   for (int i = 0; i < n; ++i) {
     // i = 0 is the outermost (oldest) leaf; age fraction a runs to 1 at the heart.
     const float a = n > 1 ? static_cast<float>(i) / (n - 1) : 0.0f;
     const float len = static_cast<float>(p.outer_leaf_length_m + (p.inner_leaf_length_m - p.outer_leaf_length_m) * a) *
-                      (1.0f + uniformF(leaf_rng, -0.1, 0.1));
+                      (1.0f + uniformF(b.leaf_rng, -0.1, 0.1));
     const float elev = static_cast<float>(p.outer_leaf_elevation_rad +
                                           (p.inner_leaf_elevation_rad - p.outer_leaf_elevation_rad) * a) +
-                       uniformF(leaf_rng, -p.elevation_spread_rad, p.elevation_spread_rad);
-    const float az = static_cast<float>(i * p.azimuth_step_rad) + uniformF(leaf_rng, -p.azimuth_spread_rad, p.azimuth_spread_rad);
+                       uniformF(b.leaf_rng, -p.elevation_spread_rad, p.elevation_spread_rad);
+    const float az = static_cast<float>(i * p.azimuth_step_rad) + uniformF(b.leaf_rng, -p.azimuth_spread_rad, p.azimuth_spread_rad);
     const Vector3f out = radial(az);
     const Vector3f base = cr * (1.0f - 0.5f * a) * out + Vector3f(0, 0, chh * (0.3f + 0.7f * a));
     const Vector3f dir = std::cos(elev) * out + std::sin(elev) * Vector3f::UnitZ();
     // Upper face toward the heart and the sky: exactly perpendicular to dir in the radial plane.
     const Vector3f normal = -std::sin(elev) * out + std::cos(elev) * Vector3f::UnitZ();
     // Inner leaves cup around the heart.
-    addLeaf(&table, mesh, policy, core, base, leafFrame(dir, normal), len, len * static_cast<float>(p.leaf_width_fraction),
+    addLeaf(&b, core, base, leafFrame(dir, normal), len, len * static_cast<float>(p.leaf_width_fraction),
             p.colors.leaf, LeafOutline::kRound, 0.2f + 0.5f * a);
   }
-  return g;
+  return b.take();
 }
 
 }  // namespace agri_fly

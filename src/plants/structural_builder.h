@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "agri_fly/common/config_schema.h"
@@ -72,6 +73,23 @@ class PartTableBuilder {
 
  private:
   PlantGeometry* geometry_;
+};
+
+/// A PlantGeometry under construction: the geometry and the part table that appends to it.
+/// Not copyable or movable (the table points into the geometry); take() hands the result out.
+class GeometryBuild {
+ public:
+  explicit GeometryBuild(const std::string& species) { geometry_.species = species; }
+  GeometryBuild(const GeometryBuild&) = delete;
+  GeometryBuild& operator=(const GeometryBuild&) = delete;
+
+  PartTableBuilder* table() { return &table_; }
+  TriangleMesh* mesh() { return &geometry_.mesh; }
+  PlantGeometry take() { return std::move(geometry_); }
+
+ private:
+  PlantGeometry geometry_;
+  PartTableBuilder table_{&geometry_};
 };
 
 /// Makes room for `vertices` / `triangles` more with geometric growth. The mesh builders reserve
@@ -224,7 +242,7 @@ inline Rgb8 readColor(const YamlReader& reader, const std::string& key) {
 }
 
 /// Fails on any key of the file (top level or one map down) that no field reads, so a typo is
-/// an error instead of a silent default. `extra` lists further accepted dotted keys.
+/// an error instead of a silent default. `dotted_keys` are the accepted keys ("a.b" is key b of map a).
 inline void rejectUnknownKeys(const YamlReader& reader, const std::vector<std::string>& dotted_keys) {
   std::vector<std::string> top;
   auto add_unique = [](std::vector<std::string>* v, const std::string& k) {
@@ -243,31 +261,34 @@ inline void rejectUnknownKeys(const YamlReader& reader, const std::vector<std::s
   }
 }
 
-/// Reads every field; `required` = false keeps the struct default for an absent key.
-inline void readFields(const YamlReader& reader, const std::vector<DoubleField>& doubles,
-                       const std::vector<IntField>& ints, const std::vector<ColorField>& colors, bool required) {
-  for (const auto& f : doubles) *f.value = required ? reader.getDouble(f.key) : reader.getDouble(f.key, *f.value);
-  for (const auto& f : ints) *f.value = required ? reader.getInt(f.key) : reader.getInt(f.key, *f.value);
-  for (const auto& f : colors) {
-    if (required || reader.has(f.key)) *f.value = readColor(reader, f.key);
-  }
-}
+/// A species file's parameter keys: the fields a loader fills, and text fields that must not be
+/// empty (read after the species name).
+struct TextField {
+  const char* key;
+  std::string* value;
+};
+struct SpeciesFields {
+  std::vector<DoubleField> doubles;
+  std::vector<IntField> ints;
+  std::vector<ColorField> colors;
+  std::vector<TextField> texts;
+};
 
 /// The common head of a structural species file: checks `model`, rejects unknown keys (the
-/// fields' keys plus model, species, description, source, expected and `extra`), reads every
-/// field (all required) and returns the species name (`species:` or the file name).
-inline std::string readSpeciesFile(const YamlReader& reader, const std::string& model,
-                                   const std::vector<DoubleField>& doubles, const std::vector<IntField>& ints,
-                                   const std::vector<ColorField>& colors, const std::vector<std::string>& extra) {
+/// fields' keys plus model, species, description, source and expected), reads every field (all
+/// required) and returns the species name (`species:` or the file name).
+inline std::string readSpeciesFile(const YamlReader& reader, const std::string& model, const SpeciesFields& fields) {
   const std::string found = reader.getString("model");
   if (found != model) reader.fail("model", "expected '" + model + "', got '" + found + "'");
   std::vector<std::string> keys = {"model", "species", "description", "source", "expected"};
-  for (const auto& f : doubles) keys.push_back(f.key);
-  for (const auto& f : ints) keys.push_back(f.key);
-  for (const auto& f : colors) keys.push_back(f.key);
-  keys.insert(keys.end(), extra.begin(), extra.end());
+  for (const auto& f : fields.doubles) keys.push_back(f.key);
+  for (const auto& f : fields.ints) keys.push_back(f.key);
+  for (const auto& f : fields.colors) keys.push_back(f.key);
+  for (const auto& f : fields.texts) keys.push_back(f.key);
   rejectUnknownKeys(reader, keys);
-  readFields(reader, doubles, ints, colors, true);
+  for (const auto& f : fields.doubles) *f.value = reader.getDouble(f.key);
+  for (const auto& f : fields.ints) *f.value = reader.getInt(f.key);
+  for (const auto& f : fields.colors) *f.value = readColor(reader, f.key);
   std::string fallback = model;
   {
     const std::string& path = reader.file();
@@ -276,17 +297,21 @@ inline std::string readSpeciesFile(const YamlReader& reader, const std::string& 
     const std::size_t dot = name.rfind(".yaml");
     if (dot != std::string::npos && dot > 0) fallback = name.substr(0, dot);
   }
-  return reader.getString("species", fallback);
+  std::string species = reader.getString("species", fallback);
+  for (const auto& f : fields.texts) {
+    *f.value = reader.getString(f.key);
+    if (f.value->empty()) reader.fail(f.key, "must not be empty");
+  }
+  return species;
 }
 
 /// Throws ConfigError for a validate() reason, naming the YAML key of the field it starts with.
-inline void throwValidation(const YamlReader& reader, const std::string& reason,
-                            const std::vector<DoubleField>& doubles, const std::vector<IntField>& ints) {
+inline void throwValidation(const YamlReader& reader, const std::string& reason, const SpeciesFields& fields) {
   if (reason.empty()) return;
   const std::string field = reason.substr(0, reason.find(' '));
-  for (const auto& f : doubles)
+  for (const auto& f : fields.doubles)
     if (field == f.field) reader.fail(f.key, reason);
-  for (const auto& f : ints)
+  for (const auto& f : fields.ints)
     if (field == f.field) reader.fail(f.key, reason);
   reader.fail("", reason);
 }

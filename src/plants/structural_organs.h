@@ -1,12 +1,15 @@
 #pragma once
 // Private helpers of the structural crop generators (vsp_grapevine.cpp, strawberry.cpp,
-// tomato.cpp, lettuce.cpp): random streams, directions, and meshing of stems and leaves under the
-// detail settings. Not installed; not part of the public API.
+// tomato.cpp, lettuce.cpp): random streams, directions, the build every generator starts with
+// (StructuralBuild: validation, geometry, part table, detail policy, random streams) and the
+// organs they share (trunk, stems, leaves), meshed under the detail settings
+// (structural_organs.cpp). Not installed; not part of the public API.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "agri_fly/common/random.h"
@@ -48,37 +51,35 @@ struct MeshPolicy {
   LeafStyle leaf_style;
 };
 
-inline void meshStem(TriangleMesh* mesh, const MeshPolicy& policy, int level,
-                     const std::vector<Eigen::Vector3f>& points, const std::vector<float>& radii, PartId part,
-                     Rgb8 color, bool cap_start = false) {
-  if (!policy.meshLevel(level)) return;
-  TubeStyle style;
-  style.facets = policy.facets(level);
-  style.cap_start = cap_start;
-  style.cap_end = true;
-  structural::growFor(mesh, 1024, 2048);
-  appendTube(mesh, points, radii, style, part, color);
-}
+/// A structural plant under construction: its geometry and part table, the detail policy and
+/// the seeded random streams of its organ families.
+class StructuralBuild : public GeometryBuild {
+ public:
+  /// Throws std::invalid_argument("<params_name>: <reason>") unless `params_reason` (the params'
+  /// validate()) is empty, and likewise for the detail.
+  StructuralBuild(const std::string& params_reason, const char* params_name, const std::string& species,
+                  std::uint64_t seed, const PlantDetailParams& detail);
+
+  const MeshPolicy policy;
+  Random wood_rng, leaf_rng, fruit_rng;
+};
+
+/// Meshes a stem polyline (tube, end capped) when the detail meshes its branch level.
+void meshStem(StructuralBuild* b, int level, const std::vector<Eigen::Vector3f>& points_m,
+              const std::vector<float>& radii_m, PartId part, Rgb8 color);
+
+/// The plant's main axis: a vertical tube from the origin to height_m, radius_m at the base and
+/// top_radius_m at the top; a kTrunk part of size (2 radius, 2 radius, height), capsules and mesh.
+PartId addTrunk(StructuralBuild* b, float height_m, float radius_m, float top_radius_m, Rgb8 color);
+
+/// A stem on `parent` along the polyline: a kBranch part at its start with +z toward its end, of
+/// size (2 radius_m, 2 radius_m, length_m), capsules and mesh.
+PartId addStem(StructuralBuild* b, int level, PartId parent, const std::vector<Eigen::Vector3f>& points_m,
+               const std::vector<float>& radii_m, float radius_m, float length_m, Rgb8 color);
 
 /// Adds a leaf part whose pose is the blade centre and meshes it when leaves are on.
-inline PartId addLeaf(PartTableBuilder* table, TriangleMesh* mesh, const MeshPolicy& policy, PartId parent,
-                      const Eigen::Vector3f& base_m, const Eigen::Matrix3f& frame, float length_m, float width_m,
-                      Rgb8 color, LeafOutline outline, float fold_rad = 0.0f) {
-  const Eigen::Quaternionf q(frame);
-  const Eigen::Vector3f center = base_m + frame.col(1) * (0.5f * length_m);
-  const PartId id = table->add(PartType::kLeaf, 0, parent, center, q, Eigen::Vector3f(width_m, length_m, 0.0f));
-  if (policy.detail.leaves) {
-    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
-    pose.linear() = frame;
-    pose.translation() = base_m;
-    LeafStyle style = policy.leaf_style;
-    style.outline = outline;
-    style.fold_rad = style.segments_along > 0 ? fold_rad : 0.0f;  // a single quad stays flat
-    structural::growFor(mesh, 1024, 2048);
-    appendLeaf(mesh, pose, length_m, width_m, style, id, color);
-  }
-  return id;
-}
+PartId addLeaf(StructuralBuild* b, PartId parent, const Eigen::Vector3f& base_m, const Eigen::Matrix3f& frame,
+               float length_m, float width_m, Rgb8 color, LeafOutline outline, float fold_rad = 0.0f);
 
 }  // namespace structural
 }  // namespace agri_fly
