@@ -1,20 +1,20 @@
+// Structure params (structures.h): validation, loading from a scene's structure map through one
+// field table per type (which also gives the scene schema its keys), and the dispatch by type.
+// The generators are in structure_geometry.cpp.
 #include "agri_fly/plants/structures.h"
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "agri_fly/common/config_schema.h"
 #include "agri_fly/common/yaml_reader.h"
-#include "agri_fly/plants/mesh_builders.h"
 #include "structural_builder.h"
 
 namespace agri_fly {
 
 using structural::Checker;
-using structural::PartTableBuilder;
-using structural::requireValid;
-using Eigen::Vector3f;
 
 namespace {
 
@@ -26,75 +26,35 @@ int stationCount(double length, double max_spacing) {
   return std::max(2, static_cast<int>(std::ceil(length / max_spacing - 1e-9)) + 1);
 }
 
-int roundFacets(const PlantDetailParams& d) { return std::max(3, d.branch_facets); }
+/// One optional key of a structure's map and the params field it sets (a number, an integer or
+/// a colour [r, g, b]); an absent key keeps the field's default.
+struct StructureField {
+  StructureField(const char* k, double* v) : key(k), number(v) {}
+  StructureField(const char* k, int* v) : key(k), integer(v) {}
+  StructureField(const char* k, Rgb8* v) : key(k), color(v) {}
+  const char* key;
+  double* number = nullptr;
+  int* integer = nullptr;
+  Rgb8* color = nullptr;
+};
 
-/// A straight member of square section: a box mesh, a part at its start with +z along it, one capsule.
-PartId addBoxMember(PartTableBuilder* table, TriangleMesh* mesh, const Vector3f& a, const Vector3f& b,
-                    float width_m, float depth_m, const Vector3f& x_hint, Rgb8 color) {
-  const Vector3f axis = b - a;
-  const float len = axis.norm();
-  const Eigen::Matrix3f frame = structural::frameZX(axis, x_hint);
-  const PartId id = table->add(PartType::kStructure, 0, kNoPart, a, Eigen::Quaternionf(frame),
-                               Vector3f(width_m, depth_m, len));
-  Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
-  pose.linear() = frame;
-  pose.translation() = 0.5f * (a + b);
-  structural::growFor(mesh, 1024, 2048);
-  appendBox(mesh, pose, Vector3f(width_m, depth_m, len), id, color);
-  if (std::abs(width_m - depth_m) < 1e-6f) {
-    table->capsule(a, b, 0.5f * width_m, id);
-  } else {
-    const float thin = std::min(width_m, depth_m);
-    const Vector3f across = width_m > depth_m ? frame.col(0) : frame.col(1);
-    table->capsuleSlab(pose.translation(), axis / len, across, len, std::max(width_m, depth_m), thin, id);
+/// Reads the fields in table order.
+void readFields(const YamlReader& r, const std::vector<StructureField>& fields) {
+  for (const StructureField& f : fields) {
+    if (f.number) *f.number = r.getDouble(f.key, *f.number);
+    if (f.integer) *f.integer = r.getInt(f.key, *f.integer);
+    if (f.color && r.has(f.key)) *f.color = structural::readColor(r, f.key);
   }
-  return id;
 }
 
-/// A round member (post, wire): a cylinder mesh, a part at its start, one capsule.
-PartId addRoundMember(PartTableBuilder* table, TriangleMesh* mesh, const Vector3f& a, const Vector3f& b,
-                      float radius_m, int facets, bool caps, Rgb8 color) {
-  const float len = (b - a).norm();
-  const PartId id = table->add(PartType::kStructure, 0, kNoPart, a, structural::alongZ(b - a),
-                               Vector3f(2 * radius_m, 2 * radius_m, len));
-  structural::growFor(mesh, 1024, 2048);
-  appendCylinder(mesh, a, b, radius_m, facets, caps, id, color);
-  table->capsule(a, b, radius_m, id);
-  return id;
-}
-
-/// An axis-aligned slab centred at `center` (x length, y width, z thickness): part at its centre.
-PartId addSlab(PartTableBuilder* table, TriangleMesh* mesh, const Vector3f& center, const Vector3f& size, Rgb8 color) {
-  const PartId id = table->add(PartType::kStructure, 0, kNoPart, center, Eigen::Quaternionf::Identity(), size);
-  Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
-  pose.translation() = center;
-  structural::growFor(mesh, 1024, 2048);
-  appendBox(mesh, pose, size, id, color);
-  // Capsules along the longest horizontal axis, across the other, radius = half the thinnest extent.
-  const bool along_x = size.x() >= size.y();
-  const Vector3f along = along_x ? Vector3f::UnitX() : Vector3f::UnitY();
-  const float length = along_x ? size.x() : size.y();
-  const float width = along_x ? size.y() : size.x();
-  if (size.z() <= width) {
-    table->capsuleSlab(center, along, along_x ? Vector3f::UnitY() : Vector3f::UnitX(), length, width, size.z(), id);
-  } else {  // a wall: thin across, tall in z
-    table->capsuleSlab(center, along, Vector3f::UnitZ(), length, size.z(), width, id);
-  }
-  return id;
-}
-
-template <typename T>
-void readOptional(const YamlReader& r, const char* key, T* value);
-template <>
-void readOptional<double>(const YamlReader& r, const char* key, double* value) {
-  *value = r.getDouble(key, *value);
-}
-template <>
-void readOptional<int>(const YamlReader& r, const char* key, int* value) {
-  *value = r.getInt(key, *value);
-}
-void readOptionalColor(const YamlReader& r, const char* key, Rgb8* value) {
-  if (r.has(key)) *value = structural::readColor(r, key);
+/// The schema of the fields: numbers, then integers, then colours.
+void addFieldKeys(const std::vector<StructureField>& fields, ConfigSchema* schema) {
+  for (const StructureField& f : fields)
+    if (f.number) schema->number(f.key);
+  for (const StructureField& f : fields)
+    if (f.integer) schema->integer(f.key);
+  for (const StructureField& f : fields)
+    if (f.color) schema->numbers(f.key, 3, ConfigRange::closed(0, 255));
 }
 
 /// validate() reasons start with the field name, which is also the YAML key here.
@@ -132,17 +92,24 @@ std::string TrellisParams::validate() const {
 
 int TrellisParams::postCount() const { return stationCount(row_length_m, post_spacing_m); }
 
+namespace {
+/// The plain keys (wires and wire_heights_m are read apart).
+std::vector<StructureField> fieldsOf(TrellisParams* p) {
+  return {{"row_length_m", &p->row_length_m},
+          {"post_spacing_m", &p->post_spacing_m},
+          {"post_height_m", &p->post_height_m},
+          {"post_radius_m", &p->post_radius_m},
+          {"end_post_radius_m", &p->end_post_radius_m},
+          {"wire_radius_m", &p->wire_radius_m},
+          {"crossarm_width_m", &p->crossarm_width_m},
+          {"post_color", &p->post_color},
+          {"wire_color", &p->wire_color}};
+}
+}  // namespace
+
 TrellisParams loadTrellisParams(const YamlReader& r) {
   TrellisParams p;
-  readOptional(r, "row_length_m", &p.row_length_m);
-  readOptional(r, "post_spacing_m", &p.post_spacing_m);
-  readOptional(r, "post_height_m", &p.post_height_m);
-  readOptional(r, "post_radius_m", &p.post_radius_m);
-  readOptional(r, "end_post_radius_m", &p.end_post_radius_m);
-  readOptional(r, "wire_radius_m", &p.wire_radius_m);
-  readOptional(r, "crossarm_width_m", &p.crossarm_width_m);
-  readOptionalColor(r, "post_color", &p.post_color);
-  readOptionalColor(r, "wire_color", &p.wire_color);
+  readFields(r, fieldsOf(&p));
   if (r.has("wire_heights_m")) {
     // Shorthand: centred wires at these heights (no catch-wire pairs).
     if (r.has("wires")) r.fail("wire_heights_m", "give either wires or wire_heights_m, not both");
@@ -170,47 +137,6 @@ TrellisParams loadTrellisParams(const YamlReader& r) {
   }
   throwIfBad(r, reason);
   return p;
-}
-
-PlantGeometry generateTrellis(const TrellisParams& p, const PlantDetailParams& detail) {
-  requireValid(p.validate(), "TrellisParams");
-  PlantGeometry g;
-  g.species = "trellis";
-  PartTableBuilder table(&g);
-  const int n = p.postCount();
-  const float half = 0.5f * static_cast<float>(p.row_length_m);
-  const int facets = roundFacets(detail);
-  std::vector<float> xs(n);
-  for (int i = 0; i < n; ++i) xs[i] = -half + static_cast<float>(p.row_length_m) * i / (n - 1);
-  for (int i = 0; i < n; ++i) {
-    const bool end = i == 0 || i == n - 1;
-    const float r = static_cast<float>(end ? p.end_post_radius_m : p.post_radius_m);
-    addRoundMember(&table, &g.mesh, Vector3f(xs[i], 0, 0), Vector3f(xs[i], 0, p.post_height_m), r, facets, true,
-                   p.post_color);
-  }
-  // Cross-arms carry the off-centre wires: one per post per wire height, as wide as its widest wire pair.
-  std::vector<std::pair<double, double>> arms;  // (height, half width)
-  for (const auto& w : p.wires) {
-    if (std::abs(w.lateral_offset_m) < 1e-6) continue;
-    auto it = std::find_if(arms.begin(), arms.end(), [&](const auto& a) { return std::abs(a.first - w.height_m) < 1e-6; });
-    if (it == arms.end()) arms.push_back({w.height_m, std::abs(w.lateral_offset_m)});
-    else it->second = std::max(it->second, std::abs(w.lateral_offset_m));
-  }
-  const float cw = static_cast<float>(p.crossarm_width_m);
-  for (int i = 0; i < n; ++i) {
-    for (const auto& [h, hw] : arms) {
-      const float z = static_cast<float>(h - p.wire_radius_m) - 0.5f * cw;
-      const float w = static_cast<float>(hw) + cw;
-      addBoxMember(&table, &g.mesh, Vector3f(xs[i], -w, z), Vector3f(xs[i], w, z), cw, cw, Vector3f::UnitZ(),
-                   p.post_color);
-    }
-  }
-  for (const auto& w : p.wires) {
-    const float y = static_cast<float>(w.lateral_offset_m), z = static_cast<float>(w.height_m);
-    addRoundMember(&table, &g.mesh, Vector3f(-half, y, z), Vector3f(half, y, z), static_cast<float>(p.wire_radius_m), 3,
-                   false, p.wire_color);
-  }
-  return g;
 }
 
 // ================================================================================================
@@ -252,76 +178,28 @@ double GreenhouseFrameParams::roofHeightAt(double y_m) const {
   return gutter_height_m + (ridge_height_m - gutter_height_m) * (z0 + f * (z1 - z0));
 }
 
+namespace {
+std::vector<StructureField> fieldsOf(GreenhouseFrameParams* p) {
+  return {{"length_m", &p->length_m},
+          {"spans", &p->spans},
+          {"span_width_m", &p->span_width_m},
+          {"post_spacing_m", &p->post_spacing_m},
+          {"gutter_height_m", &p->gutter_height_m},
+          {"ridge_height_m", &p->ridge_height_m},
+          {"roof_segments", &p->roof_segments},
+          {"post_width_m", &p->post_width_m},
+          {"gutter_width_m", &p->gutter_width_m},
+          {"gutter_depth_m", &p->gutter_depth_m},
+          {"member_width_m", &p->member_width_m},
+          {"color", &p->color}};
+}
+}  // namespace
+
 GreenhouseFrameParams loadGreenhouseFrameParams(const YamlReader& r) {
   GreenhouseFrameParams p;
-  readOptional(r, "length_m", &p.length_m);
-  readOptional(r, "spans", &p.spans);
-  readOptional(r, "span_width_m", &p.span_width_m);
-  readOptional(r, "post_spacing_m", &p.post_spacing_m);
-  readOptional(r, "gutter_height_m", &p.gutter_height_m);
-  readOptional(r, "ridge_height_m", &p.ridge_height_m);
-  readOptional(r, "roof_segments", &p.roof_segments);
-  readOptional(r, "post_width_m", &p.post_width_m);
-  readOptional(r, "gutter_width_m", &p.gutter_width_m);
-  readOptional(r, "gutter_depth_m", &p.gutter_depth_m);
-  readOptional(r, "member_width_m", &p.member_width_m);
-  readOptionalColor(r, "color", &p.color);
+  readFields(r, fieldsOf(&p));
   throwIfBad(r, p.validate());
   return p;
-}
-
-PlantGeometry generateGreenhouseFrame(const GreenhouseFrameParams& p, const PlantDetailParams& detail) {
-  requireValid(p.validate(), "GreenhouseFrameParams");
-  PlantGeometry g;
-  g.species = "greenhouse_frame";
-  PartTableBuilder table(&g);
-  TriangleMesh* mesh = &g.mesh;
-  const int nx = p.postLineCount();
-  const float L = static_cast<float>(p.length_m), W = static_cast<float>(p.widthM());
-  const float gh = static_cast<float>(p.gutter_height_m), rh = static_cast<float>(p.ridge_height_m);
-  const float pw = static_cast<float>(p.post_width_m), mw = static_cast<float>(p.member_width_m);
-  const float span = static_cast<float>(p.span_width_m);
-  std::vector<float> xs(nx), ys(p.spans + 1);
-  for (int i = 0; i < nx; ++i) xs[i] = -0.5f * L + L * i / (nx - 1);
-  for (int j = 0; j <= p.spans; ++j) ys[j] = -0.5f * W + span * j;
-
-  // Posts stop under the gutters.
-  const float gd = static_cast<float>(p.gutter_depth_m), gw = static_cast<float>(p.gutter_width_m);
-  for (int i = 0; i < nx; ++i)
-    for (int j = 0; j <= p.spans; ++j)
-      addBoxMember(&table, mesh, Vector3f(xs[i], ys[j], 0), Vector3f(xs[i], ys[j], gh - gd), pw, pw, Vector3f::UnitX(),
-                   p.color);
-  // Gutters: top at gutter height; local x = up (depth), local y = across (width).
-  for (int j = 0; j <= p.spans; ++j)
-    addBoxMember(&table, mesh, Vector3f(-0.5f * L, ys[j], gh - 0.5f * gd), Vector3f(0.5f * L, ys[j], gh - 0.5f * gd), gd,
-                 gw, Vector3f::UnitZ(), p.color);
-  // Roof members across each span at every post line.
-  TubeStyle style;
-  style.facets = 4;
-  for (int i = 0; i < nx; ++i) {
-    for (int j = 0; j < p.spans; ++j) {
-      std::vector<Vector3f> pts;
-      for (int k = 0; k <= p.roof_segments; ++k) {
-        const double t = static_cast<double>(k) / p.roof_segments;
-        pts.push_back(Vector3f(xs[i], ys[j] + span * static_cast<float>(t),
-                               static_cast<float>(gh + (rh - gh) * std::sin(kPi * t))));
-      }
-      const std::vector<float> radii(pts.size(), 0.5f * mw);
-      const PartId id = table.add(PartType::kStructure, 0, kNoPart, pts.front(), structural::alongZ(pts.back() - pts.front()),
-                                  Vector3f(mw, mw, structural::polylineLength(pts)));
-      structural::growFor(mesh, 1024, 2048);
-      appendTube(mesh, pts, radii, style, id, p.color);
-      table.capsulePolyline(pts, radii, id);
-    }
-  }
-  // Ridge beams.
-  if (rh > gh) {
-    for (int j = 0; j < p.spans; ++j) {
-      const float y = ys[j] + 0.5f * span;
-      addBoxMember(&table, mesh, Vector3f(-0.5f * L, y, rh), Vector3f(0.5f * L, y, rh), mw, mw, Vector3f::UnitZ(), p.color);
-    }
-  }
-  return g;
 }
 
 // ================================================================================================
@@ -344,43 +222,23 @@ std::string BenchParams::validate() const {
 
 int BenchParams::legPairCount() const { return stationCount(length_m - leg_width_m, leg_spacing_m); }
 
-BenchParams loadBenchParams(const YamlReader& r) {
-  BenchParams p;
-  readOptional(r, "length_m", &p.length_m);
-  readOptional(r, "width_m", &p.width_m);
-  readOptional(r, "top_height_m", &p.top_height_m);
-  readOptional(r, "top_thickness_m", &p.top_thickness_m);
-  readOptional(r, "leg_spacing_m", &p.leg_spacing_m);
-  readOptional(r, "leg_width_m", &p.leg_width_m);
-  readOptionalColor(r, "color", &p.color);
-  throwIfBad(r, p.validate());
-  return p;
-}
-
 namespace {
-/// Leg pairs under a top of `length` x `width`, legs of `leg_w` reaching `height`, centred on y0.
-void addLegs(PartTableBuilder* table, TriangleMesh* mesh, float length, float width, float leg_w, float height,
-             int pairs, float y0, Rgb8 color) {
-  for (int i = 0; i < pairs; ++i) {
-    const float x = -0.5f * length + 0.5f * leg_w + (length - leg_w) * i / (pairs - 1);
-    for (int side = -1; side <= 1; side += 2) {
-      const float y = y0 + side * (0.5f * width - 0.5f * leg_w);
-      addBoxMember(table, mesh, Vector3f(x, y, 0), Vector3f(x, y, height), leg_w, leg_w, Vector3f::UnitX(), color);
-    }
-  }
+std::vector<StructureField> fieldsOf(BenchParams* p) {
+  return {{"length_m", &p->length_m},
+          {"width_m", &p->width_m},
+          {"top_height_m", &p->top_height_m},
+          {"top_thickness_m", &p->top_thickness_m},
+          {"leg_spacing_m", &p->leg_spacing_m},
+          {"leg_width_m", &p->leg_width_m},
+          {"color", &p->color}};
 }
 }  // namespace
 
-PlantGeometry generateBench(const BenchParams& p, const PlantDetailParams&) {
-  requireValid(p.validate(), "BenchParams");
-  PlantGeometry g;
-  g.species = "bench";
-  PartTableBuilder table(&g);
-  const float th = static_cast<float>(p.top_thickness_m), top = static_cast<float>(p.top_height_m);
-  addSlab(&table, &g.mesh, Vector3f(0, 0, top - 0.5f * th), Vector3f(p.length_m, p.width_m, th), p.color);
-  addLegs(&table, &g.mesh, static_cast<float>(p.length_m), static_cast<float>(p.width_m), static_cast<float>(p.leg_width_m),
-          top - th, p.legPairCount(), 0.0f, p.color);
-  return g;
+BenchParams loadBenchParams(const YamlReader& r) {
+  BenchParams p;
+  readFields(r, fieldsOf(&p));
+  throwIfBad(r, p.validate());
+  return p;
 }
 
 // ================================================================================================
@@ -412,63 +270,28 @@ std::string StrawberryTableParams::validate() const {
 
 int StrawberryTableParams::legPairCount() const { return stationCount(length_m - leg_width_m, leg_spacing_m); }
 
-StrawberryTableParams loadStrawberryTableParams(const YamlReader& r) {
-  StrawberryTableParams p;
-  readOptional(r, "length_m", &p.length_m);
-  readOptional(r, "troughs", &p.troughs);
-  readOptional(r, "trough_spacing_m", &p.trough_spacing_m);
-  readOptional(r, "trough_width_m", &p.trough_width_m);
-  readOptional(r, "trough_depth_m", &p.trough_depth_m);
-  readOptional(r, "rim_height_m", &p.rim_height_m);
-  readOptional(r, "wall_thickness_m", &p.wall_thickness_m);
-  readOptional(r, "substrate_below_rim_m", &p.substrate_below_rim_m);
-  readOptional(r, "leg_spacing_m", &p.leg_spacing_m);
-  readOptional(r, "leg_width_m", &p.leg_width_m);
-  readOptionalColor(r, "color", &p.color);
-  readOptionalColor(r, "substrate_color", &p.substrate_color);
-  throwIfBad(r, p.validate());
-  return p;
-}
-
 namespace {
-float troughCenterY(const StrawberryTableParams& p, int k) {
-  return static_cast<float>((k - 0.5 * (p.troughs - 1)) * p.trough_spacing_m);
+std::vector<StructureField> fieldsOf(StrawberryTableParams* p) {
+  return {{"length_m", &p->length_m},
+          {"troughs", &p->troughs},
+          {"trough_spacing_m", &p->trough_spacing_m},
+          {"trough_width_m", &p->trough_width_m},
+          {"trough_depth_m", &p->trough_depth_m},
+          {"rim_height_m", &p->rim_height_m},
+          {"wall_thickness_m", &p->wall_thickness_m},
+          {"substrate_below_rim_m", &p->substrate_below_rim_m},
+          {"leg_spacing_m", &p->leg_spacing_m},
+          {"leg_width_m", &p->leg_width_m},
+          {"color", &p->color},
+          {"substrate_color", &p->substrate_color}};
 }
 }  // namespace
 
-PlantGeometry generateStrawberryTable(const StrawberryTableParams& p, const PlantDetailParams&) {
-  requireValid(p.validate(), "StrawberryTableParams");
-  PlantGeometry g;
-  g.species = "strawberry_table";
-  PartTableBuilder table(&g);
-  const float L = static_cast<float>(p.length_m), tw = static_cast<float>(p.trough_width_m);
-  const float depth = static_cast<float>(p.trough_depth_m), rim = static_cast<float>(p.rim_height_m);
-  const float wt = static_cast<float>(p.wall_thickness_m);
-  const float bottom = rim - depth;
-  for (int k = 0; k < p.troughs; ++k) {
-    const float y = troughCenterY(p, k);
-    addSlab(&table, &g.mesh, Vector3f(0, y, bottom + 0.5f * wt), Vector3f(L, tw, wt), p.color);
-    for (int side = -1; side <= 1; side += 2)
-      addSlab(&table, &g.mesh, Vector3f(0, y + side * 0.5f * (tw - wt), bottom + 0.5f * depth), Vector3f(L, wt, depth),
-              p.color);
-    const float fill_bottom = bottom + wt, fill_top = static_cast<float>(p.plantingHeightM());
-    addSlab(&table, &g.mesh, Vector3f(0, y, 0.5f * (fill_bottom + fill_top)),
-            Vector3f(L, tw - 2 * wt, fill_top - fill_bottom), p.substrate_color);
-    addLegs(&table, &g.mesh, L, tw, static_cast<float>(p.leg_width_m), bottom, p.legPairCount(), y, p.color);
-  }
-  return g;
-}
-
-std::vector<Eigen::Vector3f> strawberryTablePlantSites(const StrawberryTableParams& p, double spacing) {
-  requireValid(p.validate(), "StrawberryTableParams");
-  if (!(spacing > 0.0)) throw std::invalid_argument("strawberryTablePlantSites: plant spacing must be > 0");
-  std::vector<Eigen::Vector3f> sites;
-  const int n = static_cast<int>(std::floor(p.length_m / spacing + 1e-9));
-  for (int k = 0; k < p.troughs; ++k)
-    for (int i = 0; i < n; ++i)
-      sites.emplace_back(static_cast<float>((i - 0.5 * (n - 1)) * spacing), troughCenterY(p, k),
-                         static_cast<float>(p.plantingHeightM()));
-  return sites;
+StrawberryTableParams loadStrawberryTableParams(const YamlReader& r) {
+  StrawberryTableParams p;
+  readFields(r, fieldsOf(&p));
+  throwIfBad(r, p.validate());
+  return p;
 }
 
 // ================================================================================================
@@ -503,116 +326,95 @@ std::string VerticalFarmRackParams::validate() const {
 
 int VerticalFarmRackParams::uprightsPerSide() const { return stationCount(length_m - upright_width_m, upright_spacing_m); }
 
+namespace {
+std::vector<StructureField> fieldsOf(VerticalFarmRackParams* p) {
+  return {{"length_m", &p->length_m},
+          {"depth_m", &p->depth_m},
+          {"tiers", &p->tiers},
+          {"first_tier_height_m", &p->first_tier_height_m},
+          {"tier_spacing_m", &p->tier_spacing_m},
+          {"tray_thickness_m", &p->tray_thickness_m},
+          {"upright_width_m", &p->upright_width_m},
+          {"upright_spacing_m", &p->upright_spacing_m},
+          {"top_light_gap_m", &p->top_light_gap_m},
+          {"light_thickness_m", &p->light_thickness_m},
+          {"light_width_m", &p->light_width_m},
+          {"lights_per_tier", &p->lights_per_tier},
+          {"frame_color", &p->frame_color},
+          {"tray_color", &p->tray_color},
+          {"light_color", &p->light_color}};
+}
+}  // namespace
+
 VerticalFarmRackParams loadVerticalFarmRackParams(const YamlReader& r) {
   VerticalFarmRackParams p;
-  readOptional(r, "length_m", &p.length_m);
-  readOptional(r, "depth_m", &p.depth_m);
-  readOptional(r, "tiers", &p.tiers);
-  readOptional(r, "first_tier_height_m", &p.first_tier_height_m);
-  readOptional(r, "tier_spacing_m", &p.tier_spacing_m);
-  readOptional(r, "tray_thickness_m", &p.tray_thickness_m);
-  readOptional(r, "upright_width_m", &p.upright_width_m);
-  readOptional(r, "upright_spacing_m", &p.upright_spacing_m);
-  readOptional(r, "top_light_gap_m", &p.top_light_gap_m);
-  readOptional(r, "light_thickness_m", &p.light_thickness_m);
-  readOptional(r, "light_width_m", &p.light_width_m);
-  readOptional(r, "lights_per_tier", &p.lights_per_tier);
-  readOptionalColor(r, "frame_color", &p.frame_color);
-  readOptionalColor(r, "tray_color", &p.tray_color);
-  readOptionalColor(r, "light_color", &p.light_color);
+  readFields(r, fieldsOf(&p));
   throwIfBad(r, p.validate());
   return p;
 }
 
-PlantGeometry generateVerticalFarmRack(const VerticalFarmRackParams& p, const PlantDetailParams&) {
-  requireValid(p.validate(), "VerticalFarmRackParams");
-  PlantGeometry g;
-  g.species = "vertical_farm_rack";
-  PartTableBuilder table(&g);
-  TriangleMesh* mesh = &g.mesh;
-  const float L = static_cast<float>(p.length_m), D = static_cast<float>(p.depth_m);
-  const float uw = static_cast<float>(p.upright_width_m), tt = static_cast<float>(p.tray_thickness_m);
-  const float lt = static_cast<float>(p.light_thickness_m), lw = static_cast<float>(p.light_width_m);
-  const float top = static_cast<float>(p.uprightHeightM());
-  addLegs(&table, mesh, L, D, uw, top, p.uprightsPerSide(), 0.0f, p.frame_color);
-  // Trays sit between the uprights.
-  const Vector3f tray_size(L - 2 * uw, D - 2 * uw, tt);
-  for (int i = 0; i < p.tiers; ++i)
-    addSlab(&table, mesh, Vector3f(0, 0, static_cast<float>(p.tierHeightM(i)) - 0.5f * tt), tray_size, p.tray_color);
-  // Light bars: under each tray above a tier, and on the top frame over the top tier.
-  for (int i = 0; i < p.tiers; ++i) {
-    const float z_top = i + 1 < p.tiers ? static_cast<float>(p.tierHeightM(i + 1)) - tt : top;
-    for (int b = 0; b < p.lights_per_tier; ++b) {
-      const float y = (b - 0.5f * (p.lights_per_tier - 1)) * (D / p.lights_per_tier);
-      addSlab(&table, mesh, Vector3f(0, y, z_top - 0.5f * lt), Vector3f(L - 2 * uw, lw, lt), p.light_color);
-    }
-  }
-  return g;
-}
-
-std::vector<Eigen::Vector3f> verticalFarmRackPlantSites(const VerticalFarmRackParams& p, double sx, double sy) {
-  requireValid(p.validate(), "VerticalFarmRackParams");
-  if (!(sx > 0.0) || !(sy > 0.0)) throw std::invalid_argument("verticalFarmRackPlantSites: spacing must be > 0");
-  const double tray_l = p.length_m - 2 * p.upright_width_m, tray_d = p.depth_m - 2 * p.upright_width_m;
-  const int nx = static_cast<int>(std::floor(tray_l / sx + 1e-9)), ny = static_cast<int>(std::floor(tray_d / sy + 1e-9));
-  std::vector<Eigen::Vector3f> sites;
-  for (int t = 0; t < p.tiers; ++t)
-    for (int i = 0; i < nx; ++i)
-      for (int j = 0; j < ny; ++j)
-        sites.emplace_back(static_cast<float>((i - 0.5 * (nx - 1)) * sx), static_cast<float>((j - 0.5 * (ny - 1)) * sy),
-                           static_cast<float>(p.tierHeightM(t)));
-  return sites;
-}
-
 // ================================================================================================
 
+namespace {
+
+/// A structure type: its name, the keys of its map and its generator.
+struct StructureType {
+  const char* name;
+  void (*add_keys)(ConfigSchema* schema);
+  PlantGeometry (*generate)(const YamlReader& reader, const PlantDetailParams& detail);
+};
+
+template <class P>
+void addKeysOf(ConfigSchema* schema) {
+  P defaults;
+  addFieldKeys(fieldsOf(&defaults), schema);
+}
+
+void addTrellisKeys(ConfigSchema* schema) {
+  ConfigSchema wire;
+  wire.number("height_m").required().number("lateral_offset_m");
+  schema->numbers("wire_heights_m").mapList("wires", wire);
+  addKeysOf<TrellisParams>(schema);
+}
+
+template <class P, P (*load)(const YamlReader&), PlantGeometry (*generate)(const P&, const PlantDetailParams&)>
+PlantGeometry loadAndGenerate(const YamlReader& reader, const PlantDetailParams& detail) {
+  return generate(load(reader), detail);
+}
+
+// In name order (structureTypeNames).
+const StructureType kStructureTypes[] = {
+    {"bench", addKeysOf<BenchParams>, loadAndGenerate<BenchParams, loadBenchParams, generateBench>},
+    {"greenhouse_frame", addKeysOf<GreenhouseFrameParams>,
+     loadAndGenerate<GreenhouseFrameParams, loadGreenhouseFrameParams, generateGreenhouseFrame>},
+    {"strawberry_table", addKeysOf<StrawberryTableParams>,
+     loadAndGenerate<StrawberryTableParams, loadStrawberryTableParams, generateStrawberryTable>},
+    {"trellis", addTrellisKeys, loadAndGenerate<TrellisParams, loadTrellisParams, generateTrellis>},
+    {"vertical_farm_rack", addKeysOf<VerticalFarmRackParams>,
+     loadAndGenerate<VerticalFarmRackParams, loadVerticalFarmRackParams, generateVerticalFarmRack>},
+};
+
+const StructureType* findStructureType(const std::string& name) {
+  for (const StructureType& t : kStructureTypes)
+    if (name == t.name) return &t;
+  return nullptr;
+}
+
+}  // namespace
+
 std::vector<std::string> structureTypeNames() {
-  return {"bench", "greenhouse_frame", "strawberry_table", "trellis", "vertical_farm_rack"};
+  std::vector<std::string> names;
+  for (const StructureType& t : kStructureTypes) names.push_back(t.name);
+  return names;
 }
 
 void addStructureKeys(const std::string& type, ConfigSchema* schema) {
-  // The keys each load*Params reads, in its order: numbers, integers, colours ([r, g, b]).
-  struct Keys {
-    std::vector<const char*> numbers, integers, colors;
-  };
-  Keys k;
-  if (type == "trellis") {
-    k = {{"row_length_m", "post_spacing_m", "post_height_m", "post_radius_m", "end_post_radius_m", "wire_radius_m",
-          "crossarm_width_m"},
-         {},
-         {"post_color", "wire_color"}};
-    ConfigSchema wire;
-    wire.number("height_m").required().number("lateral_offset_m");
-    schema->numbers("wire_heights_m").mapList("wires", wire);
-  } else if (type == "greenhouse_frame") {
-    k = {{"length_m", "span_width_m", "post_spacing_m", "gutter_height_m", "ridge_height_m", "post_width_m",
-          "gutter_width_m", "gutter_depth_m", "member_width_m"},
-         {"spans", "roof_segments"},
-         {"color"}};
-  } else if (type == "bench") {
-    k = {{"length_m", "width_m", "top_height_m", "top_thickness_m", "leg_spacing_m", "leg_width_m"}, {}, {"color"}};
-  } else if (type == "strawberry_table") {
-    k = {{"length_m", "trough_spacing_m", "trough_width_m", "trough_depth_m", "rim_height_m", "wall_thickness_m",
-          "substrate_below_rim_m", "leg_spacing_m", "leg_width_m"},
-         {"troughs"},
-         {"color", "substrate_color"}};
-  } else if (type == "vertical_farm_rack") {
-    k = {{"length_m", "depth_m", "first_tier_height_m", "tier_spacing_m", "tray_thickness_m", "upright_width_m",
-          "upright_spacing_m", "top_light_gap_m", "light_thickness_m", "light_width_m"},
-         {"tiers", "lights_per_tier"},
-         {"frame_color", "tray_color", "light_color"}};
-  }
-  for (const char* key : k.numbers) schema->number(key);
-  for (const char* key : k.integers) schema->integer(key);
-  for (const char* key : k.colors) schema->numbers(key, 3, ConfigRange::closed(0, 255));
+  // The keys each load*Params reads: numbers, integers, colours ([r, g, b]).
+  if (const StructureType* t = findStructureType(type)) t->add_keys(schema);
 }
 
 PlantGeometry generateStructure(const std::string& type, const YamlReader& reader, const PlantDetailParams& detail) {
-  if (type == "trellis") return generateTrellis(loadTrellisParams(reader), detail);
-  if (type == "greenhouse_frame") return generateGreenhouseFrame(loadGreenhouseFrameParams(reader), detail);
-  if (type == "bench") return generateBench(loadBenchParams(reader), detail);
-  if (type == "strawberry_table") return generateStrawberryTable(loadStrawberryTableParams(reader), detail);
-  if (type == "vertical_farm_rack") return generateVerticalFarmRack(loadVerticalFarmRackParams(reader), detail);
+  if (const StructureType* t = findStructureType(type)) return t->generate(reader, detail);
   std::string valid;
   for (const auto& n : structureTypeNames()) valid += (valid.empty() ? "" : ", ") + n;
   reader.fail("type", "unknown structure type '" + type + "'; valid types: " + valid);
