@@ -50,6 +50,11 @@ class Writer {
     static_assert(kPlainBytes<T>);
     out_.write(reinterpret_cast<const char*>(&v), sizeof(T));
   }
+  /// The field functions below serve both Writer and Reader: `values` writes here, reads there.
+  template <class... T>
+  void values(const T&... v) {
+    (pod(v), ...);
+  }
   void text(const std::string& s) {
     pod<std::uint64_t>(s.size());
     out_.write(s.data(), static_cast<std::streamsize>(s.size()));
@@ -61,10 +66,19 @@ class Writer {
     pod<std::uint64_t>(v.size());
     out_.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(T)));
   }
-  void box(const Eigen::AlignedBox3f& b) {
+  template <int D>
+  void box(const Eigen::AlignedBox<float, D>& b) {
     pod(b.min());
     pod(b.max());
   }
+  /// A count, then each element through `each(writer, element)`.
+  template <class T, class A, class F>
+  void sequence(const std::vector<T, A>& v, F each) {
+    pod<std::uint64_t>(v.size());
+    for (const T& e : v) each(*this, e);
+  }
+  /// What a Reader checks of what it read; nothing to check when writing.
+  void check(bool, const char*) {}
 
  private:
   std::ofstream& out_;
@@ -82,22 +96,38 @@ class Reader {
     bytes(&v, sizeof(T));
     return v;
   }
+  template <class... T>
+  void values(T&... v) {
+    ((v = pod<T>()), ...);
+  }
   std::string text() {
     std::string s(count(), '\0');
     bytes(s.data(), s.size());
     return s;
   }
+  void text(std::string& s) { s = text(); }
   template <class T, class A>
-  void array(std::vector<T, A>* v) {
+  void array(std::vector<T, A>& v) {
     const std::size_t n = count();
     if (n * sizeof(T) > static_cast<std::size_t>(end_ - at_)) throw std::runtime_error("truncated");
-    v->resize(n);
-    bytes(v->data(), n * sizeof(T));
+    v.resize(n);
+    bytes(v.data(), n * sizeof(T));
   }
-  Eigen::AlignedBox3f box() {
-    const auto lo = pod<Eigen::Vector3f>();
-    const auto hi = pod<Eigen::Vector3f>();
-    return Eigen::AlignedBox3f(lo, hi);
+  template <int D>
+  void box(Eigen::AlignedBox<float, D>& b) {
+    const auto lo = pod<Eigen::Matrix<float, D, 1>>();
+    const auto hi = pod<Eigen::Matrix<float, D, 1>>();
+    b = Eigen::AlignedBox<float, D>(lo, hi);
+  }
+  /// A count, then each element through `each(reader, element)`.
+  template <class T, class A, class F>
+  void sequence(std::vector<T, A>& v, F each) {
+    v.resize(count());
+    for (T& e : v) each(*this, e);
+  }
+  /// Throws std::runtime_error(what) unless `ok` (what was read is corrupt).
+  void check(bool ok, const char* what) {
+    if (!ok) throw std::runtime_error(what);
   }
   std::size_t count() {
     const auto n = pod<std::uint64_t>();
@@ -144,92 +174,62 @@ class MappedFile {
   std::size_t size_ = 0;
 };
 
-void writePlant(Writer& w, const PlacedPlant& p) {
-  w.pod(p.plant_id);
-  w.text(p.species);
-  w.pod(p.pose.matrix());
-  w.pod(p.scale);
-  w.pod(p.seed);
-  w.box(p.world_bounds);
-  w.pod(p.first_part_id);
-  w.pod(p.part_count);
+// Each entry's fields, in file order, for a Writer (const objects) or a Reader (objects to fill).
+
+template <class IO, class Plant>
+void plantFields(IO& io, Plant& p) {
+  io.values(p.plant_id);
+  io.text(p.species);
+  io.values(p.pose.matrix(), p.scale, p.seed);
+  io.box(p.world_bounds);
+  io.values(p.first_part_id, p.part_count);
 }
 
-PlacedPlant readPlant(Reader& r) {
-  PlacedPlant p;
-  p.plant_id = r.pod<std::uint32_t>();
-  p.species = r.text();
-  p.pose.matrix() = r.pod<Eigen::Matrix4d>();
-  p.scale = r.pod<double>();
-  p.seed = r.pod<std::uint64_t>();
-  p.world_bounds = r.box();
-  p.first_part_id = r.pod<PartId>();
-  p.part_count = r.pod<std::uint32_t>();
-  return p;
+template <class IO, class P>
+void partFields(IO& io, P& p) {
+  io.values(p.id, p.plant_id, p.type);
+  io.check(static_cast<int>(p.type) < kPartTypeCount, "corrupt (a part type)");
+  io.values(p.level, p.parent_id, p.position_m, p.orientation.coeffs(), p.size_m);
 }
 
-void writePart(Writer& w, const Part& p) {
-  w.pod(p.id);
-  w.pod(p.plant_id);
-  w.pod(p.type);
-  w.pod(p.level);
-  w.pod(p.parent_id);
-  w.pod(p.position_m);
-  w.pod(p.orientation.coeffs());
-  w.pod(p.size_m);
-}
-
-Part readPart(Reader& r) {
-  Part p;
-  p.id = r.pod<PartId>();
-  p.plant_id = r.pod<std::uint32_t>();
-  p.type = r.pod<PartType>();
-  if (static_cast<int>(p.type) >= kPartTypeCount) throw std::runtime_error("corrupt (a part type)");
-  p.level = r.pod<std::uint8_t>();
-  p.parent_id = r.pod<PartId>();
-  p.position_m = r.pod<Eigen::Vector3f>();
-  p.orientation.coeffs() = r.pod<Eigen::Vector4f>();
-  p.size_m = r.pod<Eigen::Vector3f>();
-  return p;
-}
-
-void writeMesh(Writer& w, const TriangleMesh& m) {
-  w.array(m.vertices_m);
-  w.array(m.normals);
-  w.array(m.colors);
-  w.array(m.triangles);
-  w.array(m.triangle_part_ids);
-}
-
-TriangleMesh readMesh(Reader& r) {
-  TriangleMesh m;
-  r.array(&m.vertices_m);
-  r.array(&m.normals);
-  r.array(&m.colors);
-  r.array(&m.triangles);
-  r.array(&m.triangle_part_ids);
+template <class IO, class Mesh>
+void meshFields(IO& io, Mesh& m) {
+  io.array(m.vertices_m);
+  io.array(m.normals);
+  io.array(m.colors);
+  io.array(m.triangles);
+  io.array(m.triangle_part_ids);
   // Sizes only: the entry was written by writeSceneFile for this key (magic, key and end marker
   // are checked), and a full validate() of every vertex would cost as much as the read.
   const std::size_t n = m.vertices_m.size();
-  if (m.normals.size() != n || m.colors.size() != n || m.triangle_part_ids.size() != m.triangles.size())
-    throw std::runtime_error("corrupt mesh (array sizes)");
-  return m;
+  io.check(m.normals.size() == n && m.colors.size() == n && m.triangle_part_ids.size() == m.triangles.size(),
+           "corrupt mesh (array sizes)");
 }
 
-void writeCapsule(Writer& w, const Capsule& c) {
-  w.pod(c.a_m);
-  w.pod(c.b_m);
-  w.pod(c.radius_m);
-  w.pod(c.part_id);
+template <class IO, class Chunk>
+void chunkFields(IO& io, Chunk& c) {
+  io.values(c.plant_id, c.kind);
+  io.box(c.bounds);
+  io.array(c.lod_max_distance_m);
+  io.sequence(c.lods, [](IO& io, auto& m) { meshFields(io, m); });
+  io.check(!c.lods.empty() && c.lods.size() == c.lod_max_distance_m.size(), "corrupt (a chunk's LODs)");
 }
 
-Capsule readCapsule(Reader& r) {
-  Capsule c;
-  c.a_m = r.pod<Eigen::Vector3f>();
-  c.b_m = r.pod<Eigen::Vector3f>();
-  c.radius_m = r.pod<float>();
-  c.part_id = r.pod<PartId>();
-  return c;
+template <class IO, class C>
+void capsuleFields(IO& io, C& c) {
+  io.values(c.a_m, c.b_m, c.radius_m, c.part_id);
+}
+
+/// Everything of a built scene between the header (magic, version, key) and the end marker.
+template <class IO, class Impl>
+void sceneFields(IO& io, Impl& s) {
+  io.sequence(s.plants, [](IO& io, auto& p) { plantFields(io, p); });
+  io.sequence(s.fixtures, [](IO& io, auto& p) { plantFields(io, p); });
+  io.sequence(s.parts, [](IO& io, auto& p) { partFields(io, p); });
+  io.sequence(s.chunks, [](IO& io, auto& c) { chunkFields(io, c); });
+  io.sequence(s.capsules, [](IO& io, auto& c) { capsuleFields(io, c); });
+  io.values(s.ground_id);
+  io.box(s.ground_extent);
 }
 
 /// An advisory lock (flock) on a file, released when destroyed.
@@ -324,26 +324,7 @@ void SceneCacheAccess::write(const Scene& scene, const std::string& key, const s
     out.write(kMagic, sizeof(kMagic) - 1);
     w.pod(kFormatVersion);
     w.text(key);
-    w.pod<std::uint64_t>(s.plants.size());
-    for (const auto& p : s.plants) writePlant(w, p);
-    w.pod<std::uint64_t>(s.fixtures.size());
-    for (const auto& p : s.fixtures) writePlant(w, p);
-    w.pod<std::uint64_t>(s.parts.size());
-    for (const auto& p : s.parts) writePart(w, p);
-    w.pod<std::uint64_t>(s.chunks.size());
-    for (const SceneChunk& c : s.chunks) {
-      w.pod(c.plant_id);
-      w.pod(c.kind);
-      w.box(c.bounds);
-      w.array(c.lod_max_distance_m);
-      w.pod<std::uint64_t>(c.lods.size());
-      for (const TriangleMesh& m : c.lods) writeMesh(w, m);
-    }
-    w.pod<std::uint64_t>(s.capsules.size());
-    for (const auto& c : s.capsules) writeCapsule(w, c);
-    w.pod(s.ground_id);
-    w.pod(s.ground_extent.min());
-    w.pod(s.ground_extent.max());
+    sceneFields(w, s);
     w.pod(kEndMarker);
     out.flush();
     if (!out) {
@@ -378,28 +359,7 @@ std::optional<Scene> SceneCacheAccess::read(const std::string& path, const std::
     if (r.text() != key) return fail("another scene's entry");
     auto s = std::make_unique<Scene::Impl>();
     s->params = params;
-    s->plants.resize(r.count());
-    for (auto& p : s->plants) p = readPlant(r);
-    s->fixtures.resize(r.count());
-    for (auto& p : s->fixtures) p = readPlant(r);
-    s->parts.resize(r.count());
-    for (auto& p : s->parts) p = readPart(r);
-    s->chunks.resize(r.count());
-    for (SceneChunk& c : s->chunks) {
-      c.plant_id = r.pod<std::uint32_t>();
-      c.kind = r.pod<PartType>();
-      c.bounds = r.box();
-      r.array(&c.lod_max_distance_m);
-      c.lods.resize(r.count());
-      for (TriangleMesh& m : c.lods) m = readMesh(r);
-      if (c.lods.empty() || c.lods.size() != c.lod_max_distance_m.size()) return fail("corrupt (a chunk's LODs)");
-    }
-    s->capsules.resize(r.count());
-    for (auto& c : s->capsules) c = readCapsule(r);
-    s->ground_id = r.pod<PartId>();
-    const auto lo = r.pod<Eigen::Vector2f>();
-    const auto hi = r.pod<Eigen::Vector2f>();
-    s->ground_extent = Eigen::AlignedBox2f(lo, hi);
+    sceneFields(r, *s);
     if (r.pod<std::uint32_t>() != kEndMarker) return fail("corrupt (no end marker)");
     for (std::size_t i = 0; i < s->parts.size(); ++i)
       if (s->parts[i].id != i + 1) return fail("corrupt (part ids)");
