@@ -1,7 +1,8 @@
 #pragma once
-// Private helpers shared by structural_plants.cpp and structures.cpp: a part-table builder,
-// frames from axes, and table-driven YAML loading that maps a validate() failure back to the
-// YAML key it came from. Not installed; not part of the public API.
+// Private helpers of the plant generators (the structural plants, structures.cpp,
+// structure_geometry.cpp, weber_penn_params.cpp): a part-table builder, frames from axes, and
+// table-driven YAML loading (optional fields with defaults; species files whose validate()
+// failure is mapped back to the YAML key it came from). Not installed; not part of the public API.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -127,13 +128,20 @@ inline std::size_t appendOctahedron(TriangleMesh* mesh, const Eigen::Vector3f& c
   return 8;
 }
 
+/// `hint` made orthogonal to the unit vector `axis` and normalized (any perpendicular of `axis`
+/// when they are parallel).
+inline Eigen::Vector3f orthogonalUnit(const Eigen::Vector3f& hint, const Eigen::Vector3f& axis) {
+  Eigen::Vector3f v = hint - hint.dot(axis) * axis;
+  if (v.norm() < 1e-6f) v = axis.unitOrthogonal();
+  v.normalize();
+  return v;
+}
+
 /// Rotation whose local +z is `z_axis` and whose local +x is `x_hint` made orthogonal to it (any
 /// perpendicular when they are parallel). Columns: x, y = z cross x, z.
 inline Eigen::Matrix3f frameZX(const Eigen::Vector3f& z_axis, const Eigen::Vector3f& x_hint) {
   const Eigen::Vector3f z = z_axis.normalized();
-  Eigen::Vector3f x = x_hint - x_hint.dot(z) * z;
-  if (x.norm() < 1e-6f) x = z.unitOrthogonal();
-  x.normalize();
+  const Eigen::Vector3f x = orthogonalUnit(x_hint, z);
   Eigen::Matrix3f m;
   m.col(0) = x;
   m.col(1) = z.cross(x);
@@ -149,9 +157,7 @@ inline Eigen::Quaternionf alongZ(const Eigen::Vector3f& z_axis) {
 /// Leaf frame: local +y = blade direction (base to tip), local +z = blade normal (made orthogonal).
 inline Eigen::Matrix3f leafFrame(const Eigen::Vector3f& blade_dir, const Eigen::Vector3f& normal_hint) {
   const Eigen::Vector3f y = blade_dir.normalized();
-  Eigen::Vector3f z = normal_hint - normal_hint.dot(y) * y;
-  if (z.norm() < 1e-6f) z = y.unitOrthogonal();
-  z.normalize();
+  const Eigen::Vector3f z = orthogonalUnit(normal_hint, y);
   Eigen::Matrix3f m;
   m.col(0) = y.cross(z);
   m.col(1) = y;
@@ -239,6 +245,30 @@ inline Rgb8 readColor(const YamlReader& reader, const std::string& key) {
     if (v < 0.0 || v > 255.0) reader.fail(key, "colour components must be in 0..255");
   auto to8 = [](double v) { return static_cast<std::uint8_t>(std::lround(v)); };
   return Rgb8{to8(c[0]), to8(c[1]), to8(c[2])};
+}
+
+/// An optional key and the field it sets (a number, an integer, a text or a colour [r, g, b]); an
+/// absent key keeps the field's value, its default.
+struct OptionalField {
+  OptionalField(const char* k, double* v) : key(k), number(v) {}
+  OptionalField(const char* k, int* v) : key(k), integer(v) {}
+  OptionalField(const char* k, std::string* v) : key(k), text(v) {}
+  OptionalField(const char* k, Rgb8* v) : key(k), color(v) {}
+  const char* key;
+  double* number = nullptr;
+  int* integer = nullptr;
+  std::string* text = nullptr;
+  Rgb8* color = nullptr;
+};
+
+/// Reads the fields present in `reader`, in table order.
+inline void readOptionalFields(const YamlReader& reader, const std::vector<OptionalField>& fields) {
+  for (const OptionalField& f : fields) {
+    if (f.number) *f.number = reader.getDouble(f.key, *f.number);
+    if (f.integer) *f.integer = reader.getInt(f.key, *f.integer);
+    if (f.text) *f.text = reader.getString(f.key, *f.text);
+    if (f.color && reader.has(f.key)) *f.color = readColor(reader, f.key);
+  }
 }
 
 /// Fails on any key of the file (top level or one map down) that no field reads, so a typo is

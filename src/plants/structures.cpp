@@ -15,6 +15,8 @@
 namespace agri_fly {
 
 using structural::Checker;
+using structural::OptionalField;
+using structural::readOptionalFields;
 
 namespace {
 
@@ -26,34 +28,13 @@ int stationCount(double length, double max_spacing) {
   return std::max(2, static_cast<int>(std::ceil(length / max_spacing - 1e-9)) + 1);
 }
 
-/// One optional key of a structure's map and the params field it sets (a number, an integer or
-/// a colour [r, g, b]); an absent key keeps the field's default.
-struct StructureField {
-  StructureField(const char* k, double* v) : key(k), number(v) {}
-  StructureField(const char* k, int* v) : key(k), integer(v) {}
-  StructureField(const char* k, Rgb8* v) : key(k), color(v) {}
-  const char* key;
-  double* number = nullptr;
-  int* integer = nullptr;
-  Rgb8* color = nullptr;
-};
-
-/// Reads the fields in table order.
-void readFields(const YamlReader& r, const std::vector<StructureField>& fields) {
-  for (const StructureField& f : fields) {
-    if (f.number) *f.number = r.getDouble(f.key, *f.number);
-    if (f.integer) *f.integer = r.getInt(f.key, *f.integer);
-    if (f.color && r.has(f.key)) *f.color = structural::readColor(r, f.key);
-  }
-}
-
 /// The schema of the fields: numbers, then integers, then colours.
-void addFieldKeys(const std::vector<StructureField>& fields, ConfigSchema* schema) {
-  for (const StructureField& f : fields)
+void addFieldKeys(const std::vector<OptionalField>& fields, ConfigSchema* schema) {
+  for (const OptionalField& f : fields)
     if (f.number) schema->number(f.key);
-  for (const StructureField& f : fields)
+  for (const OptionalField& f : fields)
     if (f.integer) schema->integer(f.key);
-  for (const StructureField& f : fields)
+  for (const OptionalField& f : fields)
     if (f.color) schema->numbers(f.key, 3, ConfigRange::closed(0, 255));
 }
 
@@ -94,7 +75,7 @@ int TrellisParams::postCount() const { return stationCount(row_length_m, post_sp
 
 namespace {
 /// The plain keys (wires and wire_heights_m are read apart).
-std::vector<StructureField> fieldsOf(TrellisParams* p) {
+std::vector<OptionalField> fieldsOf(TrellisParams* p) {
   return {{"row_length_m", &p->row_length_m},
           {"post_spacing_m", &p->post_spacing_m},
           {"post_height_m", &p->post_height_m},
@@ -109,7 +90,7 @@ std::vector<StructureField> fieldsOf(TrellisParams* p) {
 
 TrellisParams loadTrellisParams(const YamlReader& r) {
   TrellisParams p;
-  readFields(r, fieldsOf(&p));
+  readOptionalFields(r, fieldsOf(&p));
   if (r.has("wire_heights_m")) {
     // Shorthand: centred wires at these heights (no catch-wire pairs).
     if (r.has("wires")) r.fail("wire_heights_m", "give either wires or wire_heights_m, not both");
@@ -179,7 +160,7 @@ double GreenhouseFrameParams::roofHeightAt(double y_m) const {
 }
 
 namespace {
-std::vector<StructureField> fieldsOf(GreenhouseFrameParams* p) {
+std::vector<OptionalField> fieldsOf(GreenhouseFrameParams* p) {
   return {{"length_m", &p->length_m},
           {"spans", &p->spans},
           {"span_width_m", &p->span_width_m},
@@ -197,7 +178,7 @@ std::vector<StructureField> fieldsOf(GreenhouseFrameParams* p) {
 
 GreenhouseFrameParams loadGreenhouseFrameParams(const YamlReader& r) {
   GreenhouseFrameParams p;
-  readFields(r, fieldsOf(&p));
+  readOptionalFields(r, fieldsOf(&p));
   throwIfBad(r, p.validate());
   return p;
 }
@@ -223,7 +204,7 @@ std::string BenchParams::validate() const {
 int BenchParams::legPairCount() const { return stationCount(length_m - leg_width_m, leg_spacing_m); }
 
 namespace {
-std::vector<StructureField> fieldsOf(BenchParams* p) {
+std::vector<OptionalField> fieldsOf(BenchParams* p) {
   return {{"length_m", &p->length_m},
           {"width_m", &p->width_m},
           {"top_height_m", &p->top_height_m},
@@ -236,7 +217,7 @@ std::vector<StructureField> fieldsOf(BenchParams* p) {
 
 BenchParams loadBenchParams(const YamlReader& r) {
   BenchParams p;
-  readFields(r, fieldsOf(&p));
+  readOptionalFields(r, fieldsOf(&p));
   throwIfBad(r, p.validate());
   return p;
 }
@@ -271,7 +252,7 @@ std::string StrawberryTableParams::validate() const {
 int StrawberryTableParams::legPairCount() const { return stationCount(length_m - leg_width_m, leg_spacing_m); }
 
 namespace {
-std::vector<StructureField> fieldsOf(StrawberryTableParams* p) {
+std::vector<OptionalField> fieldsOf(StrawberryTableParams* p) {
   return {{"length_m", &p->length_m},
           {"troughs", &p->troughs},
           {"trough_spacing_m", &p->trough_spacing_m},
@@ -289,7 +270,7 @@ std::vector<StructureField> fieldsOf(StrawberryTableParams* p) {
 
 StrawberryTableParams loadStrawberryTableParams(const YamlReader& r) {
   StrawberryTableParams p;
-  readFields(r, fieldsOf(&p));
+  readOptionalFields(r, fieldsOf(&p));
   throwIfBad(r, p.validate());
   return p;
 }
@@ -327,7 +308,7 @@ std::string VerticalFarmRackParams::validate() const {
 int VerticalFarmRackParams::uprightsPerSide() const { return stationCount(length_m - upright_width_m, upright_spacing_m); }
 
 namespace {
-std::vector<StructureField> fieldsOf(VerticalFarmRackParams* p) {
+std::vector<OptionalField> fieldsOf(VerticalFarmRackParams* p) {
   return {{"length_m", &p->length_m},
           {"depth_m", &p->depth_m},
           {"tiers", &p->tiers},
@@ -348,7 +329,7 @@ std::vector<StructureField> fieldsOf(VerticalFarmRackParams* p) {
 
 VerticalFarmRackParams loadVerticalFarmRackParams(const YamlReader& r) {
   VerticalFarmRackParams p;
-  readFields(r, fieldsOf(&p));
+  readOptionalFields(r, fieldsOf(&p));
   throwIfBad(r, p.validate());
   return p;
 }

@@ -7,9 +7,13 @@
 #include "agri_fly/common/config_schema.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/weber_penn.h"
+#include "structural_builder.h"
 
 namespace agri_fly {
 namespace {
+
+using structural::OptionalField;
+using structural::readOptionalFields;
 
 const char* const kLeafShapeNames[] = {"elliptic", "lanceolate", "ovate", "obovate", "linear", "round"};
 constexpr int kLeafShapeCount = 6;
@@ -34,22 +38,25 @@ std::string levelReason(int i, const WeberPennLevelParams& l) {
   return "";
 }
 
-Rgb8 readColor(const YamlReader& r, const std::string& key, Rgb8 fallback) {
-  if (!r.has(key)) return fallback;
-  const std::vector<double> c = r.getDoubleList(key);
-  if (c.size() != 3) r.fail(key, "expected [r, g, b] with three values in 0..255");
-  for (double v : c)
-    if (v < 0.0 || v > 255.0) r.fail(key, "colour components must be in 0..255");
-  return Rgb8{static_cast<std::uint8_t>(std::lround(c[0])), static_cast<std::uint8_t>(std::lround(c[1])),
-              static_cast<std::uint8_t>(std::lround(c[2]))};
-}
-
 // Typos in a species file would otherwise silently fall back to defaults.
 void rejectUnknownKeys(const YamlReader& r, const std::string& map_key, const std::set<std::string>& known) {
   for (const std::string& k : r.keys(map_key)) {
     if (known.count(k)) continue;
     r.fail(map_key.empty() ? k : map_key + "." + k, unknownKeyReason(k, {known.begin(), known.end()}));
   }
+}
+
+/// The keys of `fields` and `extra`.
+std::set<std::string> keysOf(const std::vector<OptionalField>& fields, std::set<std::string> extra = {}) {
+  for (const OptionalField& f : fields) extra.insert(f.key);
+  return extra;
+}
+
+/// The map `map_key` of `f` (when present): no unknown keys, then its fields.
+void readOptionalMap(const YamlReader& f, const std::string& map_key, const std::vector<OptionalField>& fields) {
+  if (!f.has(map_key)) return;
+  rejectUnknownKeys(f, map_key, keysOf(fields));
+  readOptionalFields(f.child(map_key), fields);
 }
 
 }  // namespace
@@ -104,61 +111,55 @@ WeberPennParams loadWeberPennSpecies(const YamlReader& f) {
   WeberPennParams p;
   const std::string model = f.getString("model");
   if (model != "weber_penn") f.fail("model", "expected 'weber_penn' for a Weber-Penn tree, got '" + model + "'");
+  // The top-level keys read in order after `species` (prune, level, leaves, fruit, wood_color follow).
+  const std::vector<OptionalField> tree = {{"shape", &p.shape},
+                                           {"base_size", &p.base_size},
+                                           {"base_splits", &p.base_splits},
+                                           {"base_split_size", &p.base_split_size},
+                                           {"scale_m", &p.scale_m},
+                                           {"scale_v_m", &p.scale_v_m},
+                                           {"ratio", &p.ratio},
+                                           {"ratio_power", &p.ratio_power},
+                                           {"lobes", &p.lobes},
+                                           {"lobe_depth", &p.lobe_depth},
+                                           {"flare", &p.flare},
+                                           {"levels", &p.levels},
+                                           {"trunk_scale", &p.trunk_scale},
+                                           {"trunk_scale_v", &p.trunk_scale_v},
+                                           {"attraction_up", &p.attraction_up}};
   rejectUnknownKeys(f, "",
-                    {"model", "species", "description", "source", "expected", "shape", "base_size", "base_splits",
-                     "base_split_size", "scale_m", "scale_v_m", "ratio", "ratio_power", "lobes", "lobe_depth",
-                     "flare", "levels", "trunk_scale", "trunk_scale_v", "attraction_up", "prune", "level",
-                     "leaves", "fruit", "wood_color"});
+                    keysOf(tree, {"model", "species", "description", "source", "expected", "prune", "level", "leaves",
+                                  "fruit", "wood_color"}));
   p.species = f.getString("species", p.species);
-  p.shape = f.getInt("shape", p.shape);
-  p.base_size = f.getDouble("base_size", p.base_size);
-  p.base_splits = f.getInt("base_splits", p.base_splits);
-  p.base_split_size = f.getDouble("base_split_size", p.base_split_size);
-  p.scale_m = f.getDouble("scale_m", p.scale_m);
-  p.scale_v_m = f.getDouble("scale_v_m", p.scale_v_m);
-  p.ratio = f.getDouble("ratio", p.ratio);
-  p.ratio_power = f.getDouble("ratio_power", p.ratio_power);
-  p.lobes = f.getInt("lobes", p.lobes);
-  p.lobe_depth = f.getDouble("lobe_depth", p.lobe_depth);
-  p.flare = f.getDouble("flare", p.flare);
-  p.levels = f.getInt("levels", p.levels);
-  p.trunk_scale = f.getDouble("trunk_scale", p.trunk_scale);
-  p.trunk_scale_v = f.getDouble("trunk_scale_v", p.trunk_scale_v);
-  p.attraction_up = f.getDouble("attraction_up", p.attraction_up);
-  if (f.has("prune")) {
-    rejectUnknownKeys(f, "prune", {"ratio", "width", "width_peak", "power_low", "power_high"});
-    const YamlReader pr = f.child("prune");
-    p.prune_ratio = pr.getDouble("ratio", p.prune_ratio);
-    p.prune_width = pr.getDouble("width", p.prune_width);
-    p.prune_width_peak = pr.getDouble("width_peak", p.prune_width_peak);
-    p.prune_power_low = pr.getDouble("power_low", p.prune_power_low);
-    p.prune_power_high = pr.getDouble("power_high", p.prune_power_high);
-  }
+  readOptionalFields(f, tree);
+  readOptionalMap(f, "prune",
+                  {{"ratio", &p.prune_ratio},
+                   {"width", &p.prune_width},
+                   {"width_peak", &p.prune_width_peak},
+                   {"power_low", &p.prune_power_low},
+                   {"power_high", &p.prune_power_high}});
   const std::vector<YamlReader> levels = f.sequence("level");
   if (levels.size() != 4) f.fail("level", "expected 4 entries (levels 0..3, the paper's n = 0..3), got " +
                                               std::to_string(levels.size()));
   for (int i = 0; i < 4; ++i) {
-    const YamlReader& l = levels[i];
-    rejectUnknownKeys(l, "",
-                      {"length", "length_v", "taper", "seg_splits", "split_angle_deg", "split_angle_v_deg",
-                       "curve_res", "curve_deg", "curve_back_deg", "curve_v_deg", "down_angle_deg",
-                       "down_angle_v_deg", "rotate_deg", "rotate_v_deg", "branches"});
     WeberPennLevelParams& q = p.level[i];
-    q.length = l.getDouble("length", q.length);
-    q.length_v = l.getDouble("length_v", q.length_v);
-    q.taper = l.getDouble("taper", q.taper);
-    q.seg_splits = l.getDouble("seg_splits", q.seg_splits);
-    q.split_angle_deg = l.getDouble("split_angle_deg", q.split_angle_deg);
-    q.split_angle_v_deg = l.getDouble("split_angle_v_deg", q.split_angle_v_deg);
-    q.curve_res = l.getInt("curve_res", q.curve_res);
-    q.curve_deg = l.getDouble("curve_deg", q.curve_deg);
-    q.curve_back_deg = l.getDouble("curve_back_deg", q.curve_back_deg);
-    q.curve_v_deg = l.getDouble("curve_v_deg", q.curve_v_deg);
-    q.down_angle_deg = l.getDouble("down_angle_deg", q.down_angle_deg);
-    q.down_angle_v_deg = l.getDouble("down_angle_v_deg", q.down_angle_v_deg);
-    q.rotate_deg = l.getDouble("rotate_deg", q.rotate_deg);
-    q.rotate_v_deg = l.getDouble("rotate_v_deg", q.rotate_v_deg);
-    q.branches = l.getDouble("branches", q.branches);
+    const std::vector<OptionalField> level = {{"length", &q.length},
+                                              {"length_v", &q.length_v},
+                                              {"taper", &q.taper},
+                                              {"seg_splits", &q.seg_splits},
+                                              {"split_angle_deg", &q.split_angle_deg},
+                                              {"split_angle_v_deg", &q.split_angle_v_deg},
+                                              {"curve_res", &q.curve_res},
+                                              {"curve_deg", &q.curve_deg},
+                                              {"curve_back_deg", &q.curve_back_deg},
+                                              {"curve_v_deg", &q.curve_v_deg},
+                                              {"down_angle_deg", &q.down_angle_deg},
+                                              {"down_angle_v_deg", &q.down_angle_v_deg},
+                                              {"rotate_deg", &q.rotate_deg},
+                                              {"rotate_v_deg", &q.rotate_v_deg},
+                                              {"branches", &q.branches}};
+    rejectUnknownKeys(levels[i], "", keysOf(level));
+    readOptionalFields(levels[i], level);
   }
   if (f.has("leaves")) {
     rejectUnknownKeys(f, "leaves", {"count", "shape", "scale_m", "scale_x", "bend", "quality", "droop", "color"});
@@ -179,20 +180,17 @@ WeberPennParams loadWeberPennSpecies(const YamlReader& f) {
     p.leaf_bend = lv.getDouble("bend", p.leaf_bend);
     p.leaf_quality = lv.getDouble("quality", p.leaf_quality);
     p.leaf_droop = lv.getDouble("droop", p.leaf_droop);
-    p.leaf_color = readColor(lv, "color", p.leaf_color);
+    readOptionalFields(lv, {{"color", &p.leaf_color}});
   }
-  if (f.has("fruit")) {
-    rejectUnknownKeys(f, "fruit", {"type", "count", "per_stem", "radius_m", "elongation", "stalk_m", "color"});
-    const YamlReader fr = f.child("fruit");
-    p.fruit.type = fr.getString("type", p.fruit.type);
-    p.fruit.count = fr.getInt("count", p.fruit.count);
-    p.fruit.per_stem = fr.getDouble("per_stem", p.fruit.per_stem);
-    p.fruit.radius_m = fr.getDouble("radius_m", p.fruit.radius_m);
-    p.fruit.elongation = fr.getDouble("elongation", p.fruit.elongation);
-    p.fruit.stalk_m = fr.getDouble("stalk_m", p.fruit.stalk_m);
-    p.fruit.color = readColor(fr, "color", p.fruit.color);
-  }
-  p.wood_color = readColor(f, "wood_color", p.wood_color);
+  readOptionalMap(f, "fruit",
+                  {{"type", &p.fruit.type},
+                   {"count", &p.fruit.count},
+                   {"per_stem", &p.fruit.per_stem},
+                   {"radius_m", &p.fruit.radius_m},
+                   {"elongation", &p.fruit.elongation},
+                   {"stalk_m", &p.fruit.stalk_m},
+                   {"color", &p.fruit.color}});
+  readOptionalFields(f, {{"wood_color", &p.wood_color}});
   return p;
 }
 

@@ -145,22 +145,21 @@ std::vector<PlannedObject> planScene(const SceneParams& p) {
       }
     }
   }
-  for (std::size_t si = 0; si < p.structures.size(); ++si) {
+  // Structures and imports: one object each, placed at its origin with its yaw.
+  const auto place = [&plan](PlannedObject::Kind kind, std::size_t index, const std::string& species,
+                             const Eigen::Vector3d& origin_m, double yaw_deg) {
     PlannedObject o;
-    o.kind = PlannedObject::Kind::kStructure;
-    o.block = si;
-    o.species = p.structures[si].type;
-    o.pose = poseFrom(p.structures[si].origin_m, p.structures[si].yaw_deg * kPi / 180.0);
+    o.kind = kind;
+    o.block = index;
+    o.species = species;
+    o.pose = poseFrom(origin_m, yaw_deg * kPi / 180.0);
     plan.push_back(std::move(o));
-  }
-  for (std::size_t ii = 0; ii < p.imports.size(); ++ii) {
-    PlannedObject o;
-    o.kind = PlannedObject::Kind::kImport;
-    o.block = ii;
-    o.species = p.imports[ii].species;
-    o.pose = poseFrom(p.imports[ii].origin_m, p.imports[ii].yaw_deg * kPi / 180.0);
-    plan.push_back(std::move(o));
-  }
+  };
+  for (std::size_t si = 0; si < p.structures.size(); ++si)
+    place(PlannedObject::Kind::kStructure, si, p.structures[si].type, p.structures[si].origin_m,
+          p.structures[si].yaw_deg);
+  for (std::size_t ii = 0; ii < p.imports.size(); ++ii)
+    place(PlannedObject::Kind::kImport, ii, p.imports[ii].species, p.imports[ii].origin_m, p.imports[ii].yaw_deg);
   return plan;
 }
 
