@@ -162,6 +162,11 @@ class TreeBuilder {
   int placeCount(const Stem& st, int s, double* err, double* offs) const;
   // The child's azimuth about the stem [deg] (phyllotaxis or alternating) and its down angle [deg].
   void childAngles(Stem& st, const WeberPennLevelParams& next, double off, double* phi, double* theta);
+  // Children or leaves on segment s of `seg_len` [m] (placeCount's many, at `level`'s angles):
+  // place(frame, offset along the stem [m]) for each, base to tip.
+  template <class Place>
+  void placeOnSegment(Stem& st, const Frame& seg, int s, double seg_len, double* err, const WeberPennLevelParams& level,
+                      Place place);
   void spawnChildren(Stem& st, const Frame& seg, int s, double seg_len);
   void addLeaf(const Stem& st, const Eigen::Matrix3d& child_rot, const Eigen::Vector3d& pos);
   void spawnLeaves(Stem& st, const Frame& seg, int s, double seg_len);

@@ -50,23 +50,30 @@ void TreeBuilder::childAngles(Stem& st, const WeberPennLevelParams& next, double
   }
 }
 
-void TreeBuilder::spawnChildren(Stem& st, const Frame& seg, int s, double seg_len) {
+template <class Place>
+void TreeBuilder::placeOnSegment(Stem& st, const Frame& seg, int s, double seg_len, double* err,
+                                 const WeberPennLevelParams& level, Place place) {
   double offs = 0.0;
-  const int k = placeCount(st, s, &child_err_[st.level + 1], &offs);
+  const int k = placeCount(st, s, err, &offs);
   if (k <= 0) return;
-  const WeberPennLevelParams& next = lp(st.level + 1);
   const double dist = (1.0 - offs) / k;
   for (int i = 0; i < k; ++i) {
     const double where = offs + dist / 2.0 + i * dist;
     const double off = (s + where) * st.seg_len_m;
     double phi = 0.0, theta = 0.0;
-    childAngles(st, next, off, &phi, &theta);
-    Frame child;
-    child.rot = seg.rot * rotZ(phi * kDegToRad) * rotX(theta * kDegToRad);
-    child.origin = seg.origin + seg.rot.col(2) * (where * seg_len);
+    childAngles(st, level, off, &phi, &theta);
+    Frame at;
+    at.rot = seg.rot * rotZ(phi * kDegToRad) * rotX(theta * kDegToRad);
+    at.origin = seg.origin + seg.rot.col(2) * (where * seg_len);
+    place(at, off);
+  }
+}
+
+void TreeBuilder::spawnChildren(Stem& st, const Frame& seg, int s, double seg_len) {
+  placeOnSegment(st, seg, s, seg_len, &child_err_[st.level + 1], lp(st.level + 1), [&](const Frame& child, double off) {
     const std::uint64_t child_seed = st.child_rng.next();
     makeStem(st.level + 1, child, off, &st, child_seed);
-  }
+  });
 }
 
 void TreeBuilder::addLeaf(const Stem& st, const Eigen::Matrix3d& child_rot, const Eigen::Vector3d& pos) {
@@ -104,19 +111,8 @@ void TreeBuilder::addLeaf(const Stem& st, const Eigen::Matrix3d& child_rot, cons
 
 void TreeBuilder::spawnLeaves(Stem& st, const Frame& seg, int s, double seg_len) {
   if (p_.leaves <= 0.0) return;
-  double offs = 0.0;
-  const int k = placeCount(st, s, &leaf_err_, &offs);
-  if (k <= 0) return;
-  const WeberPennLevelParams& leaf_level = lp(p_.levels);
-  const double dist = (1.0 - offs) / k;
-  for (int i = 0; i < k; ++i) {
-    const double where = offs + dist / 2.0 + i * dist;
-    const double off = (s + where) * st.seg_len_m;
-    double phi = 0.0, theta = 0.0;
-    childAngles(st, leaf_level, off, &phi, &theta);
-    const Eigen::Matrix3d rot = seg.rot * rotZ(phi * kDegToRad) * rotX(theta * kDegToRad);
-    addLeaf(st, rot, seg.origin + seg.rot.col(2) * (where * seg_len));
-  }
+  placeOnSegment(st, seg, s, seg_len, &leaf_err_, lp(p_.levels),
+                 [&](const Frame& leaf, double) { addLeaf(st, leaf.rot, leaf.origin); });
 }
 
 // Negative Leaves: a fan of |Leaves| at the stem's tip, spread over nRotate about the stem axis.
