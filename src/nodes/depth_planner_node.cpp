@@ -103,12 +103,12 @@ class DepthPlannerNode {
   std::string name_;
   LockstepReadyAnnouncer ready_;  // the simulator's start gate waits for name_
   void onCameraInfo(const sensor_msgs::CameraInfo::ConstPtr& msg) {
-    intrinsics_.fx = msg->K[0];
-    intrinsics_.cx = msg->K[2];
-    intrinsics_.fy = msg->K[4];
-    intrinsics_.cy = msg->K[5];
-    intrinsics_.width = static_cast<int>(msg->width);
-    intrinsics_.height = static_cast<int>(msg->height);
+    intrinsics_.fx_px = msg->K[0];
+    intrinsics_.cx_px = msg->K[2];
+    intrinsics_.fy_px = msg->K[4];
+    intrinsics_.cy_px = msg->K[5];
+    intrinsics_.width_px = static_cast<int>(msg->width);
+    intrinsics_.height_px = static_cast<int>(msg->height);
     has_info_ = true;
   }
 
@@ -282,7 +282,7 @@ class DepthPlannerNode {
 
   Planner& planner_;
   NodeSettings settings_;
-  CameraIntrinsics intrinsics_;
+  PinholeIntrinsics intrinsics_;
   bool has_info_ = false;
   int fallbacks_ = 0;
   ros::Publisher ack_pub_;

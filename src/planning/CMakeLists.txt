@@ -1,5 +1,5 @@
 agri_fly_add_module(planning
-  SOURCES min_jerk_primitive.cpp depth_pyramid_planner.cpp planner_config.cpp replanner.cpp line_planner.cpp
+  SOURCES min_jerk_primitive.cpp depth_pyramid_planner.cpp section_geometry.cpp near_field_tiles.cpp planner_config.cpp replanner.cpp line_planner.cpp
   DEPS agri_fly_common)
 # The hot loop (primitive generation, feasibility, hull tests) is pure double arithmetic.
 target_compile_options(agri_fly_planning PRIVATE $<$<CONFIG:Release>:-O3>)
@@ -7,6 +7,7 @@ target_compile_options(agri_fly_planning PRIVATE $<$<CONFIG:Release>:-O3>)
 agri_fly_add_gtest(test_planning
   SOURCES ${PROJECT_SOURCE_DIR}/test/unit/planning/test_min_jerk_primitive.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/planning/test_depth_pyramid_planner.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/planning/test_near_field_tiles.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/planning/test_planner_config.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/planning/test_replanner.cpp
   DEPS agri_fly_planning)

@@ -8,253 +8,17 @@
 
 #include "agri_fly/common/polynomial_trajectory.h"
 #include "agri_fly/common/random.h"
+#include "section_geometry.h"
 
 namespace agri_fly {
 
-namespace {
-
-constexpr int kMaxSubdivision = 5;  // Bernstein subdivisions before a containment test gives up
-constexpr double kCrossingToleranceM = 0.005;  // how close to the near-field depth a split lands [m]
-
-bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
-
-double evalPoly(const double* c, int degree, double t) {
-  double r = c[degree];
-  for (int k = degree - 1; k >= 0; --k) r = r * t + c[k];
-  return r;
-}
-
-// Roots of c (ascending, degree <= 4) in (lo, hi) where c changes sign, ascending. The roots of
-// the derivative split the interval into monotone pieces; each piece holds at most one root,
-// found by bisection to `tol`. Touching (even-multiplicity) roots are skipped: they change no
-// direction. The planner only uses these roots to choose section ends, and every section is then
-// checked in full, so their precision affects tightness, never safety.
-int signChangeRoots(const double* c, int degree, double lo, double hi, double tol, double* out) {
-  double scale = 0;
-  for (int k = 0; k <= degree; ++k) scale = std::max(scale, std::abs(c[k]));
-  if (scale == 0) return 0;
-  while (degree > 0 && std::abs(c[degree]) <= 1e-13 * scale) --degree;
-  if (degree == 0) return 0;
-  if (degree == 1) {
-    const double r = -c[0] / c[1];
-    if (r > lo && r < hi) {
-      out[0] = r;
-      return 1;
-    }
-    return 0;
-  }
-  if (degree == 2) {
-    const double disc = c[1] * c[1] - 4 * c[2] * c[0];
-    if (!(disc > 0)) return 0;
-    // Numerically stable pair of roots.
-    const double q = -0.5 * (c[1] + std::copysign(std::sqrt(disc), c[1]));
-    double r1 = q / c[2], r2 = q != 0 ? c[0] / q : r1;
-    if (r1 > r2) std::swap(r1, r2);
-    int n = 0;
-    if (r1 > lo && r1 < hi) out[n++] = r1;
-    if (r2 > lo && r2 < hi) out[n++] = r2;
-    return n;
-  }
-  double d[4];
-  for (int k = 1; k <= degree; ++k) d[k - 1] = k * c[k];
-  double breaks[6];
-  int nb = 0;
-  breaks[nb++] = lo;
-  nb += signChangeRoots(d, degree - 1, lo, hi, tol, breaks + 1);
-  breaks[nb++] = hi;
-  int n = 0;
-  for (int i = 0; i + 1 < nb; ++i) {
-    double a = breaks[i], b = breaks[i + 1];
-    double fa = evalPoly(c, degree, a), fb = evalPoly(c, degree, b);
-    if (!(fa * fb < 0)) continue;
-    // Regula falsi (Illinois) with a bisection fallback: converges in a handful of steps.
-    int side = 0;
-    for (int it = 0; it < 40 && b - a > tol; ++it) {
-      double m = (a * fb - b * fa) / (fb - fa);
-      if (!(m > a && m < b)) m = 0.5 * (a + b);
-      const double fm = evalPoly(c, degree, m);
-      if ((fm < 0) == (fa < 0)) {
-        a = m;
-        fa = fm;
-        if (side == -1) fb *= 0.5;
-        side = -1;
-      } else {
-        b = m;
-        fb = fm;
-        if (side == 1) fa *= 0.5;
-        side = 1;
-      }
-      if (fm == 0) {
-        a = b = m;
-        break;
-      }
-    }
-    out[n++] = 0.5 * (a + b);
-  }
-  return n;
-}
-
+using namespace section_geometry;  // the section tests of section_geometry.h
 using detail::PyramidPlanes;
 using detail::Quintics;
 
-void quintics(const MinJerkPrimitive& p, Quintics& q) {
-  for (int axis = 0; axis < 3; ++axis) p.positionCoefficients(axis, q.c[axis]);
-  q.duration = p.duration();
-}
+namespace {
 
-// Estrin's scheme rather than Horner's: half the dependent multiply-add chain, which is what the
-// crossing iteration waits on.
-inline double evalQuintic(const double* c, double t) {
-  const double t2 = t * t;
-  return (c[0] + c[1] * t) + t2 * ((c[2] + c[3] * t) + t2 * (c[4] + c[5] * t));
-}
-
-// Control points (Bernstein, per axis) of the primitive on [t1, t2]; points 0 and 5 are the
-// section's end points.
-struct SectionHull {
-  double b[3][6];
-};
-
-void sectionHull(const Quintics& q, double t1, double t2, SectionHull& h) {
-  for (int axis = 0; axis < 3; ++axis) quinticToBernstein(q.c[axis], t1, t2, h.b[axis]);
-}
-
-PyramidPlanes pyramidPlanes(const Eigen::Vector3d normals[4], double offset, double base) {
-  PyramidPlanes p;
-  for (int i = 0; i < 2; ++i) {
-    p.lr_x[i] = normals[i].x();
-    p.lr_z[i] = normals[i].z();
-    p.tb_y[i] = normals[2 + i].y();
-    p.tb_z[i] = normals[2 + i].z();
-  }
-  p.offset = offset;
-  p.base = base;
-  return p;
-}
-
-// Cheapest definite rejection: a section end point outside the pyramid (end points lie on the
-// curve, so this proves nothing can be gained from the hull).
-inline bool endPointsInside(const SectionHull& h, const PyramidPlanes& P) {
-  const double* x = h.b[0];
-  const double* y = h.b[1];
-  const double* z = h.b[2];
-  if (z[0] > P.base || z[5] > P.base) return false;
-  for (int i = 0; i < 2; ++i) {
-    if (P.lr_x[i] * x[0] + P.lr_z[i] * z[0] < P.offset || P.lr_x[i] * x[5] + P.lr_z[i] * z[5] < P.offset) return false;
-    if (P.tb_y[i] * y[0] + P.tb_z[i] * z[0] < P.offset || P.tb_y[i] * y[5] + P.tb_z[i] * z[5] < P.offset) return false;
-  }
-  return true;
-}
-
-// Proves, for all s in [0, 1], that the curve is inside the pyramid, by the convex hull property
-// of the Bernstein control points, subdividing where the hull is undecided (up to `depth`
-// times). False when it cannot be proven. The end points must already have passed
-// endPointsInside (interior subdivision points are checked here).
-bool hullInside(const SectionHull& h, const PyramidPlanes& P, int depth) {
-  const double* x = h.b[0];
-  const double* y = h.b[1];
-  const double* z = h.b[2];
-  double worst = P.base - z[1];
-  for (int k = 2; k < 5; ++k) worst = std::min(worst, P.base - z[k]);
-  for (int i = 0; i < 2; ++i)
-    for (int k = 1; k < 5; ++k) {
-      worst = std::min(worst, P.lr_x[i] * x[k] + P.lr_z[i] * z[k] - P.offset);
-      worst = std::min(worst, P.tb_y[i] * y[k] + P.tb_z[i] * z[k] - P.offset);
-    }
-  if (worst >= 0) return true;
-  if (depth == 0) return false;
-  SectionHull left, right;
-  for (int axis = 0; axis < 3; ++axis) {
-    double w[6];
-    std::copy(h.b[axis], h.b[axis] + 6, w);
-    for (int r = 0; r < 6; ++r) {
-      left.b[axis][r] = w[0];
-      right.b[axis][5 - r] = w[5 - r];
-      for (int k = 0; k < 5 - r; ++k) w[k] = 0.5 * (w[k] + w[k + 1]);
-    }
-  }
-  // The midpoint is a curve point: it decides "outside" before any deeper subdivision.
-  return endPointsInside(right, P) && hullInside(left, P, depth - 1) && hullInside(right, P, depth - 1);
-}
-
-inline bool sectionInside(const SectionHull& h, const PyramidPlanes& P) {
-  return endPointsInside(h, P) && hullInside(h, P, kMaxSubdivision);
-}
-
-// Times in (0, T) where the depth velocity dz/dt (a quartic) changes sign, ascending, at most 4.
-// A primitive that ends at rest (the planner's candidates) has a double root of dz/dt at T:
-// deflated exactly, what remains is a quadratic solved in closed form. Other primitives go
-// through the general isolator. The roots only choose section ends and every section is then
-// checked in full, so their precision affects tightness, never safety.
-int depthTurningPoints(const double* c, double T, double* out) {
-  const double d[5] = {c[1], 2 * c[2], 3 * c[3], 4 * c[4], 5 * c[5]};
-  double scale = 0, Tk = 1;
-  for (int k = 0; k < 5; ++k, Tk *= T) scale = std::max(scale, std::abs(d[k]) * Tk);
-  if (scale == 0) return 0;
-  // dz/dt = (t - T)^2 (q0 + q1 t + q2 t^2) + rem2 (t - T) + rem1 (two synthetic divisions).
-  const double c3 = d[4], c2 = d[3] + T * c3, c1 = d[2] + T * c2, c0 = d[1] + T * c1, rem1 = d[0] + T * c0;
-  const double q2 = c3, q1 = c2 + T * q2, q0 = c1 + T * q1, rem2 = c0 + T * q0;
-  if (std::abs(rem1) <= 1e-9 * scale && std::abs(rem2) * T <= 1e-9 * scale) {
-    // (t - T)^2 >= 0 changes no sign: only the quadratic's simple roots do.
-    const double qscale = std::max({std::abs(q0), std::abs(q1) * T, std::abs(q2) * T * T});
-    if (qscale == 0) return 0;
-    int n = 0;
-    if (std::abs(q2) * T * T <= 1e-12 * qscale) {
-      if (std::abs(q1) * T <= 1e-12 * qscale) return 0;
-      const double r = -q0 / q1;
-      if (r > 0 && r < T) out[n++] = r;
-      return n;
-    }
-    const double disc = q1 * q1 - 4 * q2 * q0;
-    if (!(disc > 0)) return 0;
-    const double s = -0.5 * (q1 + std::copysign(std::sqrt(disc), q1));  // numerically stable pair
-    double r1 = s / q2, r2 = s != 0 ? q0 / s : r1;
-    if (r1 > r2) std::swap(r1, r2);
-    if (r1 > 0 && r1 < T) out[n++] = r1;
-    if (r2 > 0 && r2 < T && r2 > r1) out[n++] = r2;
-    return n;
-  }
-  // General primitive: when the Bernstein hull of dz/dt keeps one sign the depth is monotone.
-  const double dz5[6] = {d[0], d[1], d[2], d[3], d[4], 0.0};
-  double bz[6];
-  quinticToBernstein(dz5, 0.0, T, bz);
-  const double bz_min = *std::min_element(bz, bz + 6), bz_max = *std::max_element(bz, bz + 6);
-  if (!(bz_min < 0 && bz_max > 0)) return 0;
-  return signChangeRoots(d, 4, 0.0, T, 1e-4 * T, out);
-}
-
-// Where the depth-monotone z(t) on [t1, t2] crosses `level` (z1 = z(t1), z2 = z(t2) on opposite
-// sides): a time where level - tol_z <= z <= level (or, failing that, on the shallow side within
-// 1e-3 of the section in time). Newton aimed at level - tol_z / 2, safeguarded by the bracket:
-// two or three evaluations. Any such time is a safe split (both parts are then checked in full);
-// closeness only keeps the split tight.
-double nearSideCrossing(const double* c, double t1, double t2, double z1, double z2, double level, double tol_z) {
-  const double target = level - 0.5 * tol_z;
-  double tn = z1 < z2 ? t1 : t2, tf = z1 < z2 ? t2 : t1;  // bracket: h(tn) < 0 < h(tf)
-  double hn = std::min(z1, z2) - target, hf = std::max(z1, z2) - target;
-  if (hn >= 0) return tn;  // the shallow end itself is within tol_z of the level
-  const double tol_t = 1e-3 * std::abs(t2 - t1);
-  double t = tn - hn * (tf - tn) / (hf - hn);
-  for (int it = 0; it < 30; ++it) {
-    const double t2 = t * t;
-    const double h = evalQuintic(c, t) - target;
-    const double dh = (c[1] + 2 * c[2] * t) + t2 * ((3 * c[3] + 4 * c[4] * t) + t2 * (5 * c[5]));
-    if (std::abs(h) <= 0.5 * tol_z) return t;
-    if (h < 0) {
-      tn = t;
-      hn = h;
-    } else {
-      tf = t;
-      hf = h;
-    }
-    if (std::abs(tf - tn) <= tol_t) break;
-    double next = t - h / dh;
-    if (!(next > std::min(tn, tf) && next < std::max(tn, tf))) next = tn - hn * (tf - tn) / (hf - hn);
-    if (!(next > std::min(tn, tf) && next < std::max(tn, tf))) next = 0.5 * (tn + tf);
-    t = next;
-  }
-  return tn;
-}
+bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 // Folds one depth row into `acc` (acc[u] = min(acc[u], depth)), a no-return pixel (NaN, inf,
 // <= 0) counting as `far` and deeper ones clamped to it; returns the number of valid pixels.
@@ -273,24 +37,15 @@ int foldRow(const float* __restrict row, float* __restrict acc, int width, float
 
 // Inward unit normals of the planes through the camera centre and the pixel edges u = u_edge
 // (left/right) and v = v_edge (top/bottom).
-void faceNormals(const CameraIntrinsics& k, double u_left, double u_right, double v_top, double v_bottom,
+void faceNormals(const PinholeIntrinsics& k, double u_left, double u_right, double v_top, double v_bottom,
                  Eigen::Vector3d out[4]) {
-  out[0] = Eigen::Vector3d(1, 0, -(u_left - k.cx) / k.fx).normalized();
-  out[1] = Eigen::Vector3d(-1, 0, (u_right - k.cx) / k.fx).normalized();
-  out[2] = Eigen::Vector3d(0, 1, -(v_top - k.cy) / k.fy).normalized();
-  out[3] = Eigen::Vector3d(0, -1, (v_bottom - k.cy) / k.fy).normalized();
+  out[0] = Eigen::Vector3d(1, 0, -(u_left - k.cx_px) / k.fx_px).normalized();
+  out[1] = Eigen::Vector3d(-1, 0, (u_right - k.cx_px) / k.fx_px).normalized();
+  out[2] = Eigen::Vector3d(0, 1, -(v_top - k.cy_px) / k.fy_px).normalized();
+  out[3] = Eigen::Vector3d(0, -1, (v_bottom - k.cy_px) / k.fy_px).normalized();
 }
 
 }  // namespace
-
-std::string CameraIntrinsics::validate() const {
-  std::ostringstream why;
-  if (width <= 0 || height <= 0) why << "image size must be positive (got " << width << "x" << height << ")";
-  else if (!(fx > 0) || !(fy > 0) || !std::isfinite(fx) || !std::isfinite(fy))
-    why << "focal lengths must be finite and > 0 (got fx " << fx << ", fy " << fy << ")";
-  else if (!std::isfinite(cx) || !std::isfinite(cy)) why << "principal point must be finite";
-  return why.str();
-}
 
 double ProgressRateCost::evaluate(const Eigen::Vector3d& start, const Eigen::Vector3d& end, double T) const {
   return -((start - goal_).norm() - (end - goal_).norm()) / T;
@@ -367,7 +122,7 @@ DepthPyramidPlanner::DepthPyramidPlanner(const DepthPyramidPlannerParams& params
   recorded_.reserve(params.recorded_candidates);
 }
 
-std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const CameraIntrinsics& k) {
+std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const PinholeIntrinsics& k) {
   pyramids_.clear();
   planes_.clear();
   last_hit_ = 0;
@@ -376,19 +131,19 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   std::string why = k.validate();
   if (!why.empty()) return "camera intrinsics: " + why;
   if (depth.data == nullptr || depth.width <= 0 || depth.height <= 0) return "depth image is empty";
-  if (depth.width != k.width || depth.height != k.height) {
+  if (depth.width != k.width_px || depth.height != k.height_px) {
     std::ostringstream s;
-    s << "depth image is " << depth.width << "x" << depth.height << " but camera info says " << k.width << "x"
-      << k.height;
+    s << "depth image is " << depth.width << "x" << depth.height << " but camera info says " << k.width_px << "x"
+      << k.height_px;
     return s.str();
   }
   const int stride = depth.row_stride > 0 ? depth.row_stride : depth.width;
   if (stride < depth.width) return "depth image row stride is shorter than its width";
   intrinsics_ = k;
   stride_ = params_.pyramid_grid_stride_px > 0 ? params_.pyramid_grid_stride_px
-                                               : std::max(1, static_cast<int>(std::lround(k.width / 160.0)));
-  grid_w_ = (k.width + stride_ - 1) / stride_;
-  grid_h_ = (k.height + stride_ - 1) / stride_;
+                                               : std::max(1, static_cast<int>(std::lround(k.width_px / 160.0)));
+  grid_w_ = (k.width_px + stride_ - 1) / stride_;
+  grid_h_ = (k.height_px + stride_ - 1) / stride_;
   const float far = static_cast<float>(params_.no_return_depth_m);
   depth_.resize(static_cast<std::size_t>(grid_w_) * grid_h_);
   mask_words_ = (params_.max_pyramids + 63) / 64;
@@ -398,22 +153,22 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   // is free wherever the full-resolution rectangle it covers is (conservative by construction).
   // Rows are folded into a full-width accumulator first (vectorised), then each block's
   // columns once per grid row.
-  row_.resize(k.width);
+  row_.resize(k.width_px);
   for (int cv = 0; cv < grid_h_; ++cv) {
     float* out = depth_.data() + static_cast<std::size_t>(cv) * grid_w_;
     float* acc = stride_ == 1 ? out : row_.data();  // at stride 1 the grid row is the accumulator
-    std::fill(acc, acc + k.width, far);
-    for (int v = cv * stride_; v < std::min((cv + 1) * stride_, k.height); ++v)
-      valid_pixels_ += foldRow(depth.data + static_cast<std::size_t>(v) * stride, acc, k.width, far);
+    std::fill(acc, acc + k.width_px, far);
+    for (int v = cv * stride_; v < std::min((cv + 1) * stride_, k.height_px); ++v)
+      valid_pixels_ += foldRow(depth.data + static_cast<std::size_t>(v) * stride, acc, k.width_px, far);
     if (stride_ > 1)
       for (int cu = 0; cu < grid_w_; ++cu) {
-        const int u0 = cu * stride_, u1 = std::min(u0 + stride_, k.width);
+        const int u0 = cu * stride_, u1 = std::min(u0 + stride_, k.width_px);
         out[cu] = *std::min_element(acc + u0, acc + u1);
       }
   }
   const float min_depth = *std::min_element(depth_.begin(), depth_.end());
   if (valid_pixels_ == 0) return "depth image has no valid pixel (all NaN, zero or inf)";
-  if (valid_pixels_ < params_.min_valid_pixel_fraction * k.width * k.height) {
+  if (valid_pixels_ < params_.min_valid_pixel_fraction * k.width_px * k.height_px) {
     std::ostringstream s;
     s << "depth image has only " << valid_pixels_ << " valid pixels (min_valid_pixel_fraction "
       << params_.min_valid_pixel_fraction << ")";
@@ -424,114 +179,27 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   // them all; this is what lets a trajectory leave the pyramids' apex region.
   // (capped: the allowance to leave the field of view is for the first stretch only).
   near_field_depth_m_ = std::min(min_depth_m_ - params_.vehicle_radius_m, params_.near_field_max_depth_m);
-  faceNormals(k, -0.5, k.width - 0.5, -0.5, k.height - 0.5, fov_normals_);
+  faceNormals(k, -0.5, k.width_px - 0.5, -0.5, k.height_px - 0.5, fov_normals_);
   fov_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, near_field_depth_m_);
   local_fov_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, params_.near_field_max_depth_m);
   near_tiles_.clear();
-  near_tile_ids_.clear();
-  if (params_.local_near_field && near_field_depth_m_ < params_.near_field_max_depth_m) buildNearTiles(k);
+  // A near-field point has z <= near_field_max_depth_m; its sphere reaches radius further.
+  if (params_.local_near_field && near_field_depth_m_ < params_.near_field_max_depth_m)
+    near_tiles_.build(depth_.data(), grid_w_, grid_h_, stride_, k,
+                      params_.near_field_max_depth_m + params_.vehicle_radius_m);
   return "";
 }
 
-void DepthPyramidPlanner::buildNearTiles(const CameraIntrinsics& k) {
-  constexpr int kTilesU = 16, kTilesV = 12;
-  const int cells_u = (grid_w_ + kTilesU - 1) / kTilesU, cells_v = (grid_h_ + kTilesV - 1) / kTilesV;
-  // A near-field point has z <= near_field_max_depth_m; its sphere reaches radius further.
-  const double reach = params_.near_field_max_depth_m + params_.vehicle_radius_m;
-  auto ray = [&k](double u, double v) { return Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0); };
-  for (int tv = 0; tv * cells_v < grid_h_; ++tv)
-    for (int tu = 0; tu * cells_u < grid_w_; ++tu) {
-      const int c0 = tu * cells_u, c1 = std::min(grid_w_, c0 + cells_u) - 1;
-      const int r0 = tv * cells_v, r1 = std::min(grid_h_, r0 + cells_v) - 1;
-      float dmin = std::numeric_limits<float>::infinity();
-      for (int r = r0; r <= r1; ++r)
-        for (int c = c0; c <= c1; ++c) dmin = std::min(dmin, depth_[static_cast<std::size_t>(r) * grid_w_ + c]);
-      if (!(dmin < reach)) continue;
-      // Pixel edges of the tile.
-      const double u0 = c0 * stride_ - 0.5, u1 = std::min((c1 + 1) * stride_, k.width) - 0.5;
-      const double v0 = r0 * stride_ - 0.5, v1 = std::min((r1 + 1) * stride_, k.height) - 0.5;
-      NearTile t;
-      t.axis = ray(0.5 * (u0 + u1), 0.5 * (v0 + v1)).normalized();
-      double cos_half = 1.0;
-      for (const Eigen::Vector3d& corner : {ray(u0, v0), ray(u1, v0), ray(u0, v1), ray(u1, v1)})
-        cos_half = std::min(cos_half, t.axis.dot(corner.normalized()));
-      // The pyramid of the tile lies inside this circular cone; a hair wider for rounding.
-      const double half = std::acos(std::clamp(cos_half, -1.0, 1.0)) + 1e-6;
-      t.cos_half_angle = std::cos(half);
-      t.sin_half_angle = std::sin(half);
-      t.depth_m = dmin;
-      // The shortest ray (z = 1) through the tile meets the principal point's nearest tile pixel.
-      t.range_m = dmin * ray(std::clamp(k.cx, u0, u1), std::clamp(k.cy, v0, v1)).norm();
-      near_tiles_.push_back(t);
-    }
-  near_tile_ids_.resize(near_tiles_.size());
-  for (std::size_t i = 0; i < near_tiles_.size(); ++i) near_tile_ids_[i] = static_cast<int>(i);
-}
-
-bool DepthPyramidPlanner::hullClearOfTiles(const double (&b)[3][6], const int* tiles, int count, int depth) const {
-  // A ball around the control points holds the hull, hence the curve.
-  Eigen::Vector3d lo(b[0][0], b[1][0], b[2][0]), hi = lo;
-  for (int k = 1; k < 6; ++k) {
-    const Eigen::Vector3d p(b[0][k], b[1][k], b[2][k]);
-    lo = lo.cwiseMin(p);
-    hi = hi.cwiseMax(p);
-  }
-  const Eigen::Vector3d c = 0.5 * (lo + hi);
-  double rho = 0;
-  for (int k = 0; k < 6; ++k) rho = std::max(rho, (Eigen::Vector3d(b[0][k], b[1][k], b[2][k]) - c).norm());
-  const double need = rho + params_.vehicle_radius_m;
-  const double c_norm = c.norm();
-  int failing[16 * 12];
-  int n_fail = 0;
-  for (int i = 0; i < count; ++i) {
-    const NearTile& t = near_tiles_[tiles[i]];
-    // Lower bounds on the distance from c to any observed point of the tile (or behind it).
-    if (t.depth_m - c.z() >= need) continue;
-    // Distance from c to the tile's points, all in the cone (axis, half-angle) at range >= R:
-    // with theta = angle(c, axis) - half-angle (clamped at 0), the nearest such point is at range
-    // R on the cone's surface (sqrt(R^2 + |c|^2 - 2 R |c| cos theta)) unless the foot of the
-    // perpendicular from c lies beyond R (then |c| sin theta).
-    double cos_d = 1.0, sin_d = 0.0;
-    if (c_norm > 0) {
-      const double cos_a = std::clamp(t.axis.dot(c) / c_norm, -1.0, 1.0), sin_a = std::sqrt(1.0 - cos_a * cos_a);
-      cos_d = cos_a * t.cos_half_angle + sin_a * t.sin_half_angle;  // cos(a - half)
-      sin_d = sin_a * t.cos_half_angle - cos_a * t.sin_half_angle;  // sin(a - half)
-      if (sin_d < 0) {  // c inside the cone
-        cos_d = 1.0;
-        sin_d = 0.0;
-      }
-    }
-    const double R = t.range_m;
-    const double distance = R >= c_norm * cos_d ? std::sqrt(std::max(0.0, R * R + c_norm * c_norm - 2 * R * c_norm * cos_d))
-                                                : c_norm * sin_d;
-    if (distance >= need) continue;
-    failing[n_fail++] = tiles[i];
-  }
-  if (n_fail == 0) return true;
-  if (depth == 0) return false;
-  double left[3][6], right[3][6];
-  for (int axis = 0; axis < 3; ++axis) {
-    double w[6];
-    std::copy(b[axis], b[axis] + 6, w);
-    for (int r = 0; r < 6; ++r) {
-      left[axis][r] = w[0];
-      right[axis][5 - r] = w[5 - r];
-      for (int k = 0; k < 5 - r; ++k) w[k] = 0.5 * (w[k] + w[k + 1]);
-    }
-  }
-  return hullClearOfTiles(left, failing, n_fail, depth - 1) && hullClearOfTiles(right, failing, n_fail, depth - 1);
-}
-
 bool DepthPyramidPlanner::buildPyramid(const Eigen::Vector3d& seed, DepthPyramid& out) const {
-  const CameraIntrinsics& k = intrinsics_;
+  const PinholeIntrinsics& k = intrinsics_;
   if (!(seed.z() > 0)) return false;
-  const double u = k.fx * seed.x() / seed.z() + k.cx, v = k.fy * seed.y() / seed.z() + k.cy;
-  if (!(u >= -0.5 && u < k.width - 0.5 && v >= -0.5 && v < k.height - 0.5)) return false;
+  const double u = k.fx_px * seed.x() / seed.z() + k.cx_px, v = k.fy_px * seed.y() / seed.z() + k.cy_px;
+  if (!(u >= -0.5 && u < k.width_px - 0.5 && v >= -0.5 && v < k.height_px - 0.5)) return false;
   const int m = (params_.fov_margin_px + stride_ - 1) / stride_;  // margin in grid cells
   const int lo_u = m, hi_u = grid_w_ - 1 - m, lo_v = m, hi_v = grid_h_ - 1 - m;
   if (lo_u > hi_u || lo_v > hi_v) return false;
-  const int fu = std::clamp(static_cast<int>(std::floor(u + 0.5)), 0, k.width - 1);
-  const int fv = std::clamp(static_cast<int>(std::floor(v + 0.5)), 0, k.height - 1);
+  const int fu = std::clamp(static_cast<int>(std::floor(u + 0.5)), 0, k.width_px - 1);
+  const int fv = std::clamp(static_cast<int>(std::floor(v + 0.5)), 0, k.height_px - 1);
   if (fu / stride_ < lo_u || fu / stride_ > hi_u || fv / stride_ < lo_v || fv / stride_ > hi_v) return false;
   const int iu = fu / stride_, iv = fv / stride_;
   // Pixels must lie deeper than the seed by the radius so the base (min depth - radius) is
@@ -585,9 +253,9 @@ bool DepthPyramidPlanner::buildPyramid(const Eigen::Vector3d& seed, DepthPyramid
   }
   // Back to full-resolution pixels: the faces pass through the outer edges of the cells.
   out.u_min = u0 * stride_;
-  out.u_max = std::min(u1 * stride_ + stride_ - 1, k.width - 1);
+  out.u_max = std::min(u1 * stride_ + stride_ - 1, k.width_px - 1);
   out.v_min = v0 * stride_;
-  out.v_max = std::min(v1 * stride_ + stride_ - 1, k.height - 1);
+  out.v_max = std::min(v1 * stride_ + stride_ - 1, k.height_px - 1);
   out.base_depth_m = dmin - params_.vehicle_radius_m;
   faceNormals(k, out.u_min - 0.5, out.u_max + 0.5, out.v_min - 0.5, out.v_max + 0.5, out.normals);
   return true;
@@ -595,11 +263,11 @@ bool DepthPyramidPlanner::buildPyramid(const Eigen::Vector3d& seed, DepthPyramid
 
 bool DepthPyramidPlanner::cellOf(double x, double y, double z, int& cu, int& cv) const {
   if (!(z > 0)) return false;
-  const CameraIntrinsics& k = intrinsics_;
+  const PinholeIntrinsics& k = intrinsics_;
   const double inv_z = 1.0 / z;
   // Pixel i covers [i - 0.5, i + 0.5): i = floor(u + 0.5), a truncation once it is known >= 0.
-  const double u = k.fx * x * inv_z + k.cx + 0.5, v = k.fy * y * inv_z + k.cy + 0.5;
-  if (!(u >= 0 && u < k.width && v >= 0 && v < k.height)) return false;
+  const double u = k.fx_px * x * inv_z + k.cx_px + 0.5, v = k.fy_px * y * inv_z + k.cy_px + 0.5;
+  if (!(u >= 0 && u < k.width_px && v >= 0 && v < k.height_px)) return false;
   cu = static_cast<int>(u) / stride_;
   cv = static_cast<int>(v) / stride_;
   return true;
@@ -613,6 +281,13 @@ bool DepthPyramidPlanner::sectionFree(const Quintics& q, double t1, double t2) {
   if (!params_.local_near_field || !(near_field_depth_m_ < params_.near_field_max_depth_m)) return false;
   const double z1 = evalQuintic(q.c[2], t1), z2 = evalQuintic(q.c[2], t2);
   if (!(std::min(z1, z2) < params_.near_field_max_depth_m)) return false;
+  // Deeper than the local near field, the retry needs the section's deep end inside one of the
+  // pyramids the first try left (it may not grow one unless the first try stopped in the near
+  // field): when none holds that point, it cannot succeed, and the crossing need not be found.
+  if (global == SectionVerdict::kNotInPyramids && std::max(z1, z2) > params_.near_field_max_depth_m) {
+    const double t_deep = z1 > z2 ? t1 : t2;
+    if (!pointInPyramids(evalQuintic(q.c[0], t_deep), evalQuintic(q.c[1], t_deep), std::max(z1, z2))) return false;
+  }
   // The pyramid part keeps its deep end, the seed a new pyramid grows from: if the first try got
   // that far it already grew (or could not grow) that pyramid, and growing it again would scan
   // the image for the same answer.
@@ -632,7 +307,7 @@ DepthPyramidPlanner::SectionVerdict DepthPyramidPlanner::sectionFreeWithNearFiel
   const PyramidPlanes& near_planes = local ? local_fov_planes_ : fov_planes_;
   auto near_free = [&](const SectionHull& h) {
     if (!sectionInside(h, near_planes)) return false;
-    return !local || hullClearOfTiles(h.b, near_tile_ids_.data(), static_cast<int>(near_tile_ids_.size()), 4);
+    return !local || near_tiles_.sectionClear(h.b, params_.vehicle_radius_m, 4);
   };
   if (std::max(z1, z2) <= nf) {
     sectionHull(q, t1, t2, hull);
@@ -656,6 +331,22 @@ DepthPyramidPlanner::SectionVerdict DepthPyramidPlanner::sectionFreeWithNearFiel
     if (!may_build) return SectionVerdict::kFree;
   }
   return sectionInPyramids(q, ta, tb, may_build) ? SectionVerdict::kFree : SectionVerdict::kNotInPyramids;
+}
+
+bool DepthPyramidPlanner::pointInPyramids(double x, double y, double z) const {
+  int cu = 0, cv = 0;
+  if (pyramids_.empty() || !cellOf(x, y, z, cu, cv)) return false;
+  const std::uint64_t* col = column_mask_.data() + static_cast<std::size_t>(cu) * mask_words_;
+  const std::uint64_t* row = row_mask_.data() + static_cast<std::size_t>(cv) * mask_words_;
+  for (int w = 0; w < mask_words_; ++w)
+    for (std::uint64_t bits = col[w] & row[w]; bits != 0; bits &= bits - 1) {
+      const PyramidPlanes& P = planes_[64 * w + __builtin_ctzll(bits)];
+      bool inside = z <= P.base;
+      for (int i = 0; i < 2 && inside; ++i)
+        inside = P.lr_x[i] * x + P.lr_z[i] * z >= P.offset && P.tb_y[i] * y + P.tb_z[i] * z >= P.offset;
+      if (inside) return true;
+    }
+  return false;
 }
 
 bool DepthPyramidPlanner::sectionInPyramids(const Quintics& q, double ta, double tb, bool may_build) {
@@ -752,7 +443,7 @@ MinJerkPrimitive DepthPyramidPlanner::brakingTrajectory(const PlannerStartState&
   return p;
 }
 
-PlanResult DepthPyramidPlanner::plan(const DepthImageView& depth, const CameraIntrinsics& k,
+PlanResult DepthPyramidPlanner::plan(const DepthImageView& depth, const PinholeIntrinsics& k,
                                      const PlannerStartState& start, const Eigen::Vector3d& gravity,
                                      const Eigen::Vector3d& goal, std::uint64_t seed, const CandidateCost* cost,
                                      const std::function<bool()>& stop) {
@@ -776,15 +467,15 @@ PlanResult DepthPyramidPlanner::plan(const DepthImageView& depth, const CameraIn
   // generate_canonical, which costs several times more, and every candidate takes four draws.
   std::mt19937_64& engine = rng.engine();
   auto uniform = [&engine](double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(engine() >> 11) * 0x1.0p-53); };
-  const double inv_fx = 1.0 / k.fx, inv_fy = 1.0 / k.fy;
+  const double inv_fx = 1.0 / k.fx_px, inv_fy = 1.0 / k.fy_px;
 
   const double f = params_.central_fraction;
-  const double u_lo = 0.5 * (1 - f) * k.width - 0.5, u_hi = 0.5 * (1 + f) * k.width - 0.5;
-  const double v_lo = 0.5 * (1 - f) * k.height - 0.5, v_hi = 0.5 * (1 + f) * k.height - 0.5;
+  const double u_lo = 0.5 * (1 - f) * k.width_px - 0.5, u_hi = 0.5 * (1 + f) * k.width_px - 0.5;
+  const double v_lo = 0.5 * (1 - f) * k.height_px - 0.5, v_hi = 0.5 * (1 + f) * k.height_px - 0.5;
   bool goal_reachable = (goal - start.position_m).norm() < params_.goal_reach_distance_m;
   if (!goal_reachable && goal.z() > 0 && goal.z() <= params_.max_end_depth_m) {
-    const double gu = k.fx * goal.x() / goal.z() + k.cx, gv = k.fy * goal.y() / goal.z() + k.cy;
-    goal_reachable = gu >= -0.5 && gu < k.width - 0.5 && gv >= -0.5 && gv < k.height - 0.5;
+    const double gu = k.fx_px * goal.x() / goal.z() + k.cx_px, gv = k.fy_px * goal.y() / goal.z() + k.cy_px;
+    goal_reachable = gu >= -0.5 && gu < k.width_px - 0.5 && gv >= -0.5 && gv < k.height_px - 0.5;
   }
   const double goal_fraction = goal_reachable ? params_.goal_sample_fraction : 0.0;
   // A start faster than the bound (a gust, a lowered waypoint speed) must still find plans that
@@ -810,7 +501,7 @@ PlanResult DepthPyramidPlanner::plan(const DepthImageView& depth, const CameraIn
       const double u = uniform(u_lo, u_hi), v = uniform(v_lo, v_hi);
       if (adaptive) {
         T = uniform(params_.min_duration_s, params_.max_duration_s);
-        const Eigen::Vector3d ray((u - k.cx) * inv_fx, (v - k.cy) * inv_fy, 1.0);
+        const Eigen::Vector3d ray((u - k.cx_px) * inv_fx, (v - k.cy_px) * inv_fy, 1.0);
         const double range = std::max(params_.min_end_range_m,
                                       uniform(params_.min_speed_fraction, params_.max_speed_fraction) * speed_reference * T);
         double d = range / ray.norm();
@@ -823,7 +514,7 @@ PlanResult DepthPyramidPlanner::plan(const DepthImageView& depth, const CameraIn
         end = ray * d;
       } else {
         const double d = uniform(params_.min_end_depth_m, params_.max_end_depth_m);
-        end = Eigen::Vector3d((u - k.cx) * d * inv_fx, (v - k.cy) * d * inv_fy, d);
+        end = Eigen::Vector3d((u - k.cx_px) * d * inv_fx, (v - k.cy_px) * d * inv_fy, d);
       }
     }
     if (!(T > 0)) T = uniform(params_.min_duration_s, params_.max_duration_s);

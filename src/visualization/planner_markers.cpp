@@ -4,10 +4,10 @@
 
 namespace agri_fly {
 
-std::vector<Eigen::Vector3d> pyramidEdges(const Eigen::Isometry3d& world_from_camera, const CameraIntrinsics& k,
+std::vector<Eigen::Vector3d> pyramidEdges(const Eigen::Isometry3d& world_from_camera, const PinholeIntrinsics& k,
                                           const std::vector<DepthPyramid>& pyramids) {
   const auto corner = [&](double u, double v, double z) {
-    return Eigen::Vector3d(world_from_camera * Eigen::Vector3d((u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z));
+    return Eigen::Vector3d(world_from_camera * Eigen::Vector3d((u - k.cx_px) * z / k.fx_px, (v - k.cy_px) * z / k.fy_px, z));
   };
   const Eigen::Vector3d apex = world_from_camera.translation();
   std::vector<Eigen::Vector3d> points;

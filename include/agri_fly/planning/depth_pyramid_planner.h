@@ -14,7 +14,9 @@
 #include <string>
 #include <vector>
 
+#include "agri_fly/common/pinhole_intrinsics.h"
 #include "agri_fly/planning/min_jerk_primitive.h"
+#include "agri_fly/planning/near_field_tiles.h"
 
 namespace agri_fly {
 
@@ -34,15 +36,6 @@ struct PyramidPlanes {
   double offset, base;
 };
 }  // namespace detail
-
-/// Pinhole intrinsics of the depth image [pixels]. u = fx x/z + cx, v = fy y/z + cy; pixel (i, j)
-/// covers u in [i - 0.5, i + 0.5].
-struct CameraIntrinsics {
-  double fx = 0, fy = 0, cx = 0, cy = 0;
-  int width = 0, height = 0;
-  /// "" when usable, else the reason.
-  std::string validate() const;
-};
 
 /// A non-owning view of a metric depth image: z-depth [m] per pixel, row-major; NaN, inf or <= 0
 /// means no return. row_stride is in floats (0 = width).
@@ -182,12 +175,12 @@ class DepthPyramidPlanner {
   /// cost == nullptr uses ProgressRateCost(goal_m). stop (optional) is polled every
   /// stop_check_interval candidates and ends the search early when it returns true. Never throws
   /// on bad input: it returns the braking fallback with the reason.
-  PlanResult plan(const DepthImageView& depth, const CameraIntrinsics& intrinsics, const PlannerStartState& start,
+  PlanResult plan(const DepthImageView& depth, const PinholeIntrinsics& intrinsics, const PlannerStartState& start,
                   const Eigen::Vector3d& gravity_mps2, const Eigen::Vector3d& goal_m, std::uint64_t seed,
                   const CandidateCost* cost = nullptr, const std::function<bool()>& stop = {});
 
   /// Loads a depth frame for checkCollision() (plan() calls it). Returns "" or why it is unusable.
-  std::string prepareFrame(const DepthImageView& depth, const CameraIntrinsics& intrinsics);
+  std::string prepareFrame(const DepthImageView& depth, const PinholeIntrinsics& intrinsics);
   /// True when the primitive is proven collision-free against the prepared frame (conservative).
   bool checkCollision(const MinJerkPrimitive& trajectory);
 
@@ -213,18 +206,16 @@ class DepthPyramidPlanner {
   /// be grown for it.
   SectionVerdict sectionFreeWithNearField(const detail::Quintics& trajectory, double t1, double t2, double near_depth_m,
                                           bool local, bool may_build);
+  /// True when the camera-frame point [m] is inside one of the inflated pyramids.
+  bool pointInPyramids(double x, double y, double z) const;
   /// The pyramid part of a section (already split off the near field).
   bool sectionInPyramids(const detail::Quintics& trajectory, double t1, double t2, bool may_build);
-  /// True when every point of the hull lies at least the radius from every observed point of
-  /// each near tile in `tiles` (indices into near_tiles_), subdividing up to `depth` times.
-  bool hullClearOfTiles(const double (&b)[3][6], const int* tiles, int count, int depth) const;
-  void buildNearTiles(const CameraIntrinsics& k);
   /// Grid cell of the pixel a camera-frame point [m] projects into; false outside the image.
   bool cellOf(double x, double y, double z, int& cu, int& cv) const;
   bool buildPyramid(const Eigen::Vector3d& seed_point_m, DepthPyramid& out) const;
 
   DepthPyramidPlannerParams params_;
-  CameraIntrinsics intrinsics_;
+  PinholeIntrinsics intrinsics_;
   std::vector<float> depth_;  ///< grid of block minima; no-return pixels count as no_return_depth_m
   std::vector<float> row_;    ///< one cleaned image row (scratch of prepareFrame)
   int stride_ = 1, grid_w_ = 0, grid_h_ = 0;
@@ -234,15 +225,7 @@ class DepthPyramidPlanner {
   detail::PyramidPlanes fov_planes_{};  ///< the near field: FOV widened by the margin, base at its depth
   detail::PyramidPlanes local_fov_planes_{};  ///< the same, base at near_field_max_depth_m (local near field)
   int valid_pixels_ = 0;
-  /// An image tile of observed points for the local near field: every point in it lies in the
-  /// cone (axis, half-angle) at depth >= depth_m and range >= range_m.
-  struct NearTile {
-    Eigen::Vector3d axis;
-    double cos_half_angle, sin_half_angle;
-    double depth_m, range_m;
-  };
-  std::vector<NearTile> near_tiles_;  ///< only tiles a near-field sphere could reach
-  std::vector<int> near_tile_ids_;    ///< 0..near_tiles_.size()-1 (the first level of the recursion)
+  NearFieldTiles near_tiles_;  ///< the local near field: observed points by image tile
   std::vector<DepthPyramid> pyramids_;
   std::vector<detail::PyramidPlanes> planes_;  ///< pyramids_ inflated by the radius, same order
   int last_hit_ = 0;  ///< index of the pyramid that held the last section (tried first)

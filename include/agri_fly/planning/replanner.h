@@ -60,7 +60,7 @@ struct ReplannerFrame {
   std::uint64_t stamp_ns = 0;
   RigidBodyState body;       ///< estimate at stamp (world)
   DepthImageView depth;      ///< may be empty: then the frame is answered with the fallback
-  CameraIntrinsics intrinsics;
+  PinholeIntrinsics intrinsics;  ///< from the frame's camera_info (the default is a D455-like camera)
   std::string input_problem; ///< why the depth is unusable ("" when fine)
   std::function<bool()> stop;  ///< optional: polled by the search, true ends it early (wall-clock caps)
 };

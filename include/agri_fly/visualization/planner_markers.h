@@ -15,7 +15,7 @@ namespace agri_fly {
 /// corner segments and the four base edges (16 points). The apex is the camera centre; the base
 /// corners are the outer pixel edges (u_min - 0.5 ... u_max + 0.5, likewise v) back-projected to
 /// z = base_depth_m in the camera frame (x right, y down, z forward).
-std::vector<Eigen::Vector3d> pyramidEdges(const Eigen::Isometry3d& world_from_camera, const CameraIntrinsics& k,
+std::vector<Eigen::Vector3d> pyramidEdges(const Eigen::Isometry3d& world_from_camera, const PinholeIntrinsics& k,
                                           const std::vector<DepthPyramid>& pyramids);
 
 /// The colour of a sampled candidate by the stage that decided it (RecordedCandidate::stage).
@@ -23,7 +23,7 @@ Rgba candidateColor(int stage);
 
 struct PlannerMarkerInputs {
   Eigen::Isometry3d world_from_camera = Eigen::Isometry3d::Identity();  ///< of the depth frame
-  CameraIntrinsics intrinsics;
+  PinholeIntrinsics intrinsics;
   std::vector<DepthPyramid> pyramids;
   std::vector<RecordedCandidate> candidates;  ///< camera frame
   Eigen::Vector3d start_m = Eigen::Vector3d::Zero();  ///< the plan's start, camera frame [m]

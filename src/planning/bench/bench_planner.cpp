@@ -37,28 +37,28 @@ struct Clock {
 
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-CameraIntrinsics camera(int w, int h) {
-  CameraIntrinsics k;
-  k.width = w;
-  k.height = h;
-  k.fx = k.fy = 0.5 * w / std::tan(0.5 * 87.0 * M_PI / 180.0);  // D455-like 87 deg horizontal FOV
-  k.cx = 0.5 * w - 0.5;
-  k.cy = 0.5 * h - 0.5;
+PinholeIntrinsics camera(int w, int h) {
+  PinholeIntrinsics k;
+  k.width_px = w;
+  k.height_px = h;
+  k.fx_px = k.fy_px = 0.5 * w / std::tan(0.5 * 87.0 * M_PI / 180.0);  // D455-like 87 deg horizontal FOV
+  k.cx_px = 0.5 * w - 0.5;
+  k.cy_px = 0.5 * h - 0.5;
   return k;
 }
 
 // RAPPIDS-like scene: two 0.2 m wide full-height obstacles at 1.5-3 m, nothing else (no return).
-void syntheticScene(Random& rng, const CameraIntrinsics& k, std::vector<float>& d) {
-  d.assign(k.width * k.height, kNaN);
+void syntheticScene(Random& rng, const PinholeIntrinsics& k, std::vector<float>& d) {
+  d.assign(k.width_px * k.height_px, kNaN);
   for (int o = 0; o < 2; ++o) {
     const double z = rng.uniform(1.5, 3.0);
-    const double half_view = z * (0.5 * k.width) / k.fx;
+    const double half_view = z * (0.5 * k.width_px) / k.fx_px;
     const double x = rng.uniform(-0.6 * half_view, 0.6 * half_view);
-    const int u0 = std::max(0, static_cast<int>(std::floor(k.fx * (x - 0.1) / z + k.cx)));
-    const int u1 = std::min(k.width - 1, static_cast<int>(std::ceil(k.fx * (x + 0.1) / z + k.cx)));
-    for (int v = 0; v < k.height; ++v)
+    const int u0 = std::max(0, static_cast<int>(std::floor(k.fx_px * (x - 0.1) / z + k.cx_px)));
+    const int u1 = std::min(k.width_px - 1, static_cast<int>(std::ceil(k.fx_px * (x + 0.1) / z + k.cx_px)));
+    for (int v = 0; v < k.height_px; ++v)
       for (int u = u0; u <= u1; ++u) {
-        float& p = d[v * k.width + u];
+        float& p = d[v * k.width_px + u];
         if (!(p <= z)) p = static_cast<float>(z);
       }
   }
@@ -67,7 +67,7 @@ void syntheticScene(Random& rng, const CameraIntrinsics& k, std::vector<float>& 
 // Orchard-like scene: rows of trunks (r 0.08-0.15 m) 3 m apart, trees every 1.5 m, flat ground,
 // camera 1.5 m up between two rows, looking along them with a random yaw of +-20 deg. Depth by
 // analytic ray casting (stand-in until the renderer's orchard depth is wired into the benchmark).
-void orchardScene(Random& rng, const CameraIntrinsics& k, std::vector<float>& d) {
+void orchardScene(Random& rng, const PinholeIntrinsics& k, std::vector<float>& d) {
   struct Trunk {
     double x, y, r;
   };
@@ -77,11 +77,11 @@ void orchardScene(Random& rng, const CameraIntrinsics& k, std::vector<float>& d)
       trunks.push_back({1.0 + 1.5 * i + rng.symmetric(0.2), 3.0 * row + 1.5 + rng.symmetric(0.2), rng.uniform(0.08, 0.15)});
   const double yaw = rng.symmetric(20.0 * M_PI / 180.0), cz = 1.5;
   const double cy = rng.symmetric(0.5);
-  d.assign(k.width * k.height, kNaN);
-  for (int v = 0; v < k.height; ++v)
-    for (int u = 0; u < k.width; ++u) {
+  d.assign(k.width_px * k.height_px, kNaN);
+  for (int v = 0; v < k.height_px; ++v)
+    for (int u = 0; u < k.width_px; ++u) {
       // Optical (x right, y down, z forward) -> world (x forward, y left, z up), then yaw.
-      const double ox = (u - k.cx) / k.fx, oy = (v - k.cy) / k.fy;
+      const double ox = (u - k.cx_px) / k.fx_px, oy = (v - k.cy_px) / k.fy_px;
       const double fx = 1.0, fy = -ox, fz = -oy;
       const double dx = std::cos(yaw) * fx - std::sin(yaw) * fy, dy = std::sin(yaw) * fx + std::cos(yaw) * fy;
       double best = 10.0;
@@ -95,7 +95,7 @@ void orchardScene(Random& rng, const CameraIntrinsics& k, std::vector<float>& d)
         const double s = (-b - std::sqrt(disc)) / a;
         if (s > 0 && s < best) best = s;
       }
-      if (best < 10.0) d[v * k.width + u] = static_cast<float>(best);
+      if (best < 10.0) d[v * k.width_px + u] = static_cast<float>(best);
     }
 }
 
@@ -119,7 +119,7 @@ struct CaseResult {
 
 // Depth frames rendered by the renderer (bench_render --dump-depth): see src/render/bench/bench_render.cpp.
 struct RenderedFrames {
-  CameraIntrinsics camera;
+  PinholeIntrinsics camera;
   std::vector<std::vector<float>> frames;
 };
 
@@ -134,10 +134,10 @@ bool loadRenderedFrames(const std::string& path, RenderedFrames* out) {
             header[1] > 0 && header[2] > 0;
   if (ok) {
     out->camera = camera(header[0], header[1]);
-    out->camera.fx = k[0];
-    out->camera.fy = k[1];
-    out->camera.cx = k[2];
-    out->camera.cy = k[3];
+    out->camera.fx_px = k[0];
+    out->camera.fy_px = k[1];
+    out->camera.cx_px = k[2];
+    out->camera.cy_px = k[3];
     out->frames.assign(header[2], std::vector<float>(static_cast<std::size_t>(header[0]) * header[1]));
     for (auto& frame : out->frames) ok = ok && std::fread(frame.data(), sizeof(float), frame.size(), f) == frame.size();
   }
@@ -178,7 +178,7 @@ class BudgetPoll {
   long calls_ = 0, next_read_ = 0, last_in_budget_ = 0;
 };
 
-CaseResult runCase(const CameraIntrinsics& k, double budget_ms, int scenes, std::uint64_t seed, bool orchard,
+CaseResult runCase(const PinholeIntrinsics& k, double budget_ms, int scenes, std::uint64_t seed, bool orchard,
                    bool prune, const RenderedFrames* rendered = nullptr) {
   DepthPyramidPlannerParams params;
   params.max_candidates = std::numeric_limits<int>::max();
@@ -195,7 +195,7 @@ CaseResult runCase(const CameraIntrinsics& k, double budget_ms, int scenes, std:
     else if (orchard) orchardScene(rng, k, depth);
     else syntheticScene(rng, k, depth);
     const PlannerStartState start = randomStart(rng);
-    DepthImageView view{depth.data(), k.width, k.height, 0};
+    DepthImageView view{depth.data(), k.width_px, k.height_px, 0};
     BudgetPoll poll(budget_ms);
     const PlanResult r =
         planner.plan(view, k, start, gravity, goal, Random::deriveSeed(seed, s), nullptr, [&] { return poll(); });
@@ -209,7 +209,7 @@ CaseResult runCase(const CameraIntrinsics& k, double budget_ms, int scenes, std:
 }
 
 // Collision checks on random input-feasible candidates, pyramids built on the fly as in planning.
-double collisionCheckNs(const CameraIntrinsics& k, int scenes, std::uint64_t seed, double* pyramids_per_frame) {
+double collisionCheckNs(const PinholeIntrinsics& k, int scenes, std::uint64_t seed, double* pyramids_per_frame) {
   DepthPyramidPlanner planner(DepthPyramidPlannerParams{});
   Random rng(seed);
   std::vector<float> depth;
@@ -223,16 +223,16 @@ double collisionCheckNs(const CameraIntrinsics& k, int scenes, std::uint64_t see
     prims.clear();
     while (prims.size() < 1000) {
       const double z = rng.uniform(1.5, 3.0);
-      const double u = rng.uniform(0.1, 0.9) * k.width, v = rng.uniform(0.1, 0.9) * k.height;
+      const double u = rng.uniform(0.1, 0.9) * k.width_px, v = rng.uniform(0.1, 0.9) * k.height_px;
       MinJerkPrimitive p;
       p.reset(st.position_m, st.velocity_mps, st.acceleration_mps2, g);
-      p.setGoalPosition(Eigen::Vector3d((u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z));
+      p.setGoalPosition(Eigen::Vector3d((u - k.cx_px) * z / k.fx_px, (v - k.cy_px) * z / k.fy_px, z));
       p.setGoalVelocity(Eigen::Vector3d::Zero());
       p.setGoalAcceleration(Eigen::Vector3d::Zero());
       p.generate(rng.uniform(2.0, 3.0));
       if (p.checkInputFeasibility(InputLimits{}) == InputFeasibility::Feasible) prims.push_back(p);
     }
-    DepthImageView view{depth.data(), k.width, k.height, 0};
+    DepthImageView view{depth.data(), k.width_px, k.height_px, 0};
     int free = 0;
     const auto t0 = Clock::now();
     planner.prepareFrame(view, k);  // counted: RAPPIDS' figure includes its image preparation too
@@ -254,7 +254,7 @@ double collisionCheckNs(const CameraIntrinsics& k, int scenes, std::uint64_t see
 // distribution is drawn up front, then each stage runs on its own over the same candidates, so
 // its time per candidate reads directly. The collision check runs twice: on the fresh frame
 // (pyramids built on the way) and again with every pyramid already built.
-void profileStages(const CameraIntrinsics& k, const RenderedFrames* rendered, bool orchard, int scenes,
+void profileStages(const PinholeIntrinsics& k, const RenderedFrames* rendered, bool orchard, int scenes,
                    std::uint64_t seed, const char* name) {
   const int n = 15000;  // about what a 13.5 ms budget holds
   DepthPyramidPlannerParams params;
@@ -278,17 +278,17 @@ void profileStages(const CameraIntrinsics& k, const RenderedFrames* rendered, bo
     const PlannerStartState start = randomStart(rng);
     Random draw(Random::deriveSeed(seed, s));
     const double f = params.central_fraction;
-    const double u_lo = 0.5 * (1 - f) * k.width - 0.5, u_hi = 0.5 * (1 + f) * k.width - 0.5;
-    const double v_lo = 0.5 * (1 - f) * k.height - 0.5, v_hi = 0.5 * (1 + f) * k.height - 0.5;
+    const double u_lo = 0.5 * (1 - f) * k.width_px - 0.5, u_hi = 0.5 * (1 + f) * k.width_px - 0.5;
+    const double v_lo = 0.5 * (1 - f) * k.height_px - 0.5, v_hi = 0.5 * (1 + f) * k.height_px - 0.5;
     std::mt19937_64& engine = draw.engine();  // drawn as DepthPyramidPlanner::plan draws them
     auto uniform = [&engine](double lo, double hi) { return lo + (hi - lo) * (static_cast<double>(engine() >> 11) * 0x1.0p-53); };
-    const double inv_fx = 1.0 / k.fx, inv_fy = 1.0 / k.fy;
+    const double inv_fx = 1.0 / k.fx_px, inv_fy = 1.0 / k.fy_px;
     Clock::time_point t[kStages + 1];
     t[kSample] = Clock::now();
     for (int i = 0; i < n; ++i) {
       const double u = uniform(u_lo, u_hi), v = uniform(v_lo, v_hi);
       const double d = uniform(params.min_end_depth_m, params.max_end_depth_m);
-      ends[i] = Eigen::Vector3d((u - k.cx) * d * inv_fx, (v - k.cy) * d * inv_fy, d);
+      ends[i] = Eigen::Vector3d((u - k.cx_px) * d * inv_fx, (v - k.cy_px) * d * inv_fy, d);
       durations[i] = uniform(params.min_duration_s, params.max_duration_s);
     }
     t[kCost] = Clock::now();
@@ -309,7 +309,7 @@ void profileStages(const CameraIntrinsics& k, const RenderedFrames* rendered, bo
     t[kSpeed] = Clock::now();
     for (int i = 0; i < n; ++i) sink += prims[i].velocityWithin(params.max_speed_per_axis_mps);
     t[kPrepare] = Clock::now();
-    planner.prepareFrame(DepthImageView{depth.data(), k.width, k.height, 0}, k);
+    planner.prepareFrame(DepthImageView{depth.data(), k.width_px, k.height_px, 0}, k);
     t[kCollision] = Clock::now();
     for (int i = 0; i < n; ++i) free += planner.checkCollision(prims[i]);
     t[kCollisionAgain] = Clock::now();
@@ -319,7 +319,7 @@ void profileStages(const CameraIntrinsics& k, const RenderedFrames* rendered, bo
     pyramids += planner.pyramids().size();
     // The whole pipeline as plan() runs it, for the same number of candidates and no clock.
     const auto p0 = Clock::now();
-    const PlanResult r = full.plan(DepthImageView{depth.data(), k.width, k.height, 0}, k, start, gravity, goal,
+    const PlanResult r = full.plan(DepthImageView{depth.data(), k.width_px, k.height_px, 0}, k, start, gravity, goal,
                                    Random::deriveSeed(seed, s));
     plan_ns += std::chrono::duration<double, std::nano>(Clock::now() - p0).count();
     sink += r.stats.collision_free;
@@ -329,7 +329,7 @@ void profileStages(const CameraIntrinsics& k, const RenderedFrames* rendered, bo
               "feasibility %.1f, speed bound %.1f, collision %.1f (%.1f with every pyramid already built); "
               "frame preparation %.0f us; %.1f pyramids per frame; %.1f %% collision-free; plan() full pipeline "
               "%.1f ns per candidate (checksum %.6g)\n",
-              name, k.width, k.height, scenes, n, ns[kSample] / c, ns[kCost] / c, ns[kGenerate] / c,
+              name, k.width_px, k.height_px, scenes, n, ns[kSample] / c, ns[kCost] / c, ns[kGenerate] / c,
               ns[kFeasibility] / c, ns[kSpeed] / c, ns[kCollision] / c, ns[kCollisionAgain] / c,
               ns[kPrepare] / scenes / 1e3, pyramids / scenes, 100.0 * free / c, plan_ns / c, sink);
   std::fflush(stdout);
@@ -410,7 +410,7 @@ int main(int argc, char** argv) {
   for (const bool prune : {false, true}) {
     for (const bool orchard : {false, true}) {
       for (const auto& res : {std::pair<int, int>{640, 480}, std::pair<int, int>{160, 120}}) {
-        const CameraIntrinsics k = camera(res.first, res.second);
+        const PinholeIntrinsics k = camera(res.first, res.second);
         for (double b : budgets) {
           const CaseResult r = runCase(k, b, scenes, seed, orchard, prune);
           std::printf("%s %s %dx%d %.1f ms: %.0f trajectories, %.0f pyramids per frame (median of %d scenes; "
@@ -432,7 +432,7 @@ int main(int argc, char** argv) {
         const CaseResult r = runCase(rendered.camera, b, scenes, seed, false, prune, &rendered);
         std::printf("%s rendered-almond_orchard %dx%d %.1f ms: %.0f trajectories, %.0f pyramids per frame (median of %d "
                     "frames; %.0f generated+feasibility-tested, %.0f collision-checked, %.0f %% fallback)\n",
-                    prune ? "pruned" : "full", rendered.camera.width, rendered.camera.height, b, r.trajectories,
+                    prune ? "pruned" : "full", rendered.camera.width_px, rendered.camera.height_px, b, r.trajectories,
                     r.pyramids, scenes, r.generated, r.collision_checked, r.fallbacks);
         std::fflush(stdout);
       }

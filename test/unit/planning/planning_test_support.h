@@ -10,27 +10,27 @@ namespace agri_fly {
 namespace test {
 
 /// A camera of w x h pixels with the given horizontal field of view [deg], square pixels.
-inline CameraIntrinsics makeCamera(int w, int h, double hfov_deg = 87.0) {
-  CameraIntrinsics k;
-  k.width = w;
-  k.height = h;
-  k.fx = k.fy = 0.5 * w / std::tan(0.5 * hfov_deg * M_PI / 180.0);
-  k.cx = 0.5 * w - 0.5;
-  k.cy = 0.5 * h - 0.5;
+inline PinholeIntrinsics makeCamera(int w, int h, double hfov_deg = 87.0) {
+  PinholeIntrinsics k;
+  k.width_px = w;
+  k.height_px = h;
+  k.fx_px = k.fy_px = 0.5 * w / std::tan(0.5 * hfov_deg * M_PI / 180.0);
+  k.cx_px = 0.5 * w - 0.5;
+  k.cy_px = 0.5 * h - 0.5;
   return k;
 }
 
-inline DepthImageView view(const std::vector<float>& d, const CameraIntrinsics& k) {
+inline DepthImageView view(const std::vector<float>& d, const PinholeIntrinsics& k) {
   DepthImageView v;
   v.data = d.data();
-  v.width = k.width;
-  v.height = k.height;
+  v.width = k.width_px;
+  v.height = k.height_px;
   return v;
 }
 
 /// The camera-frame point seen at pixel (u, v) at depth z [m].
-inline Eigen::Vector3d backProject(const CameraIntrinsics& k, int u, int v, double z) {
-  return Eigen::Vector3d((u - k.cx) * z / k.fx, (v - k.cy) * z / k.fy, z);
+inline Eigen::Vector3d backProject(const PinholeIntrinsics& k, int u, int v, double z) {
+  return Eigen::Vector3d((u - k.cx_px) * z / k.fx_px, (v - k.cy_px) * z / k.fy_px, z);
 }
 
 /// Camera-frame gravity when the optical axis is horizontal (y points down) [m/s^2].

@@ -24,18 +24,18 @@ using test::view;
 // --- Conservative collision checking against brute force ------------------------------------
 
 // A random depth image: a far background with holes plus a few fronto-parallel boxes.
-std::vector<float> randomDepthImage(Random& rng, const CameraIntrinsics& k) {
-  std::vector<float> d(k.width * k.height);
+std::vector<float> randomDepthImage(Random& rng, const PinholeIntrinsics& k) {
+  std::vector<float> d(k.width_px * k.height_px);
   const float background = static_cast<float>(rng.uniform(3.0, 10.0));
   for (float& x : d) x = rng.bernoulli(0.05) ? kNaN : background;
   const int boxes = rng.uniformInt(0, 4);
   for (int b = 0; b < boxes; ++b) {
-    const int u0 = rng.uniformInt(0, k.width - 1), v0 = rng.uniformInt(0, k.height - 1);
-    const int u1 = std::min(k.width - 1, u0 + rng.uniformInt(0, k.width / 2));
-    const int v1 = std::min(k.height - 1, v0 + rng.uniformInt(0, k.height));
+    const int u0 = rng.uniformInt(0, k.width_px - 1), v0 = rng.uniformInt(0, k.height_px - 1);
+    const int u1 = std::min(k.width_px - 1, u0 + rng.uniformInt(0, k.width_px / 2));
+    const int v1 = std::min(k.height_px - 1, v0 + rng.uniformInt(0, k.height_px));
     const float z = static_cast<float>(rng.uniform(0.6, 4.0));
     for (int v = v0; v <= v1; ++v)
-      for (int u = u0; u <= u1; ++u) d[v * k.width + u] = std::min(d[v * k.width + u], z);
+      for (int u = u0; u <= u1; ++u) d[v * k.width_px + u] = std::min(d[v * k.width_px + u], z);
   }
   return d;
 }
@@ -43,7 +43,7 @@ std::vector<float> randomDepthImage(Random& rng, const CameraIntrinsics& k) {
 // rest_end: the primitive ends at rest (the planner's candidates; the checker deflates the double
 // root of dz/dt there); otherwise it ends moving with a free acceleration (the general path).
 void bruteForceCollisionCheck(int grid_stride, int trials, std::uint64_t seed, bool rest_end = true) {
-  const CameraIntrinsics k = makeCamera(40, 30);
+  const PinholeIntrinsics k = makeCamera(40, 30);
   DepthPyramidPlannerParams params;
   params.pyramid_grid_stride_px = grid_stride;
   DepthPyramidPlanner planner(params);
@@ -55,9 +55,9 @@ void bruteForceCollisionCheck(int grid_stride, int trials, std::uint64_t seed, b
     const std::vector<float> depth = randomDepthImage(rng, k);
     ASSERT_EQ(planner.prepareFrame(view(depth, k), k), "");
     points.clear();
-    for (int v = 0; v < k.height; ++v)
-      for (int u = 0; u < k.width; ++u) {
-        const float z = depth[v * k.width + u];
+    for (int v = 0; v < k.height_px; ++v)
+      for (int u = 0; u < k.width_px; ++u) {
+        const float z = depth[v * k.width_px + u];
         if (std::isfinite(z)) points.push_back(backProject(k, u, v, z));
       }
     MinJerkPrimitive p;
@@ -65,7 +65,7 @@ void bruteForceCollisionCheck(int grid_stride, int trials, std::uint64_t seed, b
     p.reset(start, Eigen::Vector3d(rng.symmetric(1), rng.symmetric(1), rng.uniform(0, 3)),
             Eigen::Vector3d(rng.symmetric(2), rng.symmetric(2), rng.symmetric(2)), kGravityCam);
     const double ez = rng.uniform(0.5, 4.0);
-    p.setGoalPosition(backProject(k, rng.uniformInt(0, k.width - 1), rng.uniformInt(0, k.height - 1), ez));
+    p.setGoalPosition(backProject(k, rng.uniformInt(0, k.width_px - 1), rng.uniformInt(0, k.height_px - 1), ez));
     if (rest_end) {
       p.setGoalVelocity(Eigen::Vector3d::Zero());
       p.setGoalAcceleration(Eigen::Vector3d::Zero());
@@ -109,10 +109,10 @@ TEST(DepthPyramidPlanner, MovingEndCollisionCheckIsConservative) { bruteForceCol
 // A pyramid built for one trajectory is found again through the per-column/row lookup: with room
 // for a single pyramid, nothing can be proven free unless the lookup returns it.
 TEST(DepthPyramidPlanner, ExistingPyramidsAreFoundAgain) {
-  const CameraIntrinsics k = makeCamera(64, 48);
-  std::vector<float> depth(k.width * k.height, 6.0f);
-  for (int v = 0; v < k.height; ++v)
-    for (int u = 0; u < 10; ++u) depth[v * k.width + u] = 1.0f;  // keeps the near field shallow
+  const PinholeIntrinsics k = makeCamera(64, 48);
+  std::vector<float> depth(k.width_px * k.height_px, 6.0f);
+  for (int v = 0; v < k.height_px; ++v)
+    for (int u = 0; u < 10; ++u) depth[v * k.width_px + u] = 1.0f;  // keeps the near field shallow
   DepthPyramidPlannerParams params;
   params.max_pyramids = 1;
   DepthPyramidPlanner planner(params);
@@ -170,12 +170,12 @@ Eigen::Matrix3d worldFromCamera() {
 }
 
 // z-depth of the first hit of the ray through each pixel: vertical cylinders and the ground z=0.
-void renderForest(const Forest& f, const Eigen::Vector3d& camera, const CameraIntrinsics& k, std::vector<float>& out) {
+void renderForest(const Forest& f, const Eigen::Vector3d& camera, const PinholeIntrinsics& k, std::vector<float>& out) {
   const Eigen::Matrix3d R = worldFromCamera();
-  out.assign(k.width * k.height, kNaN);
-  for (int v = 0; v < k.height; ++v)
-    for (int u = 0; u < k.width; ++u) {
-      const Eigen::Vector3d d = R * Eigen::Vector3d((u - k.cx) / k.fx, (v - k.cy) / k.fy, 1.0);  // depth == ray parameter
+  out.assign(k.width_px * k.height_px, kNaN);
+  for (int v = 0; v < k.height_px; ++v)
+    for (int u = 0; u < k.width_px; ++u) {
+      const Eigen::Vector3d d = R * Eigen::Vector3d((u - k.cx_px) / k.fx_px, (v - k.cy_px) / k.fy_px, 1.0);  // depth == ray parameter
       double best = 10.0;
       if (d.z() < 0) best = std::min(best, -camera.z() / d.z());
       const double a = d.x() * d.x() + d.y() * d.y();
@@ -187,7 +187,7 @@ void renderForest(const Forest& f, const Eigen::Vector3d& camera, const CameraIn
         const double t = (-b - std::sqrt(disc)) / a;
         if (t > 0) best = std::min(best, t);
       }
-      if (best < 10.0) out[v * k.width + u] = static_cast<float>(best);
+      if (best < 10.0) out[v * k.width_px + u] = static_cast<float>(best);
     }
 }
 
@@ -206,7 +206,7 @@ struct FlightLog {
 
 // Render, plan, follow the plan perfectly for one frame period, repeat.
 FlightLog fly(const Forest& forest, std::uint64_t seed, int max_frames = 600) {
-  const CameraIntrinsics k = makeCamera(160, 120);
+  const PinholeIntrinsics k = makeCamera(160, 120);
   DepthPyramidPlannerParams params;
   params.max_candidates = 1500;
   DepthPyramidPlanner planner(params);
@@ -271,11 +271,11 @@ TEST(DepthPyramidPlanner, SameSeedSamePlan) {
 // --- Simple closed cases --------------------------------------------------------------------
 
 TEST(DepthPyramidPlanner, WallInFrontLimitsTheEndDepth) {
-  const CameraIntrinsics k = makeCamera(64, 48);
-  std::vector<float> wall(k.width * k.height, 2.2f);
+  const PinholeIntrinsics k = makeCamera(64, 48);
+  std::vector<float> wall(k.width_px * k.height_px, 2.2f);
   // A near box in the corner keeps the near field shallow, so the plan needs pyramids.
   for (int v = 40; v < 48; ++v)
-    for (int u = 0; u < 6; ++u) wall[v * k.width + u] = 0.9f;
+    for (int u = 0; u < 6; ++u) wall[v * k.width_px + u] = 0.9f;
   DepthPyramidPlanner planner(DepthPyramidPlannerParams{});
   const PlanResult r = planner.plan(view(wall, k), k, PlannerStartState{}, kGravityCam, Eigen::Vector3d(0, 0, 50), 3);
   ASSERT_FALSE(r.fallback) << r.fallback_reason;
@@ -291,10 +291,10 @@ TEST(DepthPyramidPlanner, WallInFrontLimitsTheEndDepth) {
 // Without cost pruning every candidate runs the whole pipeline, and the best cost can only be
 // as good as with pruning on the same samples (pruning never drops a better collision-free one).
 TEST(DepthPyramidPlanner, CostPruningKeepsTheSameBest) {
-  const CameraIntrinsics k = makeCamera(64, 48);
-  std::vector<float> wall(k.width * k.height, 2.2f);
+  const PinholeIntrinsics k = makeCamera(64, 48);
+  std::vector<float> wall(k.width_px * k.height_px, 2.2f);
   for (int v = 40; v < 48; ++v)
-    for (int u = 0; u < 6; ++u) wall[v * k.width + u] = 0.9f;
+    for (int u = 0; u < 6; ++u) wall[v * k.width_px + u] = 0.9f;
   DepthPyramidPlannerParams params;
   params.max_candidates = 3000;
   DepthPyramidPlanner pruned(params);
@@ -312,8 +312,8 @@ TEST(DepthPyramidPlanner, CostPruningKeepsTheSameBest) {
 }
 
 TEST(DepthPyramidPlanner, ObstacleAtTheCameraGivesTheBrakingFallback) {
-  const CameraIntrinsics k = makeCamera(64, 48);
-  std::vector<float> close(k.width * k.height, 0.3f);
+  const PinholeIntrinsics k = makeCamera(64, 48);
+  std::vector<float> close(k.width_px * k.height_px, 0.3f);
   DepthPyramidPlanner planner(DepthPyramidPlannerParams{});
   PlannerStartState s;
   s.velocity_mps = Eigen::Vector3d(0, 0, 2.0);
@@ -327,8 +327,8 @@ TEST(DepthPyramidPlanner, ObstacleAtTheCameraGivesTheBrakingFallback) {
 }
 
 TEST(DepthPyramidPlanner, ReachableGoalIsSampledAndReachedAtRest) {
-  const CameraIntrinsics k = makeCamera(64, 48);
-  std::vector<float> open(k.width * k.height, 8.0f);
+  const PinholeIntrinsics k = makeCamera(64, 48);
+  std::vector<float> open(k.width_px * k.height_px, 8.0f);
   DepthPyramidPlanner planner(DepthPyramidPlannerParams{});
   const Eigen::Vector3d goal(0.3, -0.2, 1.0);  // nearer than the sampled depth range
   const PlanResult r = planner.plan(view(open, k), k, PlannerStartState{}, kGravityCam, goal, 9);
@@ -339,12 +339,12 @@ TEST(DepthPyramidPlanner, ReachableGoalIsSampledAndReachedAtRest) {
 }
 
 TEST(DepthPyramidPlanner, BadInputGivesFallbackWithReason) {
-  const CameraIntrinsics k = makeCamera(32, 24);
+  const PinholeIntrinsics k = makeCamera(32, 24);
   DepthPyramidPlanner planner(DepthPyramidPlannerParams{});
   PlannerStartState s;
   s.velocity_mps = Eigen::Vector3d(0.5, 0, 1);
   const Eigen::Vector3d goal(0, 0, 10);
-  auto expectFallback = [&](const DepthImageView& d, const CameraIntrinsics& kk, const PlannerStartState& st,
+  auto expectFallback = [&](const DepthImageView& d, const PinholeIntrinsics& kk, const PlannerStartState& st,
                             const std::string& words) {
     const PlanResult r = planner.plan(d, kk, st, kGravityCam, goal, 1);
     EXPECT_TRUE(r.fallback);
@@ -353,10 +353,13 @@ TEST(DepthPyramidPlanner, BadInputGivesFallbackWithReason) {
     EXPECT_NEAR(r.trajectory.velocity(r.trajectory.duration()).norm(), 0, 1e-9);
   };
   expectFallback(DepthImageView{}, k, s, "empty");
-  std::vector<float> nan(k.width * k.height, kNaN);
+  std::vector<float> nan(k.width_px * k.height_px, kNaN);
   expectFallback(view(nan, k), k, s, "no valid pixel");
-  std::vector<float> ok(k.width * k.height, 5.0f);
-  expectFallback(view(ok, k), CameraIntrinsics{}, s, "camera intrinsics");  // missing camera_info
+  std::vector<float> ok(k.width_px * k.height_px, 5.0f);
+  PinholeIntrinsics missing;  // as from a zero-filled camera_info
+  missing.width_px = missing.height_px = 0;
+  missing.fx_px = missing.fy_px = 0;
+  expectFallback(view(ok, k), missing, s, "camera intrinsics");
   expectFallback(view(ok, makeCamera(16, 12)), k, s, "but camera info says");
   PlannerStartState bad = s;
   bad.velocity_mps.x() = std::nan("");
@@ -377,8 +380,8 @@ TEST(DepthPyramidPlanner, InvalidParamsAreRejected) {
 }
 
 TEST(DepthPyramidPlanner, BudgetAndStopCallback) {
-  const CameraIntrinsics k = makeCamera(64, 48);
-  std::vector<float> open(k.width * k.height, 8.0f);
+  const PinholeIntrinsics k = makeCamera(64, 48);
+  std::vector<float> open(k.width_px * k.height_px, 8.0f);
   DepthPyramidPlannerParams params;
   params.max_candidates = 123;
   DepthPyramidPlanner planner(params);
@@ -415,8 +418,8 @@ TEST(DepthPyramidPlanner, TransformedSegmentMapsEveryPoint) {
 // The mission's speed reaches the plans: after setMaxSpeedPerAxis(v) no axis of the chosen
 // trajectory is faster than v anywhere (dense sampling), and the unbounded plan is faster.
 TEST(DepthPyramidPlanner, SpeedBoundSetAtRunTimeHoldsEverywhere) {
-  const CameraIntrinsics k = makeCamera(64, 48);
-  const std::vector<float> open(k.width * k.height, 9.0f);  // a far wall: free space up to it
+  const PinholeIntrinsics k = makeCamera(64, 48);
+  const std::vector<float> open(k.width_px * k.height_px, 9.0f);  // a far wall: free space up to it
   DepthPyramidPlanner planner(DepthPyramidPlannerParams{});
   auto peakAxisSpeed = [&](const PlanResult& r) {
     double peak = 0.0;

@@ -66,8 +66,8 @@ class OpenSpace : public ::testing::TestWithParam<double> {};
 
 TEST_P(OpenSpace, AdaptiveSamplingFindsPlansAtEverySpeed) {
   const double speed = GetParam();
-  const CameraIntrinsics k = makeCamera(160, 120);
-  const std::vector<float> depth(k.width * k.height, 15.0f);
+  const PinholeIntrinsics k = makeCamera(160, 120);
+  const std::vector<float> depth(k.width_px * k.height_px, 15.0f);
   DepthPyramidPlannerParams params = missionParams(std::max(speed, 0.5));
   params.no_return_depth_m = 20.0;
   DepthPyramidPlanner planner(params);
@@ -86,8 +86,8 @@ INSTANTIATE_TEST_SUITE_P(Speeds, OpenSpace, ::testing::Values(0.0, 0.5, 1.0, 2.0
 
 // At 3-4 m/s the plans fly faster than the old fixed law allowed (rest within 3 m in >= 2 s).
 TEST(AdaptiveSampling, CruisesAboveTheFixedLawsCeiling) {
-  const CameraIntrinsics k = makeCamera(160, 120);
-  const std::vector<float> depth(k.width * k.height, 15.0f);
+  const PinholeIntrinsics k = makeCamera(160, 120);
+  const std::vector<float> depth(k.width_px * k.height_px, 15.0f);
   DepthPyramidPlannerParams params = missionParams(4.0);
   params.no_return_depth_m = 20.0;
   DepthPyramidPlanner planner(params);
@@ -102,16 +102,16 @@ TEST(AdaptiveSampling, CruisesAboveTheFixedLawsCeiling) {
 // stop the planner (plans reach past 1 m, not only creep within the near field the nearest pixel
 // bounds), and whatever it proves free keeps the radius from every observed point.
 TEST(LocalNearField, NearBranchesInTheCornersDoNotStopThePlanner) {
-  const CameraIntrinsics k = makeCamera(160, 120);
-  std::vector<float> depth(k.width * k.height, 4.6f);
+  const PinholeIntrinsics k = makeCamera(160, 120);
+  std::vector<float> depth(k.width_px * k.height_px, 4.6f);
   for (int v = 0; v < 25; ++v)
     for (int u = 0; u < 30; ++u) {
-      depth[v * k.width + u] = 0.6f;                                      // top left
-      depth[(k.height - 1 - v) * k.width + (k.width - 1 - u)] = 0.6f;     // bottom right
+      depth[v * k.width_px + u] = 0.6f;                                      // top left
+      depth[(k.height_px - 1 - v) * k.width_px + (k.width_px - 1 - u)] = 0.6f;     // bottom right
     }
   std::vector<Eigen::Vector3d> points;
-  for (int v = 0; v < k.height; ++v)
-    for (int u = 0; u < k.width; ++u) points.push_back(backProject(k, u, v, depth[v * k.width + u]));
+  for (int v = 0; v < k.height_px; ++v)
+    for (int u = 0; u < k.width_px; ++u) points.push_back(backProject(k, u, v, depth[v * k.width_px + u]));
   DepthPyramidPlannerParams params = missionParams(1.5);
   params.local_near_field = false;
   PlannerStartState start;
@@ -140,25 +140,25 @@ TEST(LocalNearField, NearBranchesInTheCornersDoNotStopThePlanner) {
 
 // Brute force over random clutter near the camera: the local near field is conservative.
 TEST(LocalNearField, ConservativeAgainstBruteForce) {
-  const CameraIntrinsics k = makeCamera(40, 30);
+  const PinholeIntrinsics k = makeCamera(40, 30);
   DepthPyramidPlannerParams params = missionParams(2.0);
   DepthPyramidPlanner planner(params);
   Random rng(77);
   int free = 0;
   for (int trial = 0; trial < 3000; ++trial) {
-    std::vector<float> depth(k.width * k.height, static_cast<float>(rng.uniform(3.0, 8.0)));
+    std::vector<float> depth(k.width_px * k.height_px, static_cast<float>(rng.uniform(3.0, 8.0)));
     for (int b = rng.uniformInt(1, 3); b > 0; --b) {
-      const int u0 = rng.uniformInt(0, k.width - 1), v0 = rng.uniformInt(0, k.height - 1);
-      const int u1 = std::min(k.width - 1, u0 + rng.uniformInt(0, 8)), v1 = std::min(k.height - 1, v0 + rng.uniformInt(0, 8));
+      const int u0 = rng.uniformInt(0, k.width_px - 1), v0 = rng.uniformInt(0, k.height_px - 1);
+      const int u1 = std::min(k.width_px - 1, u0 + rng.uniformInt(0, 8)), v1 = std::min(k.height_px - 1, v0 + rng.uniformInt(0, 8));
       const float z = static_cast<float>(rng.uniform(0.4, 2.0));
       for (int v = v0; v <= v1; ++v)
-        for (int u = u0; u <= u1; ++u) depth[v * k.width + u] = std::min(depth[v * k.width + u], z);
+        for (int u = u0; u <= u1; ++u) depth[v * k.width_px + u] = std::min(depth[v * k.width_px + u], z);
     }
     ASSERT_EQ(planner.prepareFrame(view(depth, k), k), "");
     MinJerkPrimitive p;
     p.reset(Eigen::Vector3d(0, 0, -0.1), Eigen::Vector3d(rng.symmetric(0.5), rng.symmetric(0.5), rng.uniform(0, 2)),
             Eigen::Vector3d::Zero(), kGravityCam);
-    p.setGoalPosition(backProject(k, rng.uniformInt(0, k.width - 1), rng.uniformInt(0, k.height - 1), rng.uniform(0.5, 2.5)));
+    p.setGoalPosition(backProject(k, rng.uniformInt(0, k.width_px - 1), rng.uniformInt(0, k.height_px - 1), rng.uniform(0.5, 2.5)));
     p.setGoalVelocity(Eigen::Vector3d::Zero());
     p.setGoalAcceleration(Eigen::Vector3d::Zero());
     p.generate(rng.uniform(1.0, 3.0));
@@ -166,9 +166,9 @@ TEST(LocalNearField, ConservativeAgainstBruteForce) {
     ++free;
     for (int i = 0; i <= 150; ++i) {
       const Eigen::Vector3d x = p.position(p.duration() * i / 150);
-      for (int v = 0; v < k.height; ++v)
-        for (int u = 0; u < k.width; ++u)
-          ASSERT_GE((x - backProject(k, u, v, depth[v * k.width + u])).norm(), params.vehicle_radius_m - 1e-9)
+      for (int v = 0; v < k.height_px; ++v)
+        for (int u = 0; u < k.width_px; ++u)
+          ASSERT_GE((x - backProject(k, u, v, depth[v * k.width_px + u])).norm(), params.vehicle_radius_m - 1e-9)
               << "trial " << trial;
     }
   }
@@ -186,7 +186,7 @@ Eigen::Isometry3d baseFromCamera() {
 }
 
 struct Harness {
-  CameraIntrinsics k = makeCamera(160, 120);
+  PinholeIntrinsics k = makeCamera(160, 120);
   std::vector<float> depth = std::vector<float>(160 * 120, 12.0f);
   Replanner planner;
   std::uint64_t stamp_ns = 1'000'000'000;
@@ -324,8 +324,8 @@ TEST(LinePlanner, FliesTheLineOrBrakes) {
   LinePlanner planner;
   DepthPyramidPlannerParams p = missionParams(1.5);
   planner.configure(p, ReplannerParams(), baseFromCamera(), 1);
-  const CameraIntrinsics k = makeCamera(160, 120);
-  std::vector<float> depth(k.width * k.height, 12.0f);
+  const PinholeIntrinsics k = makeCamera(160, 120);
+  std::vector<float> depth(k.width_px * k.height_px, 12.0f);
   planner.addGoal(0, Eigen::Vector3d(10, 0, 1.5));
   ReplannerFrame f;
   f.stamp_ns = 1'000'000'000;

@@ -13,14 +13,14 @@
 namespace agri_fly {
 namespace {
 
-CameraIntrinsics camera() {
-  CameraIntrinsics k;
-  k.fx = 100.0;
-  k.fy = 80.0;
-  k.cx = 50.0;
-  k.cy = 40.0;
-  k.width = 100;
-  k.height = 80;
+PinholeIntrinsics camera() {
+  PinholeIntrinsics k;
+  k.fx_px = 100.0;
+  k.fy_px = 80.0;
+  k.cx_px = 50.0;
+  k.cy_px = 40.0;
+  k.width_px = 100;
+  k.height_px = 80;
   return k;
 }
 
@@ -42,7 +42,7 @@ DepthPyramid pyramid(int u_min, int u_max, int v_min, int v_max, double depth_m)
 }
 
 TEST(PlannerMarkers, PyramidEdgesBackProjectThePixelCorners) {
-  const CameraIntrinsics k = camera();
+  const PinholeIntrinsics k = camera();
   const Eigen::Isometry3d T = cameraPose();
   const std::vector<DepthPyramid> pyramids = {pyramid(10, 29, 20, 39, 4.0), pyramid(0, 99, 0, 79, 2.5)};
   const std::vector<Eigen::Vector3d> points = pyramidEdges(T, k, pyramids);
@@ -60,13 +60,13 @@ TEST(PlannerMarkers, PyramidEdgesBackProjectThePixelCorners) {
       for (const Eigen::Vector3d& world : {points[at + 1], points[at + 3]})
         EXPECT_NEAR((T.inverse() * world).z(), p.base_depth_m, 1e-12);
       const Eigen::Vector3d c = T.inverse() * points[at + 1];
-      EXPECT_NEAR(k.fx * c.x() / c.z() + k.cx, us[i], 1e-9);
-      EXPECT_NEAR(k.fy * c.y() / c.z() + k.cy, vs[i], 1e-9);
+      EXPECT_NEAR(k.fx_px * c.x() / c.z() + k.cx_px, us[i], 1e-9);
+      EXPECT_NEAR(k.fy_px * c.y() / c.z() + k.cy_px, vs[i], 1e-9);
       EXPECT_LT((points[at + 3] - points[16 * n + 4 * ((i + 1) % 4) + 1]).norm(), 1e-12);
     }
     // The base is a (u_max - u_min + 1) z / fx by (v_max - v_min + 1) z / fy rectangle.
-    const double w = (p.u_max - p.u_min + 1) * p.base_depth_m / k.fx;
-    const double h = (p.v_max - p.v_min + 1) * p.base_depth_m / k.fy;
+    const double w = (p.u_max - p.u_min + 1) * p.base_depth_m / k.fx_px;
+    const double h = (p.v_max - p.v_min + 1) * p.base_depth_m / k.fy_px;
     const double sides[4] = {w, h, w, h};
     for (int i = 0; i < 4; ++i)
       EXPECT_NEAR((points[16 * n + 4 * i + 3] - points[16 * n + 4 * i + 2]).norm(), sides[i], 1e-9) << i;
