@@ -1,8 +1,8 @@
 agri_fly_add_module(common
   SOURCES yaml_reader.cpp config_schema.cpp package_paths.cpp timing_contract.cpp
           polynomial_trajectory.cpp geodetic.cpp tick_clock.cpp part.cpp triangle_mesh.cpp
-          atomic_file.cpp pinhole_intrinsics.cpp content_digest.cpp
-  DEPS Eigen3::Eigen yaml-cpp)
+          atomic_file.cpp pinhole_intrinsics.cpp content_digest.cpp strict_input.cpp
+  DEPS Eigen3::Eigen yaml-cpp nlohmann_json::nlohmann_json)
 
 agri_fly_add_gtest(test_common
   SOURCES ${PROJECT_SOURCE_DIR}/test/unit/common/test_yaml_reader.cpp
@@ -13,4 +13,5 @@ agri_fly_add_gtest(test_common
           ${PROJECT_SOURCE_DIR}/test/unit/common/test_atomic_file.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/common/test_rotation.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/common/test_pinhole_intrinsics.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/common/test_strict_input.cpp
   DEPS agri_fly_common)

@@ -1,5 +1,6 @@
 #include "agri_fly/mission/mission_scene_check.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -15,9 +16,19 @@ std::string checkMissionInScene(const MissionSpec& mission, const Scene& scene, 
   }
   std::ostringstream why;
   why << std::fixed << std::setprecision(2);
+  // The top of what the scene holds: plants, fixtures and structures (the ground is at z = 0).
+  double top_m = 0.0;
+  for (const SceneChunk& chunk : scene.chunks())
+    if (!chunk.bounds.isEmpty()) top_m = std::max(top_m, static_cast<double>(chunk.bounds.max().z()));
+  const double ceiling_m = top_m + params.max_height_above_scene_m;
   for (std::size_t i = 0; i < mission.waypoints.size(); ++i) {
     const Eigen::Vector3d& p = mission.waypoints[i].position_m;
     const std::string key = "waypoints[" + std::to_string(i) + "].position";
+    if (p.z() > ceiling_m) {
+      why << key << ": z " << p.z() << " m is " << p.z() - top_m << " m above the top of scene '" << sp.name << "' ("
+          << top_m << " m); waypoints stay within " << params.max_height_above_scene_m << " m of it";
+      return why.str();
+    }
     if (sp.ground.enabled) {
       const Eigen::Vector2d half = 0.5 * sp.ground.size_m - Eigen::Vector2d::Constant(params.ground_margin_m);
       const Eigen::Vector2d offset = (p.head<2>() - sp.ground.center_m).cwiseAbs();

@@ -1,31 +1,78 @@
 #include "agri_fly/mission/mission_spec.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "agri_fly/common/config_error.h"
+#include "agri_fly/common/config_schema.h"
+#include "agri_fly/common/strict_input.h"
 
 namespace agri_fly {
 
 std::string MissionSpec::validate() const {
-  if (!(takeoff_altitude_m > 0.0) || !std::isfinite(takeoff_altitude_m)) return "takeoff_altitude_m: must be positive";
-  if (!(acceptance_radius_m > 0.0)) return "acceptance_radius_m: must be positive";
-  if (!(max_speed_mps > 0.0) || max_speed_mps > 10.0) return "max_speed_mps: must be in (0, 10]";
-  if (!(time_limit_s > 0.0)) return "time_limit_s: must be positive";
-  if (!(landing_speed_mps > 0.0)) return "landing_speed_mps: must be positive";
+  const MissionLimits& L = kMissionLimits;
+  auto range = [](double lo, double hi, const char* unit) {
+    std::ostringstream r;
+    r << "must be in (" << lo << ", " << hi << "] " << unit;
+    return r.str();
+  };
+  if (name.size() > L.max_name_chars) return "name: longer than " + std::to_string(L.max_name_chars) + " characters";
+  if (scene.size() > L.max_name_chars) return "scene: longer than " + std::to_string(L.max_name_chars) + " characters";
+  if (!(takeoff_altitude_m > 0.0) || !(takeoff_altitude_m <= L.max_altitude_m))
+    return "takeoff_altitude_m: " + range(0, L.max_altitude_m, "m");
+  if (!(acceptance_radius_m > 0.0) || !(acceptance_radius_m <= L.max_acceptance_radius_m))
+    return "acceptance_radius_m: " + range(0, L.max_acceptance_radius_m, "m");
+  if (!(max_speed_mps > 0.0) || max_speed_mps > L.max_speed_mps) return "max_speed_mps: must be in (0, 10]";
+  if (!(time_limit_s > 0.0) || !(time_limit_s <= L.max_time_limit_s))
+    return "time_limit_s: " + range(0, L.max_time_limit_s, "s");
+  if (!(landing_speed_mps >= L.min_landing_speed_mps) || !(landing_speed_mps <= L.max_landing_speed_mps)) {
+    std::ostringstream r;
+    r << "landing_speed_mps: must be in [" << L.min_landing_speed_mps << ", " << L.max_landing_speed_mps << "] m/s";
+    return r.str();
+  }
+  if (record_cameras.size() > L.max_record_cameras)
+    return "record_cameras: at most " + std::to_string(L.max_record_cameras) + " cameras";
   if (waypoints.empty()) return "waypoints: at least one is needed";
+  if (waypoints.size() > L.max_waypoints) return "waypoints: at most " + std::to_string(L.max_waypoints) + " waypoints";
   if (start && !start->position_m.allFinite()) return "start.position: must be finite";
   if (start && !std::isfinite(start->yaw_rad)) return "start.yaw_deg: must be finite";
+  double path_m = takeoff_altitude_m, holds_s = 0.0;
   for (std::size_t i = 0; i < waypoints.size(); ++i) {
     const auto& w = waypoints[i];
     const std::string key = "waypoints[" + std::to_string(i) + "]";
     if (!w.position_m.allFinite()) return key + ".position: must be finite";
     if (w.position_m.z() < 0.3) return key + ".position: z must be at least 0.3 m above the ground";
+    if (w.position_m.z() > L.max_altitude_m) {
+      std::ostringstream r;
+      r << key << ".position: z " << w.position_m.z() << " m is above the " << L.max_altitude_m << " m ceiling";
+      return r.str();
+    }
     if (w.yaw_rad && !std::isfinite(*w.yaw_rad)) return key + ".yaw: must be finite";
-    if (!(w.speed_mps >= 0.0) || w.speed_mps > 10.0) return key + ".speed: must be in [0, 10]";
-    if (!(w.hold_s >= 0.0)) return key + ".hold_s: must be >= 0";
+    if (!(w.speed_mps >= 0.0) || w.speed_mps > L.max_speed_mps) return key + ".speed: must be in [0, 10]";
+    if (!(w.hold_s >= 0.0) || !(w.hold_s <= L.max_hold_s)) return key + ".hold_s: must be in [0, 3600] s";
+    holds_s += w.hold_s;
+    if (i == 0) continue;
+    const double spacing = (w.position_m - waypoints[i - 1].position_m).norm();
+    path_m += spacing;
+    // A waypoint within the acceptance radius of the one before is reached as soon as that one is.
+    if (spacing > 0.0 && spacing <= acceptance_radius_m) {
+      std::ostringstream r;
+      r << key << ".position: " << spacing << " m from waypoints[" << i - 1 << "], within acceptance_radius_m "
+        << acceptance_radius_m << " m: it would count as reached at once";
+      return r.str();
+    }
+  }
+  // No flight is shorter than its path at the speed limit (plus its holds).
+  const double shortest_s = path_m / max_speed_mps + holds_s;
+  if (time_limit_s < shortest_s) {
+    std::ostringstream r;
+    r.precision(3);
+    r << "time_limit_s: " << time_limit_s << " s is shorter than the " << path_m << " m path (take-off and waypoints) takes at max_speed_mps "
+      << max_speed_mps << " with its holds (" << shortest_s << " s)";
+    return r.str();
   }
   return "";
 }
@@ -50,21 +97,15 @@ double optionalNumber(const nlohmann::json& obj, const std::string& key, double 
 }  // namespace
 
 MissionSpec parseMissionJson(const std::string& text, const std::string& origin) {
-  nlohmann::json root;
-  try {
-    root = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError(origin, "", std::string("malformed JSON: ") + e.what());
-  }
+  const nlohmann::json root = parseJsonStrict(text, origin);
   if (!root.is_object()) throw ConfigError(origin, "", "top level must be an object");
   MissionSpec m;
-  static const char* known[] = {"name", "scene", "takeoff_altitude_m", "acceptance_radius_m", "max_speed_mps",
-                                "time_limit_s", "landing_speed_mps", "record_cameras", "waypoints", "start"};
-  for (const auto& item : root.items()) {
-    bool ok = false;
-    for (const char* k : known) ok = ok || item.key() == k;
-    if (!ok) throw ConfigError(origin, item.key(), "unknown key");
-  }
+  static const std::vector<std::string> known = {"name",          "scene",        "takeoff_altitude_m",
+                                                 "acceptance_radius_m", "max_speed_mps", "time_limit_s",
+                                                 "landing_speed_mps", "record_cameras", "waypoints", "start"};
+  for (const auto& item : root.items())
+    if (std::find(known.begin(), known.end(), item.key()) == known.end())
+      throw ConfigError(origin, item.key(), unknownKeyReason(item.key(), known));
   if (root.contains("name")) m.name = root["name"].is_string() ? root["name"].get<std::string>() : throw ConfigError(origin, "name", "expected a string");
   if (root.contains("scene")) m.scene = root["scene"].is_string() ? root["scene"].get<std::string>() : throw ConfigError(origin, "scene", "expected a string");
   m.takeoff_altitude_m = optionalNumber(root, "takeoff_altitude_m", m.takeoff_altitude_m, origin, "");
@@ -97,6 +138,8 @@ MissionSpec parseMissionJson(const std::string& text, const std::string& origin)
   if (!root.contains("waypoints")) throw ConfigError(origin, "waypoints", "missing");
   const auto& wps = root["waypoints"];
   if (!wps.is_array()) throw ConfigError(origin, "waypoints", "expected a list");
+  if (wps.size() > kMissionLimits.max_waypoints)
+    throw ConfigError(origin, "waypoints", "at most " + std::to_string(kMissionLimits.max_waypoints) + " waypoints");
   for (std::size_t i = 0; i < wps.size(); ++i) {
     const std::string key = "waypoints[" + std::to_string(i) + "]";
     const auto& w = wps[i];
@@ -162,12 +205,11 @@ MissionSpec parseMissionCsv(const std::string& text, const std::string& origin) 
 }
 
 MissionSpec loadMissionFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw ConfigError(path, "", "cannot open file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const bool csv = path.size() >= 4 && path.compare(path.size() - 4, 4, ".csv") == 0;
-  MissionSpec m = csv ? parseMissionCsv(buffer.str(), path) : parseMissionJson(buffer.str(), path);
+  const std::string ext = lowerCaseExtension(path);
+  if (ext != ".json" && ext != ".csv")
+    throw ConfigError(path, "", "unknown extension '" + ext + "': a mission file is .json or .csv");
+  const std::string text = readRegularFile(path, kMissionLimits.max_file_bytes);
+  MissionSpec m = ext == ".csv" ? parseMissionCsv(text, path) : parseMissionJson(text, path);
   if (m.name.empty()) {
     const auto slash = path.find_last_of('/');
     const std::string file = slash == std::string::npos ? path : path.substr(slash + 1);

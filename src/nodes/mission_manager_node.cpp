@@ -46,61 +46,12 @@
 namespace agri_fly {
 namespace {
 
-struct MissionNodeConfig {
-  MissionManagerParams manager;
-  double planner_rate_hz = 30.0;
-  double frame_tick_s = 0.002;  ///< base tick of the depth-frame schedule (the control period)
-  double goal_latency_s = 0.05; ///< a tick waits for the diagnostics of frames at least this old
-  MissionSceneCheckParams scene_check;
-  bool route = true;  ///< insert goals round the rows from the scene's layout
-  RoutePlannerParams route_params;
-};
-
-// The timing keys default to the timing contract and must agree with it when given.
-MissionNodeConfig loadConfig(const YamlReader& r, const TimingContract& timing = loadTimingContractOrDefault("")) {
-  checkMissionManagerConfig(r);
-  MissionNodeConfig c;
-  MissionManagerParams& p = c.manager;
-  p.tick_rate_hz = timing.agreed("mission_rate_hz", r, "tick_rate_hz");
-  p.estimator_settle_s = r.getDouble("estimator_settle_s", p.estimator_settle_s);
-  p.spool_up_s = r.getDouble("spool_up_s", p.spool_up_s);
-  p.takeoff_speed_mps = r.getDouble("takeoff_speed_mps", p.takeoff_speed_mps);
-  p.hover_s = r.getDouble("hover_s", p.hover_s);
-  p.plan_latency_s = timing.agreed("plan_latency_s", r, "plan_latency_s");
-  p.ground_height_m = r.getDouble("ground_height_m", p.ground_height_m);
-  p.landed_speed_mps = r.getDouble("landed_speed_mps", p.landed_speed_mps);
-  p.max_consecutive_fallbacks = r.getInt("max_consecutive_fallbacks", p.max_consecutive_fallbacks);
-  p.yaw_tolerance_rad = r.getDouble("yaw_tolerance_deg", p.yaw_tolerance_rad * 180.0 / M_PI) * M_PI / 180.0;
-  const bool no_planner = r.has("planner_rate_hz") && r.getDouble("planner_rate_hz") == 0.0;
-  c.planner_rate_hz = no_planner ? 0.0 : timing.agreed("depth_rate_hz", r, "planner_rate_hz");
-  c.frame_tick_s = timing.agreed("tick_s", r, "frame_tick_s");
-  c.goal_latency_s = timing.goal_latency_s;
-  c.scene_check.min_waypoint_clearance_m = r.getDouble("min_waypoint_clearance_m", c.scene_check.min_waypoint_clearance_m);
-  if (!(c.scene_check.min_waypoint_clearance_m >= 0.0)) r.fail("min_waypoint_clearance_m", "must be >= 0");
-  c.route = r.getBool("route", c.route);
-  RoutePlannerParams& rp = c.route_params;
-  rp.cell_m = r.getDouble("route_cell_m", rp.cell_m);
-  rp.clearance_m = r.getDouble("route_clearance_m", rp.clearance_m);
-  rp.preferred_clearance_m = r.getDouble("route_preferred_clearance_m", rp.preferred_clearance_m);
-  rp.intermediate_acceptance_m = r.getDouble("route_acceptance_m", rp.intermediate_acceptance_m);
-  const std::string route_reason = rp.validate();
-  if (!route_reason.empty()) r.fail(route_reason.substr(0, route_reason.find(':')), route_reason.substr(route_reason.find(':') + 2));
-  if (!(c.frame_tick_s > 0.0)) r.fail("frame_tick_s", "must be positive");
-  const std::string reason = p.validate();
-  if (!reason.empty()) {
-    const auto colon = reason.find(": ");
-    r.fail(reason.substr(0, colon), colon == std::string::npos ? reason : reason.substr(colon + 2));
-  }
-  if (!(c.planner_rate_hz >= 0.0)) r.fail("planner_rate_hz", "must be >= 0");
-  return c;
-}
-
 class MissionManagerNode {
  public:
   MissionManagerNode(ros::NodeHandle nh, ros::NodeHandle pnh)
       : ready_(nh, "mission_manager", [this] { return inputsConnected(); }),
         spec_(loadMissionFile(ros_conversions::requiredParam(pnh, "mission"))),
-        config_(loadConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config")),
+        config_(loadMissionManagerConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config")),
                            ros_conversions::loadTimingContractParam())),
         manager_(spec_, withAirframe(config_.manager, pnh)),
         run_dir_(ros_conversions::requiredParam(pnh, "run_dir")) {
@@ -406,7 +357,7 @@ class MissionManagerNode {
 
   LockstepReadyAnnouncer ready_;  // the simulator's start gate waits for "mission_manager"
   MissionSpec spec_;
-  MissionNodeConfig config_;
+  MissionManagerConfig config_;
   MissionManager manager_;
   std::string run_dir_;
   TickClock clock_{0.001};

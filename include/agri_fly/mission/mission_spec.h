@@ -2,6 +2,7 @@
 // Mission files: waypoints in the world frame and the rules of the flight. JSON
 // (config/missions/*.json) or the original Agri-fly CSV of "x,y,z" lines.
 #include <Eigen/Core>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,22 @@ struct MissionStart {
   Eigen::Vector3d position_m = Eigen::Vector3d::Zero();  ///< world (ENU); z = the ground under the gear
   double yaw_rad = 0.0;                                  ///< heading of the body x axis from east [rad]
 };
+
+/// Plausibility bounds on a mission file (docs/mission.md "Limits" gives their sources).
+struct MissionLimits {
+  double max_altitude_m = 120.0;          ///< take-off and waypoint altitude: the open-category ceiling [m]
+  double max_acceptance_radius_m = 5.0;   ///< [m]; also below every waypoint spacing
+  double max_speed_mps = 10.0;            ///< mission and waypoint speeds [m/s]
+  double min_landing_speed_mps = 0.1;     ///< [m/s]
+  double max_landing_speed_mps = 3.0;     ///< [m/s]
+  double max_time_limit_s = 86400.0;      ///< [s]; also at least the path at the speed limit
+  double max_hold_s = 3600.0;             ///< per waypoint [s]
+  std::size_t max_waypoints = 10000;
+  std::size_t max_record_cameras = 16;
+  std::size_t max_name_chars = 256;       ///< name and scene
+  std::size_t max_file_bytes = 8u << 20;  ///< a mission file is read only up to this size [bytes]
+};
+inline constexpr MissionLimits kMissionLimits{};
 
 struct MissionSpec {
   std::string name;

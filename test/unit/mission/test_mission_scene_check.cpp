@@ -63,6 +63,15 @@ TEST(MissionSceneCheck, RefusesWaypointsInOrNearWoodAndOffTheGround) {
   EXPECT_NE(outside.find("waypoints[1].position"), std::string::npos) << outside;
   EXPECT_NE(outside.find("outside the scene"), std::string::npos) << outside;
 
+  // 80 m for 8 m: far above the trees (~6 m), refused with the scene's height named.
+  m.waypoints[1].position_m = trunk + Eigen::Vector3d(0, 1.6, 79.5);
+  const std::string high = checkMissionInScene(m, scene);
+  EXPECT_NE(high.find("waypoints[1].position: z 80.00 m is"), std::string::npos) << high;
+  EXPECT_NE(high.find("above the top of scene 'almond_orchard'"), std::string::npos) << high;
+  MissionSceneCheckParams tall;
+  tall.max_height_above_scene_m = 100.0;
+  EXPECT_EQ(checkMissionInScene(m, scene, tall), "");
+
   m.waypoints.resize(1);
   EXPECT_EQ(checkMissionInScene(m, scene), "");
   m.scene = "vineyard";
