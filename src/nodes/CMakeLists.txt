@@ -9,18 +9,48 @@ add_dependencies(agri_fly_ros_conversions ${PROJECT_NAME}_generate_messages_cpp)
 install(TARGETS agri_fly_ros_conversions
         ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION} LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
+# agri_fly_node_module_targets(<out> <what> module...): the modules' targets agri_fly_<module>; empty,
+# saying that <what> is skipped, when one of them is not being built.
+function(agri_fly_node_module_targets out what)
+  agri_fly_has_modules(available ${ARGN})
+  set(targets)
+  if(available)
+    foreach(m ${ARGN})
+      list(APPEND targets agri_fly_${m})
+    endforeach()
+  else()
+    message(STATUS "agri_fly: skipping ${what} (needs modules: ${ARGN})")
+  endif()
+  set(${out} ${targets} PARENT_SCOPE)
+endfunction()
+
+# agri_fly_add_node_library(<name> SOURCES ... MODULES ...)
+#   The library agri_fly_node_<name> holding a node's class (the glue between the ROS graph and the
+#   core), linked by the node's executable, the nodelets and the glue rostest
+#   (test/rostest/glue/), so the class is compiled once. Skipped when its core modules are not built.
+function(agri_fly_add_node_library name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;MODULES" ${ARGN})
+  set(target agri_fly_node_${name})
+  agri_fly_node_module_targets(module_targets "node library ${target}" ${ARG_MODULES})
+  if(NOT module_targets)
+    return()
+  endif()
+  add_library(${target} ${ARG_SOURCES})
+  # The class headers live next to their sources (src/nodes), not among the public headers.
+  target_include_directories(${target} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})
+  target_link_libraries(${target} PUBLIC agri_fly_ros_conversions ${module_targets} ${catkin_LIBRARIES})
+  add_dependencies(${target} ${PROJECT_NAME}_generate_messages_cpp)
+  install(TARGETS ${target}
+          ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION} LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+endfunction()
+
 # agri_fly_add_node(<name> SOURCES ... MODULES ... [LIBS ...])
 function(agri_fly_add_node name)
   cmake_parse_arguments(ARG "" "" "SOURCES;MODULES;LIBS" ${ARGN})
-  agri_fly_has_modules(available ${ARG_MODULES})
-  if(NOT available)
-    message(STATUS "agri_fly: skipping node ${name} (needs modules: ${ARG_MODULES})")
+  agri_fly_node_module_targets(module_targets "node ${name}" ${ARG_MODULES})
+  if(NOT module_targets)
     return()
   endif()
-  set(module_targets)
-  foreach(m ${ARG_MODULES})
-    list(APPEND module_targets agri_fly_${m})
-  endforeach()
   add_executable(${name} ${ARG_SOURCES})
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/include ${catkin_INCLUDE_DIRS})
   target_link_libraries(${name} agri_fly_ros_conversions ${module_targets} ${ARG_LIBS} ${catkin_LIBRARIES})

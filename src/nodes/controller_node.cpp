@@ -1,4 +1,8 @@
 // controller node: see controller_node.h.
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include "agri_fly/common/config_error.h"
 #include "controller_node.h"
 #include "startup_failure.h"
 

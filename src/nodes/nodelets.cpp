@@ -3,6 +3,8 @@
 // sockets (launch with nodelets:=true). Each nodelet keeps its own single-threaded callback queue.
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
 
 #include "startup_failure.h"
 

@@ -1,4 +1,8 @@
 // quadcopter_sim as a stand-alone process (see quadcopter_sim.h).
+#include <ros/ros.h>
+
+#include <exception>
+
 #include "quadcopter_sim.h"
 #include "startup_failure.h"
 

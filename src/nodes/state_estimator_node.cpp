@@ -1,4 +1,7 @@
 // state_estimator node: see state_estimator_node.h and docs/estimator.md.
+#include <ros/ros.h>
+
+#include "agri_fly/common/config_error.h"
 #include "state_estimator_node.h"
 #include "startup_failure.h"
 
