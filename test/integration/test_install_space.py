@@ -51,8 +51,15 @@ def test_install_space_holds_the_data_and_programs(install_prefix):
     assert os.access(share / "scripts" / "straight_line_planner", os.X_OK)
     for node in NODES:
         assert os.access(install_prefix / "lib" / "agri_fly" / node, os.X_OK), node
-    for library in ("libagri_fly_ros_conversions.so", "libagri_fly_nodelets.so", "libagri_fly_scene.so"):
+    for library in ("libagri_fly_ros_conversions.so", "libagri_fly_nodelets.so", "libagri_fly_scene.so",
+                    "libagri_fly_node_controller.so", "libagri_fly_node_state_estimator.so",
+                    "libagri_fly_node_quadcopter_sim.so"):
         assert (install_prefix / "lib" / library).is_file(), library
+    # The nodes whose classes live in libraries find them in the prefix alone.
+    for node in ("controller", "state_estimator", "quadcopter_sim"):
+        result = subprocess.run(["ldd", str(install_prefix / "lib" / "agri_fly" / node)], env=installed_env(install_prefix),
+                                capture_output=True, text=True, timeout=30, stdin=subprocess.DEVNULL)
+        assert result.returncode == 0 and "not found" not in result.stdout, node + ": " + result.stdout
 
 
 def test_installed_tool_finds_a_scene_in_the_install_space(install_prefix, tmp_path):
