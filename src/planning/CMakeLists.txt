@@ -10,8 +10,15 @@ agri_fly_add_gtest(test_planning
           ${PROJECT_SOURCE_DIR}/test/unit/planning/test_near_field_tiles.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/planning/test_planner_config.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/planning/test_replanner.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/planning/test_rappids_law.cpp
+          ${CMAKE_CURRENT_SOURCE_DIR}/bench/rappids_law.cpp
   DEPS agri_fly_planning)
+if(TARGET test_planning)
+  target_include_directories(test_planning PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench)
+endif()
 
 # Benchmark: trajectories per budget, pyramids per frame, primitive throughput (scripts/bench_planner).
 agri_fly_add_bench(planner DEPS agri_fly_planning)
+# RAPPIDS' benchmark laws for `bench_planner --rappids` (also tested in test_planning).
+target_sources(bench_planner PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/bench/rappids_law.cpp)
 target_compile_options(bench_planner PRIVATE $<$<CONFIG:Release>:-O3>)

@@ -2,13 +2,14 @@
 // given a clock), pyramids per frame, collision-check cost, and motion-primitive throughput.
 // Usage: bench_planner [scenes_per_case=100] [seed=1] [collision|profile]
 //   collision: collision checks only (160x120); profile: time per pipeline stage, no budget.
+//        bench_planner --rappids [scenes=500] [seed=1] [budget_ms|collision]
+//   RAPPIDS' benchmark laws, counting, wall-clock budget and statistic (rappids_law.h).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <cstdlib>
-#include <ctime>
 #include <limits>
 #include <random>
 #include <string>
@@ -18,22 +19,15 @@
 #include "agri_fly/common/physical_constants.h"
 #include "agri_fly/common/random.h"
 #include "agri_fly/planning/depth_pyramid_planner.h"
+#include "budget_poll.h"
+#include "rappids_law.h"
 
 using namespace agri_fly;
 
 namespace {
 
-// Thread CPU time: the machine is shared, and "one core" figures should not count time spent
-// descheduled. (On an idle machine steady_clock gives the same.)
-struct Clock {
-  using duration = std::chrono::nanoseconds;
-  using time_point = std::chrono::time_point<Clock, duration>;
-  static time_point now() {
-    timespec ts;
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-    return time_point(duration(static_cast<long long>(ts.tv_sec) * 1000000000LL + ts.tv_nsec));
-  }
-};
+using Clock = bench::ThreadCpuClock;
+using BudgetPoll = bench::BudgetPoll<Clock>;
 
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
 
@@ -144,39 +138,6 @@ bool loadRenderedFrames(const std::string& path, RenderedFrames* out) {
   std::fclose(f);
   return ok;
 }
-
-// The stop callback of a budgeted plan. Reading the thread CPU clock is a system call on these
-// VMs (~2 us, several candidates' worth), so the clock is read only about halfway to the deadline
-// each time (from the time per poll so far), then at every poll near it: a dozen reads a plan
-// instead of one per poll. Counted are only the candidates finished at the last read that still
-// saw time left: a lower bound on the candidates evaluated within the budget.
-class BudgetPoll {
- public:
-  explicit BudgetPoll(double budget_ms)
-      : start_(Clock::now()),
-        deadline_(start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(budget_ms))) {}
-  bool operator()() {
-    ++calls_;  // the plan polls before candidate (calls_ - 1) * interval
-    if (calls_ < next_read_) return false;
-    const Clock::time_point now = Clock::now();
-    if (now >= deadline_) return true;
-    last_in_budget_ = calls_;
-    if (calls_ == 1) {  // the first poll comes after the frame preparation: time candidates from here
-      first_ = now;
-      next_read_ = 2;
-      return false;
-    }
-    const double per_call = std::chrono::duration<double>(now - first_).count() / (calls_ - 1);
-    const double calls_left = std::chrono::duration<double>(deadline_ - now).count() / per_call;
-    next_read_ = calls_ + std::max(1L, static_cast<long>(0.5 * calls_left));
-    return false;
-  }
-  int candidatesWithinBudget(int interval) const { return static_cast<int>(std::max(0L, last_in_budget_ - 1) * interval); }
-
- private:
-  Clock::time_point start_, deadline_, first_;
-  long calls_ = 0, next_read_ = 0, last_in_budget_ = 0;
-};
 
 CaseResult runCase(const PinholeIntrinsics& k, double budget_ms, int scenes, std::uint64_t seed, bool orchard,
                    bool prune, const RenderedFrames* rendered = nullptr) {
@@ -382,9 +343,186 @@ void primitiveThroughput(std::uint64_t seed, double& gen_cost_per_s, double& gen
   std::printf("primitives: %.1f %% of the random cases feasible (checksum %.3g)\n", 100.0 * feasible / in.size(), sink);
 }
 
+// ---- bench_planner --rappids: RAPPIDS' Benchmarker laws (rappids_law.h), docs/planner.md ----
+
+struct MeanMedian {
+  double mean, median;
+};
+
+// The median as RAPPIDS takes it (element size / 2 after a partial sort) and the mean.
+MeanMedian meanMedian(std::vector<double> v) {
+  if (v.empty()) return {0, 0};
+  double sum = 0;
+  for (double x : v) sum += x;
+  std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+  return {sum / v.size(), v[v.size() / 2]};
+}
+
+using WallPoll = bench::BudgetPoll<std::chrono::steady_clock>;
+
+// The candidate's primitive from the start state, coming to rest at its end point.
+void restingPrimitive(const PlannerStartState& s, const Eigen::Vector3d& g, const rappids_law::Candidate& c,
+                      MinJerkPrimitive& p) {
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  p.reset(s.position_m, s.velocity_mps, s.acceleration_mps2, g);
+  p.setGoalPosition(c.end_m);
+  p.setGoalVelocity(zero);
+  p.setGoalAcceleration(zero);
+  p.generate(c.duration_s);
+}
+
+// RAPPIDS' own loop with our parts: every candidate is drawn, its primitive generated and costed
+// (counted), and only one that beats the best cost is feasibility- and collision-checked; the
+// wall clock is read before each candidate, as RAPPIDS does. Returns the candidates started
+// within the budget (RAPPIDS' count).
+int rappidsLoop(DepthPyramidPlanner& planner, const DepthImageView& view, const PinholeIntrinsics& k,
+                const PlannerStartState& start, double budget_ms, std::uint64_t seed, int* checked) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto deadline = t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                 std::chrono::duration<double, std::milli>(budget_ms));
+  planner.prepareFrame(view, k);
+  const rappids_law::ExplorationCost cost;
+  const Eigen::Vector3d g(0, rappids_law::kGravityMps2, 0);
+  const InputLimits limits = rappids_law::plannerParams().limits;
+  Random rng(seed);
+  MinJerkPrimitive p;
+  double best = std::numeric_limits<double>::infinity();
+  int n = 0;
+  *checked = 0;
+  while (std::chrono::steady_clock::now() < deadline) {
+    const rappids_law::Candidate c = rappids_law::drawCandidate(rng, k);
+    restingPrimitive(start, g, c, p);
+    ++n;
+    const double j = cost.evaluate(start.position_m, p.position(c.duration_s), c.duration_s);
+    if (!(j < best) || p.checkInputFeasibility(limits) != InputFeasibility::Feasible) continue;
+    ++*checked;
+    if (planner.checkCollision(p)) best = j;
+  }
+  return n;
+}
+
+// One budget on RAPPIDS' scenes and start states (the same for every case: one seed). Cases:
+// "plan" = our plan() with params set to RAPPIDS' laws and cost pruning, wall clock;
+// "loop" = RAPPIDS' loop with our primitives and collision check (rappidsLoop), wall clock;
+// "default" = our default planner and our own count (full pipeline, thread CPU time).
+void rappidsBudget(double budget_ms, int scenes, std::uint64_t seed) {
+  const PinholeIntrinsics k = rappids_law::coverageCamera();
+  const Eigen::Vector3d g(0, rappids_law::kGravityMps2, 0), goal(0, 0, 100);
+  for (const char* mode : {"plan", "loop", "default"}) {
+    const bool ours_default = std::string(mode) == "default";
+    DepthPyramidPlannerParams params = ours_default ? DepthPyramidPlannerParams{} : rappids_law::plannerParams();
+    params.max_candidates = std::numeric_limits<int>::max();
+    params.stop_check_interval = 16;
+    if (ours_default) params.prune_by_cost = false;
+    DepthPyramidPlanner planner(params);
+    const rappids_law::ExplorationCost exploration;
+    Random rng(seed);
+    std::vector<float> depth;
+    std::vector<double> counts, pyramids, checked;
+    int fallbacks = 0;
+    for (int s = 0; s < scenes; ++s) {
+      rappids_law::makeScene(rng, k, depth);
+      const PlannerStartState start = rappids_law::drawStart(rng);
+      const DepthImageView view{depth.data(), k.width_px, k.height_px, 0};
+      const std::uint64_t plan_seed = Random::deriveSeed(seed, s);
+      if (std::string(mode) == "loop") {
+        int n_checked = 0;
+        counts.push_back(rappidsLoop(planner, view, k, start, budget_ms, plan_seed, &n_checked));
+        checked.push_back(n_checked);
+        pyramids.push_back(planner.pyramids().size());
+        continue;
+      }
+      PlanResult r;
+      if (ours_default) {
+        BudgetPoll poll(budget_ms);
+        r = planner.plan(view, k, start, g, goal, plan_seed, nullptr, [&] { return poll(); });
+        counts.push_back(poll.candidatesWithinBudget(params.stop_check_interval));
+      } else {
+        WallPoll poll(budget_ms);
+        r = planner.plan(view, k, start, g, goal, plan_seed, &exploration, [&] { return poll(); });
+        counts.push_back(poll.candidatesWithinBudget(params.stop_check_interval));
+      }
+      pyramids.push_back(r.stats.pyramids);
+      checked.push_back(r.stats.collision_checked);
+      fallbacks += r.fallback;
+    }
+    const MeanMedian c = meanMedian(counts), p = meanMedian(pyramids), ch = meanMedian(checked);
+    std::printf("rappids-law %s %dx%d %.1f ms: mean %.0f, median %.0f trajectories (%d scenes); %.1f pyramids per "
+                "frame (mean), %.0f collision-checked (mean)",
+                mode, k.width_px, k.height_px, budget_ms, c.mean, c.median, scenes, p.mean, ch.mean);
+    if (std::string(mode) != "loop") std::printf(", %.1f %% fallback", 100.0 * fallbacks / scenes);
+    std::printf("\n");
+    std::fflush(stdout);
+  }
+}
+
+// The collision check timed RAPPIDS' way: its 160x120 scenes, 10,000 unfiltered candidates of
+// its law a frame (no feasibility filter), the frame preparation and the pyramid building left
+// out (the second pass over the same candidates, every pyramid already built). The first pass,
+// with the building, is printed too, and its true collision-free fraction (RAPPIDS' Benchmarker
+// reports 1 whenever any candidate is free).
+void rappidsCollision(int scenes, std::uint64_t seed) {
+  const PinholeIntrinsics k = rappids_law::collisionCamera();
+  DepthPyramidPlanner planner(rappids_law::plannerParams());
+  Random rng(seed);
+  std::vector<float> depth;
+  std::vector<MinJerkPrimitive> prims(10000);
+  std::vector<double> first_ns, again_ns, pyramids, free_fraction;
+  int scenes_with_free = 0;  // RAPPIDS' Benchmarker's "percent collision-free" is the mean of this
+  const Eigen::Vector3d g(0, rappids_law::kGravityMps2, 0);
+  for (int s = 0; s < scenes; ++s) {
+    rappids_law::makeScene(rng, k, depth);
+    const PlannerStartState st = rappids_law::drawStart(rng);
+    for (MinJerkPrimitive& p : prims) {
+      restingPrimitive(st, g, rappids_law::drawCandidate(rng, k), p);
+    }
+    planner.prepareFrame(DepthImageView{depth.data(), k.width_px, k.height_px, 0}, k);
+    int free = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const MinJerkPrimitive& p : prims) free += planner.checkCollision(p);
+    const auto t1 = std::chrono::steady_clock::now();
+    int sink = 0;  // the second pass may prove more (pyramids built after a candidate's first check)
+    for (const MinJerkPrimitive& p : prims) sink += planner.checkCollision(p);
+    const auto t2 = std::chrono::steady_clock::now();
+    if (sink < free) std::printf("rappids-law collision: scene %d: the second pass proves fewer\n", s);
+    first_ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / prims.size());
+    again_ns.push_back(std::chrono::duration<double, std::nano>(t2 - t1).count() / prims.size());
+    pyramids.push_back(planner.pyramids().size());
+    free_fraction.push_back(100.0 * free / prims.size());
+    scenes_with_free += free > 0;
+  }
+  const MeanMedian a = meanMedian(again_ns), f = meanMedian(first_ns), p = meanMedian(pyramids),
+                   c = meanMedian(free_fraction);
+  std::printf("rappids-law collision %dx%d: mean %.0f, median %.0f ns per trajectory without pyramid building "
+              "(mean %.0f, median %.0f with it); %.1f pyramids per frame (mean), %.1f %% collision-free (mean, "
+              "%d scenes x %zu candidates; %.1f %% of the scenes have one)\n",
+              k.width_px, k.height_px, a.mean, a.median, f.mean, f.median, p.mean, c.mean, scenes, prims.size(),
+              100.0 * scenes_with_free / scenes);
+  std::fflush(stdout);
+}
+
+// bench_planner --rappids [scenes=500] [seed=1] [budget_ms|collision]
+int rappidsMain(int argc, char** argv) {
+  const int scenes = argc > 2 ? std::max(1, std::atoi(argv[2])) : 500;
+  const std::uint64_t seed = argc > 3 ? std::strtoull(argv[3], nullptr, 10) : 1;
+  const std::string what = argc > 4 ? argv[4] : "";
+  if (what == "collision" || what.empty()) rappidsCollision(scenes, seed);
+  if (what == "collision") return 0;
+  const double one = what.empty() ? 0 : std::atof(what.c_str());
+  if (!what.empty() && !(one > 0)) {
+    std::fprintf(stderr, "bench_planner --rappids: budget_ms: must be > 0 or \"collision\" (got %s)\n", what.c_str());
+    return 2;
+  }
+  if (one > 0) rappidsBudget(one, scenes, seed);
+  else
+    for (const double b : {1.9, 5.1, 13.5, 36.0}) rappidsBudget(b, scenes, seed);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--rappids") return rappidsMain(argc, argv);
   const int scenes = argc > 1 ? std::max(1, std::atoi(argv[1])) : 100;
   const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
   if (argc > 3 && std::string(argv[3]) == "profile") {  // profiling aid: time per stage
