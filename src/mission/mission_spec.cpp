@@ -138,8 +138,6 @@ MissionSpec parseMissionJson(const std::string& text, const std::string& origin)
   if (!root.contains("waypoints")) throw ConfigError(origin, "waypoints", "missing");
   const auto& wps = root["waypoints"];
   if (!wps.is_array()) throw ConfigError(origin, "waypoints", "expected a list");
-  if (wps.size() > kMissionLimits.max_waypoints)
-    throw ConfigError(origin, "waypoints", "at most " + std::to_string(kMissionLimits.max_waypoints) + " waypoints");
   for (std::size_t i = 0; i < wps.size(); ++i) {
     const std::string key = "waypoints[" + std::to_string(i) + "]";
     const auto& w = wps[i];

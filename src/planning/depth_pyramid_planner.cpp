@@ -333,20 +333,39 @@ DepthPyramidPlanner::SectionVerdict DepthPyramidPlanner::sectionFreeWithNearFiel
   return sectionInPyramids(q, ta, tb, may_build) ? SectionVerdict::kFree : SectionVerdict::kNotInPyramids;
 }
 
-bool DepthPyramidPlanner::pointInPyramids(double x, double y, double z) const {
+// Only pyramids whose pixel rectangle holds the point's cell can hold it (a point inside an
+// inflated pyramid projects at least r f / z pixels inside its rectangle); the column and row masks
+// give them without touching the others. The one that held the last section goes first:
+// neighbouring candidates tend to share one.
+template <class Holds>
+int DepthPyramidPlanner::firstCoveringPyramid(double x, double y, double z, Holds holds) const {
+  const int n = static_cast<int>(pyramids_.size());
   int cu = 0, cv = 0;
-  if (pyramids_.empty() || !cellOf(x, y, z, cu, cv)) return false;
+  if (n == 0 || !cellOf(x, y, z, cu, cv)) return -1;
   const std::uint64_t* col = column_mask_.data() + static_cast<std::size_t>(cu) * mask_words_;
   const std::uint64_t* row = row_mask_.data() + static_cast<std::size_t>(cv) * mask_words_;
-  for (int w = 0; w < mask_words_; ++w)
-    for (std::uint64_t bits = col[w] & row[w]; bits != 0; bits &= bits - 1) {
-      const PyramidPlanes& P = planes_[64 * w + __builtin_ctzll(bits)];
-      bool inside = z <= P.base;
-      for (int i = 0; i < 2 && inside; ++i)
-        inside = P.lr_x[i] * x + P.lr_z[i] * z >= P.offset && P.tb_y[i] * y + P.tb_z[i] * z >= P.offset;
-      if (inside) return true;
+  const int last_word = last_hit_ / 64;
+  const std::uint64_t last_bit = std::uint64_t{1} << (last_hit_ % 64);
+  const bool last_covers = last_hit_ < n && (col[last_word] & row[last_word] & last_bit) != 0;
+  if (last_covers && holds(planes_[last_hit_])) return last_hit_;
+  for (int w = 0; w < mask_words_; ++w) {
+    std::uint64_t bits = col[w] & row[w];
+    if (w == last_word && last_covers) bits &= ~last_bit;
+    for (; bits != 0; bits &= bits - 1) {
+      const int i = 64 * w + __builtin_ctzll(bits);
+      if (holds(planes_[i])) return i;
     }
-  return false;
+  }
+  return -1;
+}
+
+bool DepthPyramidPlanner::pointInPyramids(double x, double y, double z) const {
+  return firstCoveringPyramid(x, y, z, [&](const PyramidPlanes& P) {
+           bool inside = z <= P.base;
+           for (int i = 0; i < 2 && inside; ++i)
+             inside = P.lr_x[i] * x + P.lr_z[i] * z >= P.offset && P.tb_y[i] * y + P.tb_z[i] * z >= P.offset;
+           return inside;
+         }) >= 0;
 }
 
 bool DepthPyramidPlanner::sectionInPyramids(const Quintics& q, double ta, double tb, bool may_build) {
@@ -354,30 +373,11 @@ bool DepthPyramidPlanner::sectionInPyramids(const Quintics& q, double ta, double
   sectionHull(q, ta, tb, hull);
   const int deep = hull.b[2][0] > hull.b[2][5] ? 0 : 5;
   const int n = static_cast<int>(pyramids_.size());
-  // Only pyramids whose pixel rectangle holds the deep end's cell can hold the section (a point
-  // inside an inflated pyramid projects at least r f / z pixels inside its rectangle); the
-  // column and row masks give them without touching the others. The one that held the last
-  // section goes first: neighbouring candidates tend to share one.
-  int cu = 0, cv = 0;
-  if (n > 0 && cellOf(hull.b[0][deep], hull.b[1][deep], hull.b[2][deep], cu, cv)) {
-    const std::uint64_t* col = column_mask_.data() + static_cast<std::size_t>(cu) * mask_words_;
-    const std::uint64_t* row = row_mask_.data() + static_cast<std::size_t>(cv) * mask_words_;
-    const int last_word = last_hit_ / 64;
-    const std::uint64_t last_bit = std::uint64_t{1} << (last_hit_ % 64);
-    const bool last_covers = last_hit_ < n && (col[last_word] & row[last_word] & last_bit) != 0;
-    if (last_covers && sectionInside(hull, planes_[last_hit_])) return true;
-    for (int w = 0; w < mask_words_; ++w) {
-      std::uint64_t bits = col[w] & row[w];
-      if (w == last_word && last_covers) bits &= ~last_bit;
-      while (bits != 0) {
-        const int i = 64 * w + __builtin_ctzll(bits);
-        bits &= bits - 1;
-        if (sectionInside(hull, planes_[i])) {
-          last_hit_ = i;
-          return true;
-        }
-      }
-    }
+  const int hit = firstCoveringPyramid(hull.b[0][deep], hull.b[1][deep], hull.b[2][deep],
+                                       [&hull](const PyramidPlanes& P) { return sectionInside(hull, P); });
+  if (hit >= 0) {
+    last_hit_ = hit;
+    return true;
   }
   if (!may_build || n >= params_.max_pyramids) return false;
   const Eigen::Vector3d deepest(hull.b[0][deep], hull.b[1][deep], hull.b[2][deep]);

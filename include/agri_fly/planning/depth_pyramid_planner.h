@@ -206,6 +206,10 @@ class DepthPyramidPlanner {
   /// be grown for it.
   SectionVerdict sectionFreeWithNearField(const detail::Quintics& trajectory, double t1, double t2, double near_depth_m,
                                           bool local, bool may_build);
+  /// Index of the first pyramid whose pixel rectangle covers the cell of the camera-frame point
+  /// [m] and whose inflated planes `holds` accepts (the last hit first), or -1.
+  template <class Holds>
+  int firstCoveringPyramid(double x_m, double y_m, double z_m, Holds holds) const;
   /// True when the camera-frame point [m] is inside one of the inflated pyramids.
   bool pointInPyramids(double x, double y, double z) const;
   /// The pyramid part of a section (already split off the near field).
