@@ -403,22 +403,32 @@ bool DepthPyramidPlanner::sectionInPyramids(const Quintics& q, double ta, double
   return true;
 }
 
+bool DepthPyramidPlanner::endPointProvable(double x, double y, double z) const {
+  // The end point lies in the global near field, in a pyramid (whose bases are at most its
+  // pixel's depth minus the radius deep) or in the local near field, as the section holding it
+  // must; a point that fails the local near field's plane or tile test fails every section
+  // through it (the tests are 1-Lipschitz: NearFieldTiles::pointClear). The margin leaves the
+  // verdict of a point on a bound to the full check.
+  constexpr double kMarginM = 1e-9;
+  if (z <= near_field_depth_m_) return true;
+  int cu, cv;
+  if (cellOf(x, y, z, cu, cv) && z <= depth_[static_cast<std::size_t>(cv) * grid_w_ + cu] - params_.vehicle_radius_m)
+    return true;
+  if (!params_.local_near_field || !(near_field_depth_m_ < params_.near_field_max_depth_m)) return false;
+  const PyramidPlanes& P = local_fov_planes_;
+  if (z > P.base + kMarginM) return false;
+  for (int i = 0; i < 2; ++i)
+    if (P.lr_x[i] * x + P.lr_z[i] * z < P.offset - kMarginM || P.tb_y[i] * y + P.tb_z[i] * z < P.offset - kMarginM)
+      return false;
+  return near_tiles_.pointClear(Eigen::Vector3d(x, y, z), params_.vehicle_radius_m - kMarginM);
+}
+
 bool DepthPyramidPlanner::checkCollision(const MinJerkPrimitive& p) {
   if (depth_.empty() || !std::isfinite(near_field_depth_m_)) return false;
   Quintics q;
   quintics(p, q);
   const double T = q.duration;
-  {
-    // O(1) early out: an end point deeper than its pixel's depth minus the radius is in no
-    // pyramid (their bases are at most that deep) nor in the near field, so it cannot be proven.
-    const double ex = evalQuintic(q.c[0], T), ey = evalQuintic(q.c[1], T), ez = evalQuintic(q.c[2], T);
-    int cu, cv;
-    const double near_limit = params_.local_near_field ? std::max(near_field_depth_m_, params_.near_field_max_depth_m)
-                                                       : near_field_depth_m_;
-    if (ez > near_limit &&
-        (!cellOf(ex, ey, ez, cu, cv) || ez > depth_[static_cast<std::size_t>(cv) * grid_w_ + cu] - params_.vehicle_radius_m))
-      return false;
-  }
+  if (!endPointProvable(evalQuintic(q.c[0], T), evalQuintic(q.c[1], T), evalQuintic(q.c[2], T))) return false;
   // Split where the depth changes direction, so each section's deepest point is an end point.
   double splits[4];
   const int n = depthTurningPoints(q.c[2], T, splits);

@@ -73,6 +73,11 @@ void NearFieldTiles::build(const float* depth_grid, int grid_w, int grid_h, int 
   group_begin_.push_back(static_cast<int>(tiles_.size()));
 }
 
+NearFieldTiles::Ball::Ball(const Eigen::Vector3d& centre_m, double radius)
+    : centre(centre_m), centre_norm(centre_m.norm()), radius_m(radius) {
+  direction = centre_norm > 0 ? Eigen::Vector3d(centre / centre_norm) : Eigen::Vector3d::Zero();
+}
+
 bool NearFieldTiles::ballClearOf(const Region& t, const Ball& ball) {
   const Eigen::Vector3d& c = ball.centre;
   const double c_norm = ball.centre_norm, need = ball.radius_m;
@@ -82,20 +87,23 @@ bool NearFieldTiles::ballClearOf(const Region& t, const Ball& ball) {
   // angle(c, axis) - half-angle (clamped at 0), the nearest such point is at range R on the cone's
   // surface (sqrt(R^2 + |c|^2 - 2 R |c| cos theta)) unless the foot of the perpendicular from c
   // lies beyond R (then |c| sin theta).
+  // Hot (millions of calls a frame): the square root of sin(a) only outside the cone, and the
+  // distance compared squared.
+  const double R = t.range_m;
+  if (!(c_norm > 0)) return R >= need;
+  const double cos_a = std::clamp(t.axis.dot(ball.direction), -1.0, 1.0);
   double cos_d = 1.0, sin_d = 0.0;
-  if (c_norm > 0) {
-    const double cos_a = std::clamp(t.axis.dot(c) / c_norm, -1.0, 1.0), sin_a = std::sqrt(1.0 - cos_a * cos_a);
+  if (cos_a < t.cos_half_angle) {  // c outside the cone: theta = a - half > 0
+    const double sin_a = std::sqrt(1.0 - cos_a * cos_a);
     cos_d = cos_a * t.cos_half_angle + sin_a * t.sin_half_angle;  // cos(a - half)
     sin_d = sin_a * t.cos_half_angle - cos_a * t.sin_half_angle;  // sin(a - half)
-    if (sin_d < 0) {  // c inside the cone
+    if (sin_d < 0) {  // rounding at the cone's surface
       cos_d = 1.0;
       sin_d = 0.0;
     }
   }
-  const double R = t.range_m;
-  const double distance = R >= c_norm * cos_d ? std::sqrt(std::max(0.0, R * R + c_norm * c_norm - 2 * R * c_norm * cos_d))
-                                              : c_norm * sin_d;
-  return distance >= need;
+  if (R >= c_norm * cos_d) return R * R + c_norm * c_norm - 2 * R * c_norm * cos_d >= need * need;
+  return c_norm * sin_d >= need;
 }
 
 namespace {
@@ -123,13 +131,11 @@ NearFieldTiles::Ball NearFieldTiles::hullBall(const double (&b)[3][6], double ra
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   }
-  Ball ball;
-  ball.centre = 0.5 * (lo + hi);
-  double rho = 0;
-  for (int k = 0; k < 6; ++k) rho = std::max(rho, (Eigen::Vector3d(b[0][k], b[1][k], b[2][k]) - ball.centre).norm());
-  ball.centre_norm = ball.centre.norm();
-  ball.radius_m = rho + radius_m;
-  return ball;
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  double rho2 = 0;  // one square root for the six distances (sqrt is monotone)
+  for (int k = 0; k < 6; ++k)
+    rho2 = std::max(rho2, (Eigen::Vector3d(b[0][k], b[1][k], b[2][k]) - centre).squaredNorm());
+  return Ball(centre, std::sqrt(rho2) + radius_m);
 }
 
 int NearFieldTiles::reachedTiles(const Ball& ball, int* out, int limit) const {
@@ -152,32 +158,46 @@ bool NearFieldTiles::sectionClear(const double (&b)[3][6], double radius_m, int 
   // Both bounds are 1-Lipschitz in the centre: a point of the curve that fails them fails every
   // ball that holds it, down to the last subdivision. The deep end is where sections fail.
   const int deep = b[2][0] > b[2][5] ? 0 : 5;
-  Ball end;
-  end.centre = Eigen::Vector3d(b[0][deep], b[1][deep], b[2][deep]);
-  end.centre_norm = end.centre.norm();
-  end.radius_m = radius_m;
-  if (reachedTiles(end, failing, 1) > 0) return false;
+  if (!pointClear(Eigen::Vector3d(b[0][deep], b[1][deep], b[2][deep]), radius_m)) return false;
   const int n_fail = reachedTiles(hullBall(b, radius_m), failing, kTilesU * kTilesV);
-  return halvesClear(b, radius_m, failing, n_fail, max_subdivisions);
+  return halvesClear(b, radius_m, failing, n_fail, max_subdivisions, deep == 5);
 }
 
-bool NearFieldTiles::clearOfTiles(const double (&b)[3][6], double radius_m, const int* tiles, int count,
-                                  int depth) const {
+bool NearFieldTiles::pointClear(const Eigen::Vector3d& p, double radius_m) const {
+  if (tiles_.empty()) return true;
+  int failing[1];
+  return reachedTiles(Ball(p, radius_m), failing, 1) == 0;
+}
+
+bool NearFieldTiles::clearOfTiles(const double (&b)[3][6], double radius_m, const int* tiles, int count, int depth,
+                                  bool deep_right) const {
   const Ball ball = hullBall(b, radius_m);
   int failing[kTilesU * kTilesV];
   int n_fail = 0;
   for (int i = 0; i < count; ++i)
-    if (!ballClearOf(tiles_[tiles[i]], ball)) failing[n_fail++] = tiles[i];
-  return halvesClear(b, radius_m, failing, n_fail, depth);
+    if (!ballClearOf(tiles_[tiles[i]], ball)) {
+      if (depth == 0) return false;  // no subdivision left to clear it
+      failing[n_fail++] = tiles[i];
+    }
+  return halvesClear(b, radius_m, failing, n_fail, depth, deep_right);
 }
 
-bool NearFieldTiles::halvesClear(const double (&b)[3][6], double radius_m, const int* failing, int count,
-                                 int depth) const {
+bool NearFieldTiles::halvesClear(const double (&b)[3][6], double radius_m, const int* failing, int count, int depth,
+                                 bool deep_right) const {
   if (count == 0) return true;
   if (depth == 0) return false;
   double left[3][6], right[3][6];
   splitHalves(b, left, right);
-  return clearOfTiles(left, radius_m, failing, count, depth - 1) && clearOfTiles(right, radius_m, failing, count, depth - 1);
+  // The midpoint is a curve point: one that fails a tile fails every ball holding it (as the
+  // deep end in sectionClear), so the halves need not be tried.
+  const Ball mid(Eigen::Vector3d(left[0][5], left[1][5], left[2][5]), radius_m);
+  for (int i = 0; i < count; ++i)
+    if (!ballClearOf(tiles_[failing[i]], mid)) return false;
+  // The half nearer the deep end first: that is where sections fail.
+  const auto& first = deep_right ? right : left;
+  const auto& second = deep_right ? left : right;
+  return clearOfTiles(first, radius_m, failing, count, depth - 1, deep_right) &&
+         clearOfTiles(second, radius_m, failing, count, depth - 1, deep_right);
 }
 
 }  // namespace agri_fly

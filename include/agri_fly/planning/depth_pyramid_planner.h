@@ -212,6 +212,9 @@ class DepthPyramidPlanner {
   int firstCoveringPyramid(double x_m, double y_m, double z_m, Holds holds) const;
   /// True when the camera-frame point [m] is inside one of the inflated pyramids.
   bool pointInPyramids(double x, double y, double z) const;
+  /// False when the end point (camera frame [m]) of a primitive can be in no free section: an
+  /// O(1)-ish test before the sections are walked.
+  bool endPointProvable(double x_m, double y_m, double z_m) const;
   /// The pyramid part of a section (already split off the near field).
   bool sectionInPyramids(const detail::Quintics& trajectory, double t1, double t2, bool may_build);
   /// Grid cell of the pixel a camera-frame point [m] projects into; false outside the image.

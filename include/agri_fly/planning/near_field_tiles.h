@@ -35,6 +35,11 @@ class NearFieldTiles {
   /// on), so a curve passing near a tile is proven by its own extent, not its hull's.
   bool sectionClear(const double (&b)[3][6], double radius_m, int max_subdivisions) const;
 
+  /// True when the point p (camera frame [m]) is at least radius_m from every kept tile's
+  /// region. The bounds are 1-Lipschitz in the centre, so a point that fails fails every
+  /// section through it: sectionClear of such a section is false.
+  bool pointClear(const Eigen::Vector3d& p, double radius_m) const;
+
  private:
   /// A region holding observed points: the cone (axis, half-angle) beyond range_m, and z >= depth_m.
   struct Region {
@@ -43,8 +48,10 @@ class NearFieldTiles {
     double depth_m, range_m;
   };
   struct Ball {
-    Eigen::Vector3d centre;  ///< [m]
-    double centre_norm;      ///< |centre| [m]
+    Ball(const Eigen::Vector3d& centre_m, double radius);
+    Eigen::Vector3d centre;     ///< [m]
+    double centre_norm;         ///< |centre| [m]
+    Eigen::Vector3d direction;  ///< centre / |centre| (zero at the origin)
     double radius_m;
   };
   /// A ball holding the hull of b (hence the curve), grown by radius_m.
@@ -54,10 +61,13 @@ class NearFieldTiles {
   /// Writes the kept tiles the ball may reach into out (group by group), at most limit of them;
   /// returns how many.
   int reachedTiles(const Ball& ball, int* out, int limit) const;
-  /// The hull b against the regions of `tiles` (indices into tiles_), halving it up to depth times.
-  bool clearOfTiles(const double (&b)[3][6], double radius_m, const int* tiles, int count, int depth) const;
+  /// The hull b against the regions of `tiles` (indices into tiles_), halving it up to depth times;
+  /// `deep_right`: the deep end is control point 5 (that half is tried first).
+  bool clearOfTiles(const double (&b)[3][6], double radius_m, const int* tiles, int count, int depth,
+                    bool deep_right) const;
   /// True when no tile failed the hull b (count == 0), or when both halves clear the failing ones.
-  bool halvesClear(const double (&b)[3][6], double radius_m, const int* failing, int count, int depth) const;
+  bool halvesClear(const double (&b)[3][6], double radius_m, const int* failing, int count, int depth,
+                   bool deep_right) const;
 
   std::vector<Region> tiles_;
   std::vector<Region> groups_;      ///< each holds the regions of its tiles

@@ -58,7 +58,7 @@ TEST_P(NearFieldTilesBruteForce, ClearSectionsKeepTheRadiusFromEveryObservedPoin
   const PinholeIntrinsics k = makeCamera(64, 48);
   const double radius = 0.2;
   Random rng(GetParam());
-  int clear = 0, touching = 0;
+  int clear = 0, touching = 0, clear_points = 0, blocked_points = 0;
   for (int frame = 0; frame < 20; ++frame) {
     const std::vector<float> depth = clutter(rng, k);
     NearFieldTiles tiles;
@@ -86,11 +86,28 @@ TEST_P(NearFieldTilesBruteForce, ClearSectionsKeepTheRadiusFromEveryObservedPoin
         ++touching;
         EXPECT_FALSE(tiles.sectionClear(b, radius, 4));
       }
+      // Points of the curve: one called clear keeps the radius (brute force), and one that is
+      // not rules out the section (the bounds are 1-Lipschitz), which the planner's end-point
+      // early out and the midpoint shortcut rely on.
+      for (const double s : {0.0, 0.37, 0.5, 1.0}) {
+        const Eigen::Vector3d p = bezier(b, s);
+        double point_nearest = 1e9;
+        for (const Eigen::Vector3d& o : observed) point_nearest = std::min(point_nearest, (p - o).norm());
+        if (tiles.pointClear(p, radius)) {
+          ++clear_points;
+          EXPECT_GE(point_nearest, radius - 1e-9) << "frame " << frame << " trial " << trial << " s " << s;
+        } else {
+          ++blocked_points;
+          EXPECT_FALSE(tiles.sectionClear(b, radius, 4)) << "frame " << frame << " trial " << trial << " s " << s;
+        }
+      }
     }
   }
   // Both outcomes occur, or the test proves nothing.
   EXPECT_GT(clear, 100);
   EXPECT_GT(touching, 100);
+  EXPECT_GT(clear_points, 1000);
+  EXPECT_GT(blocked_points, 500);
 }
 
 INSTANTIATE_TEST_SUITE_P(Seeds, NearFieldTilesBruteForce, ::testing::Values(1u, 2u, 3u));
