@@ -19,7 +19,9 @@ planner:
   central_fraction: 0.8           # end pixels in the central 80 % of the image
   max_candidates: 20000           # budget per depth frame [candidates]
   max_pyramids: 64
-  no_return_depth_m: 10.0         # NaN pixels are free up to this depth [m]
+  no_return_depth_m: 10.0         # +inf pixels (REP 117: no return within range) are free up to this depth [m]
+  unknown_depth_is_free: false    # NaN / -inf / <= 0 pixels are unknown: an obstacle on their ray (true: free as +inf)
+  unknown_depth_radii: 2.0        # ... at this many vehicle radii deep (nearer is assumed free, as round the vehicle)
   fov_margin_px: 0
   pyramid_grid_stride_px: 0       # pyramids grown on stride x stride cells (block minima); 0 = auto (width / 160)
   near_field_margin_m: 0.3        # near the camera a section may leave the FOV by this much [m]

@@ -20,15 +20,16 @@ namespace {
 
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
-// Folds one depth row into `acc` (acc[u] = min(acc[u], depth)), a no-return pixel (NaN, inf,
-// <= 0) counting as `far` and deeper ones clamped to it; returns the number of valid pixels.
-// Branch-free (bitwise &, no short-circuit) so that it vectorises: it touches every pixel.
-int foldRow(const float* __restrict row, float* __restrict acc, int width, float far) {
+// Folds one depth row into `acc` (acc[u] = min(acc[u], depth)) with REP 117's meanings: a
+// measured depth (> 0, finite) is clamped to `far`, a no-return pixel (+inf) counts as `far`, an
+// unknown one (NaN, -inf, <= 0) as `unknown`; returns the number of measured and no-return pixels.
+// Branch-free so that it vectorises: it touches every pixel.
+int foldRow(const float* __restrict row, float* __restrict acc, int width, float far, float unknown) {
   int valid = 0;
   for (int u = 0; u < width; ++u) {
     const float d = row[u];
-    const bool ok = (d > 0.0f) & (d <= std::numeric_limits<float>::max());  // false for NaN and inf
-    const float clean = ok ? (d < far ? d : far) : far;
+    const bool ok = d > 0.0f;  // false for NaN, -inf and <= 0; true for +inf
+    const float clean = ok ? (d < far ? d : far) : unknown;
     acc[u] = clean < acc[u] ? clean : acc[u];
     valid += ok;
   }
@@ -63,6 +64,8 @@ std::string DepthPyramidPlannerParams::validate() const {
   positive("min_duration_s", min_duration_s);
   positive("no_return_depth_m", no_return_depth_m);
   positive("brake_deceleration_mps2", brake_deceleration_mps2);
+  if (why.tellp() == 0 && !(unknown_depth_radii >= 1 && std::isfinite(unknown_depth_radii)))
+    why << "unknown_depth_radii must be finite and >= 1 (got " << unknown_depth_radii << ")";
   positive("min_brake_duration_s", min_brake_duration_s);
   if (why.tellp() != 0) return why.str();
   if (!(max_end_depth_m >= min_end_depth_m) || !std::isfinite(max_end_depth_m))
@@ -145,6 +148,11 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   grid_w_ = (k.width_px + stride_ - 1) / stride_;
   grid_h_ = (k.height_px + stride_ - 1) / stride_;
   const float far = static_cast<float>(params_.no_return_depth_m);
+  // An unknown pixel may hide an obstacle anywhere along its ray but in the space round the vehicle
+  // that is assumed free (or no plan could start, and no sphere leave it): unknown_depth_radii.
+  const float unknown = params_.unknown_depth_is_free
+                            ? far
+                            : static_cast<float>(params_.unknown_depth_radii * params_.vehicle_radius_m);
   depth_.resize(static_cast<std::size_t>(grid_w_) * grid_h_);
   mask_words_ = (params_.max_pyramids + 63) / 64;
   column_mask_.assign(static_cast<std::size_t>(grid_w_) * mask_words_, 0);
@@ -159,7 +167,7 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
     float* acc = stride_ == 1 ? out : row_.data();  // at stride 1 the grid row is the accumulator
     std::fill(acc, acc + k.width_px, far);
     for (int v = cv * stride_; v < std::min((cv + 1) * stride_, k.height_px); ++v)
-      valid_pixels_ += foldRow(depth.data + static_cast<std::size_t>(v) * stride, acc, k.width_px, far);
+      valid_pixels_ += foldRow(depth.data + static_cast<std::size_t>(v) * stride, acc, k.width_px, far, unknown);
     if (stride_ > 1)
       for (int cu = 0; cu < grid_w_; ++cu) {
         const int u0 = cu * stride_, u1 = std::min(u0 + stride_, k.width_px);
@@ -167,7 +175,7 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
       }
   }
   const float min_depth = *std::min_element(depth_.begin(), depth_.end());
-  if (valid_pixels_ == 0) return "depth image has no valid pixel (all NaN, zero or inf)";
+  if (valid_pixels_ == 0) return "depth image has no valid pixel (all NaN, -inf or <= 0)";
   if (valid_pixels_ < params_.min_valid_pixel_fraction * k.width_px * k.height_px) {
     std::ostringstream s;
     s << "depth image has only " << valid_pixels_ << " valid pixels (min_valid_pixel_fraction "

@@ -17,12 +17,12 @@ ConfigSchema plannerSchema() {
                           "near_field_margin_m", "min_valid_pixel_fraction", "goal_reach_distance_m",
                           "goal_sample_fraction", "goal_sample_stddev_m", "brake_deceleration_mps2",
                           "min_brake_duration_s", "max_speed_mps", "min_speed_fraction", "max_speed_fraction",
-                          "min_end_range_m", "near_field_max_depth_m"})
+                          "min_end_range_m", "near_field_max_depth_m", "unknown_depth_radii"})
     s.number(key);
   for (const char* key : {"max_candidates", "max_pyramids", "fov_margin_px", "pyramid_grid_stride_px",
                           "stop_check_interval", "recorded_candidates"})
     s.integer(key);
-  s.boolean("prune_by_cost").boolean("adaptive_sampling").boolean("local_near_field");
+  s.boolean("prune_by_cost").boolean("adaptive_sampling").boolean("local_near_field").boolean("unknown_depth_is_free");
   return s;
 }
 
@@ -79,6 +79,8 @@ DepthPyramidPlannerParams loadDepthPyramidPlannerParams(const YamlReader& r) {
   p.near_field_margin_m = r.getDouble("near_field_margin_m", p.near_field_margin_m);
   p.near_field_max_depth_m = r.getDouble("near_field_max_depth_m", p.near_field_max_depth_m);
   p.local_near_field = r.getBool("local_near_field", p.local_near_field);
+  p.unknown_depth_is_free = r.getBool("unknown_depth_is_free", p.unknown_depth_is_free);
+  p.unknown_depth_radii = r.getDouble("unknown_depth_radii", p.unknown_depth_radii);
   p.min_valid_pixel_fraction = r.getDouble("min_valid_pixel_fraction", p.min_valid_pixel_fraction);
   p.goal_reach_distance_m = r.getDouble("goal_reach_distance_m", p.goal_reach_distance_m);
   p.goal_sample_fraction = r.getDouble("goal_sample_fraction", p.goal_sample_fraction);

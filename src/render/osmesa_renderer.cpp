@@ -633,16 +633,17 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
     }
   }
   if (request.depth) {
-    // Window depth -> z in one pass (see projectionMatrix), NaN outside [near_m, far_m] and where
-    // nothing was hit (d = 0, the cleared value, even when far_m = view distance). In double so
-    // that the only error is the buffer's own (~1e-7 relative).
+    // Window depth -> z in one pass (see projectionMatrix), with REP 117's values outside the
+    // range: +inf beyond far_m and where nothing was hit (d = 0, the cleared value, even when
+    // far_m = view distance), -inf nearer than near_m. In double so that the only error is the
+    // buffer's own (~1e-7 relative). NaN (unknown) is left to the sensor model's holes.
     const double n_clip = camera.clip_near_m, f_clip = camera.view_distance_m;
     const double nf = n_clip * f_clip, f_minus_n = f_clip - n_clip;
     const double near_m = camera.near_m, far_m = camera.far_m;
-    const float nan = std::numeric_limits<float>::quiet_NaN();
+    const float inf = std::numeric_limits<float>::infinity();
     for (float& value : frame.depth_m) {
       const double z = nf / (static_cast<double>(value) * f_minus_n + n_clip);
-      value = (value > 0.0f && z >= near_m && z <= far_m) ? static_cast<float>(z) : nan;
+      value = !(value > 0.0f) || z > far_m ? inf : z < near_m ? -inf : static_cast<float>(z);
     }
   }
   frame.stats.post_s = seconds_since(t);

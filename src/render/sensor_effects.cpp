@@ -104,7 +104,9 @@ void applySensorEffects(const SensorEffectsParams& params, const PinholeCameraPa
         const double d = z[i];
         const double sigma = params.depth_noise_sigma_const_m + params.depth_noise_sigma_at_1m_m * d * d;
         const double noisy_d = d + depth_random.gaussian(sigma);
-        z[i] = (noisy_d >= camera.near_m && noisy_d <= camera.far_m) ? static_cast<float>(noisy_d) : nan;
+        // Out of range as the renderer marks it (REP 117): beyond far_m +inf, nearer than near_m -inf.
+        const float inf = std::numeric_limits<float>::infinity();
+        z[i] = noisy_d > camera.far_m ? inf : noisy_d < camera.near_m ? -inf : static_cast<float>(noisy_d);
       }
     }
   }

@@ -106,7 +106,18 @@ struct DepthPyramidPlannerParams {
   double central_fraction = 0.8;       ///< end pixels are drawn in this central part of the image (0, 1]
   int max_candidates = 20000;          ///< budget per plan [candidates]
   int max_pyramids = 64;               ///< pyramids per frame [count]
-  double no_return_depth_m = 10.0;     ///< pixels without return count as free up to here [m]
+  /// Depth pixels follow REP 117: +inf = no return within the sensor's range (free up to here;
+  /// keep it at most the sensor's range) [m]; NaN, -inf (nearer than the sensor's minimum) and
+  /// <= 0 are unknown and count as an obstacle at depth unknown_depth_radii x vehicle_radius_m on
+  /// their ray unless unknown_depth_is_free.
+  double no_return_depth_m = 10.0;
+  /// Depth of the obstacle an unknown pixel may hide, in vehicle radii (> 1): nearer, the space
+  /// round the vehicle is assumed free (the vehicle is in it). At 1 no section could leave the
+  /// start sphere past a hole; 2 leaves one radius to move in [radii].
+  double unknown_depth_radii = 2.0;
+  /// true: unknown pixels count as no return (free up to no_return_depth_m), for sources that
+  /// encode "nothing in range" as NaN or 0. Not conservative: what they hide may be near.
+  bool unknown_depth_is_free = false;
   int fov_margin_px = 0;               ///< pyramids stay this many pixels inside the image border
   /// Pyramids are grown on a grid of stride x stride pixel cells holding each block's nearest
   /// depth (conservative), which makes building them ~stride^2 cheaper. 0 = auto: width / 160.
@@ -223,7 +234,7 @@ class DepthPyramidPlanner {
 
   DepthPyramidPlannerParams params_;
   PinholeIntrinsics intrinsics_;
-  std::vector<float> depth_;  ///< grid of block minima; no-return pixels count as no_return_depth_m
+  std::vector<float> depth_;  ///< grid of block minima; no return = no_return_depth_m, unknown = its obstacle depth
   std::vector<float> row_;    ///< one cleaned image row (scratch of prepareFrame)
   int stride_ = 1, grid_w_ = 0, grid_h_ = 0;
   double min_depth_m_ = 0;    ///< over the whole image

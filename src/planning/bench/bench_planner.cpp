@@ -29,7 +29,7 @@ namespace {
 using Clock = bench::ThreadCpuClock;
 using BudgetPoll = bench::BudgetPoll<Clock>;
 
-const float kNaN = std::numeric_limits<float>::quiet_NaN();
+const float kNoReturn = std::numeric_limits<float>::infinity();  // REP 117: nothing within range
 
 PinholeIntrinsics camera(int w, int h) {
   PinholeIntrinsics k;
@@ -43,7 +43,7 @@ PinholeIntrinsics camera(int w, int h) {
 
 // RAPPIDS-like scene: two 0.2 m wide full-height obstacles at 1.5-3 m, nothing else (no return).
 void syntheticScene(Random& rng, const PinholeIntrinsics& k, std::vector<float>& d) {
-  d.assign(k.width_px * k.height_px, kNaN);
+  d.assign(k.width_px * k.height_px, kNoReturn);
   for (int o = 0; o < 2; ++o) {
     const double z = rng.uniform(1.5, 3.0);
     const double half_view = z * (0.5 * k.width_px) / k.fx_px;
@@ -71,7 +71,7 @@ void orchardScene(Random& rng, const PinholeIntrinsics& k, std::vector<float>& d
       trunks.push_back({1.0 + 1.5 * i + rng.symmetric(0.2), 3.0 * row + 1.5 + rng.symmetric(0.2), rng.uniform(0.08, 0.15)});
   const double yaw = rng.symmetric(20.0 * M_PI / 180.0), cz = 1.5;
   const double cy = rng.symmetric(0.5);
-  d.assign(k.width_px * k.height_px, kNaN);
+  d.assign(k.width_px * k.height_px, kNoReturn);
   for (int v = 0; v < k.height_px; ++v)
     for (int u = 0; u < k.width_px; ++u) {
       // Optical (x right, y down, z forward) -> world (x forward, y left, z up), then yaw.

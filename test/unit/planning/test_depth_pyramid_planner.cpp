@@ -15,6 +15,7 @@ namespace agri_fly {
 namespace {
 
 const float kNaN = std::numeric_limits<float>::quiet_NaN();
+const float kNoReturn = std::numeric_limits<float>::infinity();  // REP 117: nothing within range
 
 using test::backProject;
 using test::kGravityCam;
@@ -23,11 +24,11 @@ using test::view;
 
 // --- Conservative collision checking against brute force ------------------------------------
 
-// A random depth image: a far background with holes plus a few fronto-parallel boxes.
+// A random depth image: a far background with no-return pixels plus a few fronto-parallel boxes.
 std::vector<float> randomDepthImage(Random& rng, const PinholeIntrinsics& k) {
   std::vector<float> d(k.width_px * k.height_px);
   const float background = static_cast<float>(rng.uniform(3.0, 10.0));
-  for (float& x : d) x = rng.bernoulli(0.05) ? kNaN : background;
+  for (float& x : d) x = rng.bernoulli(0.05) ? kNoReturn : background;
   const int boxes = rng.uniformInt(0, 4);
   for (int b = 0; b < boxes; ++b) {
     const int u0 = rng.uniformInt(0, k.width_px - 1), v0 = rng.uniformInt(0, k.height_px - 1);
@@ -136,6 +137,45 @@ TEST(DepthPyramidPlanner, ExistingPyramidsAreFoundAgain) {
   EXPECT_FALSE(planner.checkCollision(primitive(backProject(k, 5, 24, 2.0))));
 }
 
+// --- What a pixel without a measurement means (REP 117) ---------------------------------------
+
+// A straight rest-to-rest primitive from the camera to `end` (camera frame) in 2.5 s.
+MinJerkPrimitive straightTo(const Eigen::Vector3d& end) {
+  MinJerkPrimitive p;
+  p.reset(Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), kGravityCam);
+  p.setGoalPosition(end);
+  p.setGoalVelocity(Eigen::Vector3d::Zero());
+  p.setGoalAcceleration(Eigen::Vector3d::Zero());
+  p.generate(2.5);
+  return p;
+}
+
+// +inf is "nothing within range": free up to no_return_depth_m. A hole (NaN) or a too-near pixel
+// (-inf) is unknown: an obstacle hidden in it at 1 m must not be flown into, unless the user
+// declares unknown pixels free.
+TEST(DepthPyramidPlanner, NoReturnIsFreeAndUnknownIsNot) {
+  const PinholeIntrinsics k = makeCamera(64, 48);
+  const Eigen::Vector3d ahead = backProject(k, 48, 24, 3.0);  // through the hole below
+  std::vector<float> open(k.width_px * k.height_px, kNoReturn);
+  DepthPyramidPlanner planner{DepthPyramidPlannerParams{}};
+  ASSERT_EQ(planner.prepareFrame(view(open, k), k), "");
+  EXPECT_TRUE(planner.checkCollision(straightTo(ahead)));
+  for (const float unknown : {kNaN, -kNoReturn, 0.0f}) {
+    std::vector<float> hole = open;  // what a 6 x 6 px stereo hole right of the axis may hide
+    for (int v = 21; v < 27; ++v)
+      for (int u = 45; u < 51; ++u) hole[v * k.width_px + u] = unknown;
+    ASSERT_EQ(planner.prepareFrame(view(hole, k), k), "") << unknown;
+    EXPECT_FALSE(planner.checkCollision(straightTo(ahead))) << unknown;
+    // Off to the other side (~50 deg from the hole's rays) it stays free.
+    EXPECT_TRUE(planner.checkCollision(straightTo(backProject(k, 4, 24, 3.0)))) << unknown;
+    DepthPyramidPlannerParams lax;
+    lax.unknown_depth_is_free = true;
+    DepthPyramidPlanner trusting(lax);
+    ASSERT_EQ(trusting.prepareFrame(view(hole, k), k), "");
+    EXPECT_TRUE(trusting.checkCollision(straightTo(ahead))) << unknown;
+  }
+}
+
 // --- Closed loop through a cylinder forest --------------------------------------------------
 
 struct Cylinder {
@@ -172,7 +212,7 @@ Eigen::Matrix3d worldFromCamera() {
 // z-depth of the first hit of the ray through each pixel: vertical cylinders and the ground z=0.
 void renderForest(const Forest& f, const Eigen::Vector3d& camera, const PinholeIntrinsics& k, std::vector<float>& out) {
   const Eigen::Matrix3d R = worldFromCamera();
-  out.assign(k.width_px * k.height_px, kNaN);
+  out.assign(k.width_px * k.height_px, kNoReturn);
   for (int v = 0; v < k.height_px; ++v)
     for (int u = 0; u < k.width_px; ++u) {
       const Eigen::Vector3d d = R * Eigen::Vector3d((u - k.cx_px) / k.fx_px, (v - k.cy_px) / k.fy_px, 1.0);  // depth == ray parameter
@@ -377,6 +417,9 @@ TEST(DepthPyramidPlanner, InvalidParamsAreRejected) {
   p = DepthPyramidPlannerParams{};
   p.vehicle_radius_m = std::nan("");
   EXPECT_NE(p.validate().find("vehicle_radius_m"), std::string::npos);
+  p = DepthPyramidPlannerParams{};
+  p.unknown_depth_radii = 0.5;  // would put a hole's obstacle inside the vehicle
+  EXPECT_NE(p.validate().find("unknown_depth_radii"), std::string::npos);
 }
 
 TEST(DepthPyramidPlanner, BudgetAndStopCallback) {

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -53,13 +54,13 @@ TEST(Renderer, PlaneSeenStraightDownHasExactDepthUpTo10m) {
   }
 }
 
-TEST(Renderer, ObliquePlaneDepthMatchesRayPlaneIntersectionAndIsNanBeyondRange) {
+TEST(Renderer, ObliquePlaneDepthMatchesRayPlaneIntersectionAndIsInfBeyondRange) {
   OsmesaRenderer r;
   r.addMesh(test::horizontalPlane(0.0f, 400.0f, 7));
   PinholeCameraParams c = camera(256, 192);
   const auto pose = lookAt({0, 0, 1.5}, {4.0, 1.0, 0.2});
   const RenderedFrame f = r.render(c, pose);
-  int checked = 0, nan_checked = 0;
+  int checked = 0, beyond_checked = 0;
   for (int v = 0; v < c.height_px; ++v) {
     for (int u = 0; u < c.width_px; ++u) {
       const double truth = analyticPlaneDepth(c, pose, u, v, 0.0);
@@ -69,13 +70,13 @@ TEST(Renderer, ObliquePlaneDepthMatchesRayPlaneIntersectionAndIsNanBeyondRange) 
         EXPECT_NEAR(z, truth, 1e-3) << u << "," << v;
         ++checked;
       } else if (truth > c.far_m + 0.01) {
-        EXPECT_TRUE(std::isnan(z)) << u << "," << v << " truth " << truth;
-        ++nan_checked;
+        EXPECT_EQ(z, std::numeric_limits<float>::infinity()) << u << "," << v << " truth " << truth;  // REP 117: no return
+        ++beyond_checked;
       }
     }
   }
   EXPECT_GT(checked, 10000);
-  EXPECT_GT(nan_checked, 1000);
+  EXPECT_GT(beyond_checked, 1000);
 }
 
 TEST(Renderer, SphereDepthWithin1mmOfClosedForm) {
@@ -263,7 +264,7 @@ TEST(Renderer, RgbDepthAndInstanceAreAligned) {
   for (std::size_t i = 0; i < f.instance.size(); ++i) {
     const bool is_sky = f.rgb[3 * i] == sky.r && f.rgb[3 * i + 1] == sky.g && f.rgb[3 * i + 2] == sky.b;
     EXPECT_EQ(f.instance[i] == kNoPart, is_sky) << i;
-    EXPECT_EQ(f.instance[i] == kNoPart, std::isnan(f.depth_m[i])) << i;
+    EXPECT_EQ(f.instance[i] == kNoPart, f.depth_m[i] == std::numeric_limits<float>::infinity()) << i;
     if (f.instance[i] == 2) {
       EXPECT_GT(f.rgb[3 * i], f.rgb[3 * i + 2]);  // the red box is red
       ++object_px;
@@ -275,7 +276,7 @@ TEST(Renderer, RgbDepthAndInstanceAreAligned) {
   EXPECT_GT(object_px, 500);
 }
 
-TEST(Renderer, OutOfRangeDepthIsNanButStillOccludes) {
+TEST(Renderer, OutOfRangeDepthIsSignedInfAndStillOccludes) {
   OsmesaRenderer r;
   r.addMesh(test::horizontalPlane(0.0f, 100.0f, 1));  // 0.2 m below the camera: closer than near_m
   r.addMesh(test::horizontalPlane(-5.0f, 100.0f, 2));
@@ -284,7 +285,7 @@ TEST(Renderer, OutOfRangeDepthIsNanButStillOccludes) {
   const RenderedFrame f = r.render(c, pose);
   for (std::size_t i = 0; i < f.instance.size(); ++i) {
     EXPECT_EQ(f.instance[i], 1u);
-    EXPECT_TRUE(std::isnan(f.depth_m[i]));
+    EXPECT_EQ(f.depth_m[i], -std::numeric_limits<float>::infinity());  // REP 117: too near
   }
   // Beyond far_m (10 m) but within view_distance_m: instance and colour, no depth.
   OsmesaRenderer far_renderer;
@@ -292,7 +293,7 @@ TEST(Renderer, OutOfRangeDepthIsNanButStillOccludes) {
   const RenderedFrame g = far_renderer.render(c, lookAt({0, 0, 12.0}, {0.001, 0, 0}));
   for (std::size_t i = 0; i < g.instance.size(); ++i) {
     EXPECT_EQ(g.instance[i], 4u);
-    EXPECT_TRUE(std::isnan(g.depth_m[i]));
+    EXPECT_EQ(g.depth_m[i], std::numeric_limits<float>::infinity());  // REP 117: no return within range
   }
 }
 
@@ -422,7 +423,7 @@ TEST(Renderer, FlushingWhileDrawingChangesNoPixel) {
   EXPECT_EQ(fa.instance, fb.instance);
   ASSERT_EQ(fa.depth_m.size(), fb.depth_m.size());
   for (std::size_t i = 0; i < fa.depth_m.size(); ++i) {
-    ASSERT_TRUE(fa.depth_m[i] == fb.depth_m[i] || (std::isnan(fa.depth_m[i]) && std::isnan(fb.depth_m[i]))) << i;
+    ASSERT_EQ(fa.depth_m[i], fb.depth_m[i]) << i;  // no NaN without sensor effects
   }
   EXPECT_GT(fa.stats.triangles_drawn, 10000u);
 }

@@ -139,7 +139,7 @@ TEST(SensorEffects, DepthBlurNeitherSpreadsNorFillsHolesAndKeepsFlatDepth) {
   EXPECT_GT(f.depth_m[f.index(2, 2)], 4.0f);
 }
 
-TEST(SensorEffects, NoEffectsLeavesTheFrameBitIdenticalAndNoisePastFarIsNan) {
+TEST(SensorEffects, NoEffectsLeavesTheFrameBitIdenticalAndNoisePastFarIsNoReturn) {
   PinholeCameraParams cam;
   RenderedFrame f = flatFrame(20, 20, 9.99f, 50), g = f;
   applySensorEffects(SensorEffectsParams(), cam, 5, &g);
@@ -148,14 +148,15 @@ TEST(SensorEffects, NoEffectsLeavesTheFrameBitIdenticalAndNoisePastFarIsNan) {
   SensorEffectsParams p;
   p.depth_noise_sigma_const_m = 0.05;
   applySensorEffects(p, cam, 5, &g);
-  int nan = 0;
+  int beyond = 0;
   for (float d : g.depth_m) {
-    nan += std::isnan(d);
-    if (!std::isnan(d)) {
+    EXPECT_FALSE(std::isnan(d));  // NaN is for holes only
+    beyond += d == std::numeric_limits<float>::infinity();  // REP 117: no return within far_m
+    if (std::isfinite(d)) {
       EXPECT_LE(d, cam.far_m);
     }
   }
-  EXPECT_GT(nan, 100);  // about half of 400 pixels are pushed beyond 10 m
+  EXPECT_GT(beyond, 100);  // about half of 400 pixels are pushed beyond 10 m
 }
 
 TEST(SensorEffects, InvalidParametersAreRejected) {

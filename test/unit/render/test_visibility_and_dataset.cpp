@@ -279,7 +279,7 @@ TEST(DatasetWriter, WritesCocoAnnotationsConsistentWithTheImages) {
       EXPECT_EQ(color[2], frame.rgb[3 * i]);
       const float z = frame.depth_m[i];
       const int mm = depth.at<std::uint16_t>(v, u);
-      if (std::isnan(z)) {
+      if (!std::isfinite(z)) {
         EXPECT_EQ(mm, 0);
       } else {
         EXPECT_NEAR(mm, z * 1000.0, 0.5001);
