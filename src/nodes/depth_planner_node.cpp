@@ -366,6 +366,8 @@ int main(int argc, char** argv) {
     ROS_FATAL("%s: ~vehicle_radius_m: must be positive, got %g", me.c_str(), params.vehicle_radius_m);
     return agri_fly::startupFailure();
   }
+  // A planner launch (launch/planners/depth_planner_in_view.launch) may switch the rule on.
+  pnh.getParam("near_field_sphere_in_fov", params.near_field_sphere_in_fov);
   std::vector<double> extrinsic;
   if (pnh.getParam("camera_extrinsic", extrinsic)) {
     if (extrinsic.size() != 7) {

@@ -190,6 +190,15 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   faceNormals(k, -0.5, k.width_px - 0.5, -0.5, k.height_px - 0.5, fov_normals_);
   fov_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, near_field_depth_m_);
   local_fov_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, params_.near_field_max_depth_m);
+  // A sphere on the optical axis fits in the field of view from depth r / sin(half the narrower
+  // angle) on (the inward face normals' z are the sines of the half-angles); the margin leaves it
+  // room to move there.
+  double sin_half = 1.0;
+  for (const Eigen::Vector3d& n : fov_normals_) sin_half = std::min(sin_half, n.z());
+  start_region_depth_m_ = params_.vehicle_radius_m / std::max(sin_half, 1e-3) + params_.near_field_margin_m;
+  start_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, start_region_depth_m_);
+  sphere_fov_planes_ = pyramidPlanes(fov_normals_, params_.vehicle_radius_m, near_field_depth_m_);
+  sphere_fov_local_planes_ = pyramidPlanes(fov_normals_, params_.vehicle_radius_m, params_.near_field_max_depth_m);
   near_tiles_.clear();
   // A near-field point has z <= near_field_max_depth_m; its sphere reaches radius further.
   if (params_.local_near_field && near_field_depth_m_ < params_.near_field_max_depth_m)
@@ -309,36 +318,56 @@ DepthPyramidPlanner::SectionVerdict DepthPyramidPlanner::sectionFreeWithNearFiel
   SectionHull hull;
   const double* zc = q.c[2];
   const double z1 = evalQuintic(zc, t1), z2 = evalQuintic(zc, t2);
-  // Near field: inside the field of view widened by near_field_margin_m (the start sits just
-  // behind the camera), and shallower than every observed point minus the radius (global) or
-  // at least the radius from each observed point (local).
+  // Near field: shallower than every observed point minus the radius (global) or at least the
+  // radius from each observed point (local), and inside the field of view widened by
+  // near_field_margin_m (the start sits just behind the camera) or, with near_field_sphere_in_fov,
+  // the sphere inside the field of view beyond the start region (where no camera holds it).
   const PyramidPlanes& near_planes = local ? local_fov_planes_ : fov_planes_;
-  auto near_free = [&](const SectionHull& h) {
-    if (!sectionInside(h, near_planes)) return false;
+  auto near_free = [&](const SectionHull& h, double ta, double tb) {
+    if (!params_.near_field_sphere_in_fov) {
+      if (!sectionInside(h, near_planes)) return false;
+    } else if (!nearFieldInView(q, h, ta, tb, local ? sphere_fov_local_planes_ : sphere_fov_planes_)) {
+      return false;
+    }
     return !local || near_tiles_.sectionClear(h.b, params_.vehicle_radius_m, 4);
   };
   if (std::max(z1, z2) <= nf) {
     sectionHull(q, t1, t2, hull);
-    return near_free(hull) ? SectionVerdict::kFree : SectionVerdict::kNearFieldBlocked;
+    return near_free(hull, t1, t2) ? SectionVerdict::kFree : SectionVerdict::kNearFieldBlocked;
   }
   double ta = t1, tb = t2;
   if (std::min(z1, z2) < nf) {
     // The section is depth-monotone: one crossing of the near-field depth.
     const double tc = nearSideCrossing(zc, t1, t2, z1, z2, nf, kCrossingToleranceM);
+    double near_a = t1, near_b = t2;
     if (z1 < z2) {
       sectionHull(q, t1, tc, hull);
-      ta = tc;
+      ta = near_b = tc;
     } else {
       sectionHull(q, tc, t2, hull);
-      tb = tc;
+      tb = near_a = tc;
     }
     // Without building, the pyramid lookup changes nothing and costs a fraction of the tile
     // bounds: try it first (the verdict is the same either way).
     if (!may_build && !sectionInPyramids(q, ta, tb, false)) return SectionVerdict::kNotInPyramids;
-    if (!near_free(hull)) return SectionVerdict::kNearFieldBlocked;
+    if (!near_free(hull, near_a, near_b)) return SectionVerdict::kNearFieldBlocked;
     if (!may_build) return SectionVerdict::kFree;
   }
   return sectionInPyramids(q, ta, tb, may_build) ? SectionVerdict::kFree : SectionVerdict::kNotInPyramids;
+}
+
+bool DepthPyramidPlanner::nearFieldInView(const Quintics& q, const SectionHull& h, double ta, double tb,
+                                          const PyramidPlanes& sphere_planes) const {
+  const double za = h.b[2][0], zb = h.b[2][5];  // the part is depth-monotone: its ends bound it
+  const double start = start_region_depth_m_;
+  if (std::max(za, zb) <= start) return sectionInside(h, start_planes_);
+  if (std::min(za, zb) >= start) return sectionInside(h, sphere_planes);
+  // Across the start region's depth: its shallow part there, the rest with the sphere in view.
+  const double tc = nearSideCrossing(q.c[2], ta, tb, za, zb, start, kCrossingToleranceM);
+  SectionHull shallow, deep;
+  sectionHull(q, za < zb ? ta : tc, za < zb ? tc : tb, shallow);
+  sectionHull(q, za < zb ? tc : ta, za < zb ? tb : tc, deep);
+  return sectionInside(shallow, start_planes_) && sectionInside(deep, sphere_planes);
 }
 
 // Only pyramids whose pixel rectangle holds the point's cell can hold it (a point inside an

@@ -37,6 +37,10 @@ struct PyramidPlanes {
 };
 }  // namespace detail
 
+namespace section_geometry {
+struct SectionHull;  // Bernstein control points of a section (private to the planning library)
+}  // namespace section_geometry
+
 /// A non-owning view of a metric depth image: z-depth [m] per pixel, row-major; NaN, inf or <= 0
 /// means no return. row_stride is in floats (0 = width).
 struct DepthImageView {
@@ -132,6 +136,12 @@ struct DepthPyramidPlannerParams {
   /// (16 x 12) of observed points (depth, range and angular bounds), so one near branch in a
   /// corner does not stop the planner.
   bool local_near_field = true;
+  /// true: in the near field, beyond the start region (depth vehicle_radius_m / sin(half the
+  /// narrower field-of-view angle) + near_field_margin_m, where no sphere fits in the view), the
+  /// whole sphere must stay inside the field of view, as in the pyramids, and not only its centre
+  /// inside the view widened by near_field_margin_m: nothing unseen beside or below the camera
+  /// is taken for free there.
+  bool near_field_sphere_in_fov = false;
   double min_valid_pixel_fraction = 0.0;  ///< below this fraction of valid pixels: fallback [0, 1]
   double goal_reach_distance_m = 1.5;  ///< goal nearer than this (or within the end depth range): sample at it [m]
   double goal_sample_fraction = 0.25;  ///< fraction of candidates drawn near a reachable goal [0, 1]
@@ -223,6 +233,10 @@ class DepthPyramidPlanner {
   int firstCoveringPyramid(double x_m, double y_m, double z_m, Holds holds) const;
   /// True when the camera-frame point [m] is inside one of the inflated pyramids.
   bool pointInPyramids(double x, double y, double z) const;
+  /// near_field_sphere_in_fov: the near-field part [ta, tb] (hull h) of a section is in view:
+  /// in the start region inside the view widened by the margin, beyond it inside sphere_planes.
+  bool nearFieldInView(const detail::Quintics& trajectory, const section_geometry::SectionHull& h, double ta,
+                       double tb, const detail::PyramidPlanes& sphere_planes) const;
   /// False when the end point (camera frame [m]) of a primitive can be in no free section: an
   /// O(1)-ish test before the sections are walked.
   bool endPointProvable(double x_m, double y_m, double z_m) const;
@@ -242,6 +256,11 @@ class DepthPyramidPlanner {
   Eigen::Vector3d fov_normals_[4];
   detail::PyramidPlanes fov_planes_{};  ///< the near field: FOV widened by the margin, base at its depth
   detail::PyramidPlanes local_fov_planes_{};  ///< the same, base at near_field_max_depth_m (local near field)
+  // near_field_sphere_in_fov:
+  double start_region_depth_m_ = 0;               ///< shallower, a section may leave the view by the margin [m]
+  detail::PyramidPlanes start_planes_{};          ///< FOV widened by the margin, base at start_region_depth_m_
+  detail::PyramidPlanes sphere_fov_planes_{};     ///< FOV narrowed by the radius, base at the global near field's depth
+  detail::PyramidPlanes sphere_fov_local_planes_{};  ///< the same, base at near_field_max_depth_m
   int valid_pixels_ = 0;
   NearFieldTiles near_tiles_;  ///< the local near field: observed points by image tile
   std::vector<DepthPyramid> pyramids_;

@@ -107,6 +107,76 @@ TEST(DepthPyramidPlanner, CoarseGridCollisionCheckIsConservative) { bruteForceCo
 // general root isolator.
 TEST(DepthPyramidPlanner, MovingEndCollisionCheckIsConservative) { bruteForceCollisionCheck(1, 3000, 23, false); }
 
+// Known-free space, brute force: with near_field_sphere_in_fov, every point of the sphere round
+// every point of a trajectory called free, beyond the start region, is in the view and in front
+// of its pixel's depth (+inf: no_return_depth_m; unknown: unknown_depth_radii radii). Without
+// it, the sphere does leave the view (the test can fail).
+int unseenSphereViolations(bool sphere_in_fov, int trials, std::uint64_t seed) {
+  const PinholeIntrinsics k = makeCamera(40, 30);
+  DepthPyramidPlannerParams params;
+  params.near_field_sphere_in_fov = sphere_in_fov;
+  DepthPyramidPlanner planner(params);
+  const double r = params.vehicle_radius_m;
+  // The start region's depth as documented: r / sin(half the narrower angle) + margin.
+  const double half_v = std::atan((0.5 * k.height_px) / k.fy_px), half_u = std::atan((0.5 * k.width_px) / k.fx_px);
+  const double start_depth = r / std::sin(std::min(half_u, half_v)) + params.near_field_margin_m;
+  std::vector<Eigen::Vector3d> directions;  // sphere surface, 6 axes + 8 diagonals + a ring
+  for (int i = 0; i < 3; ++i)
+    for (const double sign : {-1.0, 1.0}) directions.push_back(sign * Eigen::Vector3d::Unit(i));
+  for (const double x : {-1.0, 1.0})
+    for (const double y : {-1.0, 1.0})
+      for (const double z : {-1.0, 1.0}) directions.push_back(Eigen::Vector3d(x, y, z).normalized());
+  Random rng(seed);
+  int violations = 0, free_count = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    std::vector<float> depth = randomDepthImage(rng, k);
+    for (float& d : depth)
+      if (rng.bernoulli(0.002)) d = kNaN;  // a few stereo holes
+    EXPECT_EQ(planner.prepareFrame(view(depth, k), k), "");
+    MinJerkPrimitive p;
+    p.reset(Eigen::Vector3d(0, 0, rng.uniform(-0.1, 0.0)),
+            Eigen::Vector3d(rng.symmetric(1), rng.symmetric(1), rng.uniform(0, 3)),
+            Eigen::Vector3d(rng.symmetric(2), rng.symmetric(2), rng.symmetric(2)), kGravityCam);
+    p.setGoalPosition(backProject(k, rng.uniformInt(0, k.width_px - 1), rng.uniformInt(0, k.height_px - 1),
+                                  rng.uniform(0.5, 4.0)));
+    p.setGoalVelocity(Eigen::Vector3d::Zero());
+    p.setGoalAcceleration(Eigen::Vector3d::Zero());
+    p.generate(rng.uniform(1.0, 3.0));
+    if (!planner.checkCollision(p)) continue;
+    ++free_count;
+    bool bad = false;
+    for (int i = 0; i <= 100 && !bad; ++i) {
+      const Eigen::Vector3d c = p.position(p.duration() * i / 100);
+      if (c.z() <= start_depth) continue;  // the start region: assumed free
+      for (const Eigen::Vector3d& d : directions) {
+        const Eigen::Vector3d s = c + (r - 1e-6) * d;
+        const double u = k.fx_px * s.x() / s.z() + k.cx_px, v = k.fy_px * s.y() / s.z() + k.cy_px;
+        const int iu = static_cast<int>(std::floor(u + 0.5)), iv = static_cast<int>(std::floor(v + 0.5));
+        if (!(s.z() > 0) || iu < 0 || iu >= k.width_px || iv < 0 || iv >= k.height_px) {
+          bad = true;  // out of view
+          break;
+        }
+        const float z = depth[iv * k.width_px + iu];
+        const double limit = z > 0 ? std::min<double>(z, params.no_return_depth_m) : params.unknown_depth_radii * r;
+        if (s.z() > limit) {
+          bad = true;  // behind what the pixel shows, or in a hole
+          break;
+        }
+      }
+    }
+    violations += bad;
+  }
+  EXPECT_GT(free_count, trials / 20) << "too few free trajectories to show anything";
+  std::printf("sphere_in_fov %d: %d free of %d, %d leave known-free space\n", sphere_in_fov, free_count, trials, violations);
+  return violations;
+}
+
+TEST(DepthPyramidPlanner, SphereInViewKeepsFreeTrajectoriesInKnownFreeSpace) {
+  EXPECT_EQ(unseenSphereViolations(true, 3000, 31), 0);
+  // The margin alone lets spheres leave the view: the brute force sees it.
+  EXPECT_GT(unseenSphereViolations(false, 3000, 31), 0);
+}
+
 // A pyramid built for one trajectory is found again through the per-column/row lookup: with room
 // for a single pyramid, nothing can be proven free unless the lookup returns it.
 TEST(DepthPyramidPlanner, ExistingPyramidsAreFoundAgain) {
