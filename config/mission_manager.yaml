@@ -8,6 +8,7 @@ takeoff_speed_mps: 1.0       # peak climb speed of the take-off
 hover_s: 3.0                 # Agri-fly: hover 3 s before the waypoints (docs/references.md)
 ground_height_m: 0.0
 landed_speed_mps: 0.15
+landing_timeout_s: 15.0      # a landing not finished this long after its planned end aborts the mission
 max_consecutive_fallbacks: 900     # planner frames in a row without a plan before aborting (30 s: a backstop;
                                    # the built-in planner recovers, then reports 'exhausted')
 yaw_tolerance_deg: 15.0            # a waypoint with a yaw is reached when the heading is within this too

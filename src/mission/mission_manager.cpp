@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <stdexcept>
 
 #include "agri_fly/common/rotation.h"
@@ -27,6 +28,7 @@ const char* missionEndCodeName(MissionEndCode code) {
     case MissionEndCode::kCollision: return "collision";
     case MissionEndCode::kEstimatorDiverged: return "estimator_diverged";
     case MissionEndCode::kTimeLimit: return "time_limit";
+    case MissionEndCode::kLandingTimeout: return "landing_timeout";
     case MissionEndCode::kPlannerExhausted: return "planner_exhausted";
     case MissionEndCode::kPlannerFailure: return "planner_failure";
   }
@@ -40,6 +42,7 @@ std::string MissionManagerParams::validate() const {
   if (!(plan_latency_s >= 0.0)) return "plan_latency_s: must be >= 0";
   if (!(landed_speed_mps > 0.0)) return "landed_speed_mps: must be positive";
   if (max_consecutive_fallbacks < 1) return "max_consecutive_fallbacks: must be >= 1";
+  if (!(landing_timeout_s > 0.0)) return "landing_timeout_s: must be positive";
   if (!(yaw_tolerance_rad > 0.0 && yaw_tolerance_rad <= M_PI)) return "yaw_tolerance_deg: must be in (0, 180]";
   return "";
 }
@@ -222,6 +225,16 @@ MissionCommand MissionManager::tick(const MissionInputs& in) {
       if (in.stamp_s > landing_end_s_ - 0.5 && low && in.estimate.velocity_mps.norm() < params_.landed_speed_mps) {
         phase_ = landing_after_abort_ ? MissionPhase::kAborted : MissionPhase::kLanded;
         c.status = landing_after_abort_ ? "aborted: " + abort_reason_ + " (landed safely)" : "landed";
+      } else if (in.stamp_s > landing_end_s_ + params_.landing_timeout_s) {
+        // Ends an earlier abort too: its reason is kept, the landing's failure added.
+        std::ostringstream why;
+        why << "landing not finished " << params_.landing_timeout_s << " s after its planned end ("
+            << in.estimate.position_m.z() - params_.ground_height_m << " m above the ground, "
+            << in.estimate.velocity_mps.norm() << " m/s)";
+        abort_reason_ = abort_reason_.empty() ? why.str() : abort_reason_ + "; " + why.str();
+        if (end_code_ == MissionEndCode::kNone) end_code_ = MissionEndCode::kLandingTimeout;
+        phase_ = MissionPhase::kAborted;
+        c.status = "aborted: " + abort_reason_;
       } else {
         c.status = landing_after_abort_ ? "aborting: landing" : "landing";
       }

@@ -18,6 +18,7 @@ void checkMissionManagerConfig(const YamlReader& reader) {
       .number("ground_height_m")
       .number("landed_speed_mps", ConfigRange::positive())
       .integer("max_consecutive_fallbacks", ConfigRange::atLeast(1))
+      .number("landing_timeout_s", ConfigRange::positive())
       .number("planner_rate_hz", ConfigRange::nonNegative())
       .number("frame_tick_s", ConfigRange::positive())
       .number("min_waypoint_clearance_m", ConfigRange::nonNegative())
@@ -44,6 +45,7 @@ MissionManagerConfig loadMissionManagerConfig(const YamlReader& r, const TimingC
   p.ground_height_m = r.getDouble("ground_height_m", p.ground_height_m);
   p.landed_speed_mps = r.getDouble("landed_speed_mps", p.landed_speed_mps);
   p.max_consecutive_fallbacks = r.getInt("max_consecutive_fallbacks", p.max_consecutive_fallbacks);
+  p.landing_timeout_s = r.getDouble("landing_timeout_s", p.landing_timeout_s);
   p.yaw_tolerance_rad = r.getDouble("yaw_tolerance_deg", p.yaw_tolerance_rad * 180.0 / M_PI) * M_PI / 180.0;
   const bool no_planner = r.has("planner_rate_hz") && r.getDouble("planner_rate_hz") == 0.0;
   c.planner_rate_hz = no_planner ? 0.0 : timing.agreed("depth_rate_hz", r, "planner_rate_hz");

@@ -29,6 +29,7 @@ enum class MissionEndCode {
   kTimeLimit,
   kPlannerExhausted,   ///< the planner's recovery (brake, scan, back off) found no way on
   kPlannerFailure,     ///< too many frames in a row without a plan (a planner without recovery)
+  kLandingTimeout,     ///< the landing did not finish within landing_timeout_s of its planned end
 };
 const char* missionEndCodeName(MissionEndCode code);
 
@@ -44,6 +45,9 @@ struct MissionManagerParams {
   double landed_speed_mps = 0.15;      ///< slower than this near the ground after the landing = landed
   int max_consecutive_fallbacks = 60;  ///< planner frames in a row without a plan before aborting (2 s at 30 Hz)
   double yaw_tolerance_rad = 0.26;     ///< a waypoint with a yaw is reached within this of it too (15 deg)
+  /// A landing not finished this long after its trajectory's end [s] ends the mission (aborted,
+  /// reason landing_timeout): a vehicle that cannot settle must not keep the run going for ever.
+  double landing_timeout_s = 15.0;
 
   std::string validate() const;
 };

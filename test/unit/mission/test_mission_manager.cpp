@@ -191,6 +191,44 @@ TEST(MissionManager, EndCodesNameEveryEnding) {
   EXPECT_EQ(stuck.endCode(), MissionEndCode::kPlannerFailure);
 }
 
+// A vehicle that cannot get down (here held 1 m up) ends the mission landing_timeout_s after the
+// landing's planned end, with a reason, instead of "landing" for ever; an earlier abort keeps its
+// reason and code.
+TEST(MissionManager, ALandingThatCannotFinishEndsTheMission) {
+  const auto held_up = [](MissionInputs& in) {
+    in.estimate.position_m.z() = std::max(in.estimate.position_m.z(), 1.0);
+  };
+  MissionManager stuck(rowMission(), params());
+  double last_s = 0.0;
+  fly(stuck, [&](MissionInputs& in) {
+    held_up(in);
+    last_s = in.stamp_s;
+  });
+  ASSERT_TRUE(stuck.finished());
+  EXPECT_EQ(stuck.phase(), MissionPhase::kAborted);
+  EXPECT_EQ(stuck.endCode(), MissionEndCode::kLandingTimeout);
+  EXPECT_STREQ(missionEndCodeName(stuck.endCode()), "landing_timeout");
+  EXPECT_EQ(stuck.abortReason().rfind("landing not finished 15 s after its planned end (1 m above the ground", 0), 0u)
+      << stuck.abortReason();
+  // The free flight lands before 40 s (2 waypoints, 2 m up): the stuck one ends 15 s after that.
+  MissionManager free_flight(rowMission(), params());
+  double landed_s = 0.0;
+  fly(free_flight, [&](MissionInputs& in) { landed_s = in.stamp_s; });
+  ASSERT_TRUE(free_flight.succeeded());
+  EXPECT_GT(last_s, landed_s + 15.0 - 0.5 - 1.0);  // landed = 0.5 s before the trajectory's end at the earliest
+  EXPECT_LT(last_s, landed_s + 15.0 + 1.0);
+
+  MissionManager aborted(rowMission(), params());
+  fly(aborted, [&](MissionInputs& in) {
+    held_up(in);
+    if (in.stamp_s > 9.0) in.consecutive_planner_fallbacks = 100;
+  });
+  ASSERT_TRUE(aborted.finished());
+  EXPECT_EQ(aborted.endCode(), MissionEndCode::kPlannerFailure);
+  EXPECT_EQ(aborted.abortReason().rfind("planner failure", 0), 0u) << aborted.abortReason();
+  EXPECT_NE(aborted.abortReason().find("; landing not finished 15 s"), std::string::npos) << aborted.abortReason();
+}
+
 // A waypoint with a yaw is reached only once the heading is within the tolerance too.
 TEST(MissionManager, WaypointYawMustBeReached) {
   MissionSpec m = rowMission();
