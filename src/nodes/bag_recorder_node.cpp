@@ -34,6 +34,7 @@
 #include <string>
 #include <vector>
 
+#include "agri_fly/common/run_root.h"
 #include "lockstep_ready.h"
 
 namespace {
@@ -78,6 +79,7 @@ class BagRecorder {
  public:
   /// Opens PATH.active for writing and subscribes to every topic. Throws rosbag::BagException.
   BagRecorder(ros::NodeHandle nh, RecorderArgs args) : args_(std::move(args)) {
+    args_.output_path = agri_fly::pathInRunRoot(args_.output_path, agri_fly::runRoot(), "bag_recorder", "-O");
     const std::filesystem::path out(args_.output_path);
     if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
     active_path_ = args_.output_path + ".active";

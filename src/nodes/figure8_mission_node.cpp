@@ -33,7 +33,7 @@ class Figure8Mission {
     std::vector<double> start{0, 0, 0};
     pnh.getParam("initial_position_m", start);
     params_.start_m = Eigen::Vector3d(start.at(0), start.at(1), airframe.landing_gear_height_m);
-    run_dir_ = ros_conversions::requiredParam(pnh, "run_dir");
+    run_dir_ = ros_conversions::runRootParam(pnh, "run_dir");
     trajectory_ = makeFigure8Trajectory(params_);
     trajectory_pub_ = nh.advertise<agri_fly::Trajectory>("trajectory", 1, /*latch=*/true);
     trajectory_pub_.publish(ros_conversions::toTrajectoryMsg(trajectory_, ros::Time(0), "world", "figure8"));

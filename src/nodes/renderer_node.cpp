@@ -81,7 +81,7 @@ NodeSettings loadSettings(const ros::NodeHandle& pnh) {
   s.models_dir = packageDataPath("models", pnh.param<std::string>("models_dir", ""));
   pnh.param("scene_seed", s.scene_seed, -1);
   pnh.param<std::string>("world_frame", s.world_frame, "world");
-  pnh.param<std::string>("dataset_dir", s.dataset_dir, "");
+  s.dataset_dir = ros_conversions::runRootParam(pnh, "dataset_dir", /*required=*/false);
   pnh.param("on_demand_cameras", s.on_demand, std::vector<std::string>{"chase"});
   pnh.param("capture_from_mission", s.capture_from_mission, false);
   // ~cameras: serve only these (e.g. [front] for navigation-only missions); default all.

@@ -93,6 +93,7 @@ PolynomialTrajectory fromTrajectoryMsg(const agri_fly::Trajectory& msg) {
 }  // namespace agri_fly
 
 #include "agri_fly/common/config_error.h"
+#include "agri_fly/common/run_root.h"
 
 namespace agri_fly {
 namespace ros_conversions {
@@ -102,6 +103,13 @@ std::string requiredParam(const ros::NodeHandle& private_nh, const std::string& 
   if (!private_nh.getParam(name, value) || value.empty())
     throw ConfigError("ROS parameter server", private_nh.resolveName(name), "missing (a string is required)");
   return value;
+}
+
+std::string runRootParam(const ros::NodeHandle& private_nh, const std::string& name, bool required) {
+  std::string value;
+  if (!required && (!private_nh.getParam(name, value) || value.empty())) return "";
+  if (required) value = requiredParam(private_nh, name);
+  return pathInRunRoot(value, runRoot(), "ROS parameter server", private_nh.resolveName(name));
 }
 
 TimingContract loadTimingContractParam() {

@@ -57,6 +57,11 @@ inline std::int64_t stampToTick(const ros::Time& stamp, std::int64_t tick_ns) {
 /// Reads a required private string parameter or throws ConfigError naming it.
 std::string requiredParam(const ros::NodeHandle& private_nh, const std::string& name);
 
+/// The string parameter `name` as a path inside the run root (pathInRunRoot: relative to it, or
+/// absolute inside it); ConfigError naming the parameter otherwise. "" when it is unset or empty
+/// and not `required`.
+std::string runRootParam(const ros::NodeHandle& private_nh, const std::string& name, bool required = true);
+
 /// The timing contract of the node's namespace: the file named by the parameter `timing_config`
 /// (namespace-relative, so one launch line serves every node), default the package's
 /// config/timing.yaml. Throws ConfigError.

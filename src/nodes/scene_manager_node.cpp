@@ -18,6 +18,7 @@
 
 #include "agri_fly/common/config_error.h"
 #include "agri_fly/common/package_paths.h"
+#include "agri_fly/common/run_root.h"
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/scene/scene.h"
 #include "agri_fly/scene/scene_export.h"
@@ -184,8 +185,14 @@ class SceneManager {
 
   bool exportScene(agri_fly::ExportScene::Request& req, agri_fly::ExportScene::Response& res) {
     try {
-      if (req.directory.empty()) throw ConfigError("", "directory", "must not be empty");
-      const std::string base = req.directory + "/" + scene_.params().name;
+      // Anyone who reaches the master can call this: it writes only inside the run root.
+      const std::string dir = makeFolderInRunRoot(req.directory, "scene/export", "directory");
+      const std::string base = dir + "/" + scene_.params().name;
+      // A file there that is a link out of the run root is refused, not written through.
+      std::vector<std::string> outputs;
+      if (req.ground_truth) outputs = {base + "_parts.csv", base + "_ground_truth.json"};
+      for (const std::string& f : req.mesh_formats) outputs.push_back(base + "." + f);
+      for (const std::string& f : outputs) pathInRunRoot(f, runRoot(), "scene/export", "directory");
       if (req.ground_truth) {
         writeGroundTruthCsv(scene_, base + "_parts.csv");
         res.files.push_back(base + "_parts.csv");

@@ -23,7 +23,7 @@ def ros_env(tmp_path):
     port = free_port()
     env = dict(os.environ)
     env.update(ROS_MASTER_URI=f"http://127.0.0.1:{port}", ROS_HOSTNAME="127.0.0.1", ROS_IP="127.0.0.1",
-               ROS_HOME=str(tmp_path / "ros_home"))
+               ROS_HOME=str(tmp_path / "ros_home"), AGRI_FLY_RUN_ROOT=str(tmp_path))
     env.pop("DISPLAY", None)
     env["AGRI_FLY_TEST_PORT"] = str(port)
     return env

@@ -3,6 +3,7 @@
 bounds; scene/get_parts by plant and by type and scene/export agree with the stream."""
 import csv
 import os
+import shutil
 import tempfile
 import time
 import unittest
@@ -58,14 +59,29 @@ class SceneManagerGroundTruth(unittest.TestCase):
 
         rospy.wait_for_service("scene/export", 30)
         export = rospy.ServiceProxy("scene/export", ExportScene)
-        out = tempfile.mkdtemp(prefix="agri_fly_scene_export_")
+        # A relative directory is a folder in the scene manager's run root; paths that leave the
+        # run root are refused and nothing is written.
+        out = f"scene_export_test_{os.getpid()}"
         reply = export(directory=out, ground_truth=True, mesh_formats=["ply"], lod=1)
         self.assertTrue(reply.success, reply.message)
-        csv_files = [f for f in reply.files if f.endswith(".csv")]
-        self.assertTrue(csv_files and all(os.path.exists(f) for f in reply.files))
-        with open(csv_files[0]) as f:
-            rows = list(csv.reader(f))
-        self.assertEqual(len(rows) - 1, scene.part_count)
+        try:
+            csv_files = [f for f in reply.files if f.endswith(".csv")]
+            self.assertTrue(csv_files and all(os.path.exists(f) for f in reply.files))
+            self.assertTrue(all(os.path.basename(os.path.dirname(f)) == out for f in reply.files), reply.files)
+            with open(csv_files[0]) as f:
+                rows = list(csv.reader(f))
+            self.assertEqual(len(rows) - 1, scene.part_count)
+        finally:
+            shutil.rmtree(os.path.dirname(reply.files[0]), ignore_errors=True)
+        outside = tempfile.mkdtemp(prefix="agri_fly_scene_export_")
+        try:
+            for directory, why in ((f"{out}/../../x", "must not contain '..'"), (outside, "is outside the run root")):
+                refused = export(directory=directory, ground_truth=True, mesh_formats=["ply"], lod=1)
+                self.assertFalse(refused.success, directory)
+                self.assertIn(f"scene/export: directory: '{directory}' {why}", refused.message)
+            self.assertEqual(os.listdir(outside), [])
+        finally:
+            shutil.rmtree(outside, ignore_errors=True)
 
 
 if __name__ == "__main__":
