@@ -43,6 +43,8 @@ if(NOT AGRI_FLY_CORE_ONLY)
   foreach(module ${AGRI_FLY_MODULES})
     list(APPEND AGRI_FLY_EXPORTED_LIBRARIES agri_fly_${module})
   endforeach()
+  # Sourcing setup.bash puts ROS on loopback unless ROS_IP / ROS_HOSTNAME is set (docs/configuration.md).
+  catkin_add_env_hooks(50.agri_fly_loopback SHELLS sh DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/env-hooks)
   catkin_package(
     INCLUDE_DIRS include
     LIBRARIES ${AGRI_FLY_EXPORTED_LIBRARIES}

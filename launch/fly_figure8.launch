@@ -2,6 +2,8 @@
      launch ends by itself when figure8_mission has written its report.
        roslaunch agri_fly fly_figure8.launch [rviz:=true] [seed:=N] [run_dir:=DIR] [estimator:=false] [nodelets:=true] -->
 <launch>
+  <!-- Loopback unless the user chose an address (docs/configuration.md "Network"). -->
+  <env name="ROS_IP" value="$(optenv ROS_IP 127.0.0.1)"/>
   <arg name="rviz" default="false"/>
   <arg name="seed" default="1"/>
   <arg name="airframe" default="large_quad"/>
@@ -10,7 +12,7 @@
   <arg name="real_time_factor" default="1.0" doc="free-run only"/>
   <arg name="record" default="false" doc="record a rosbag into run_dir"/>
   <arg name="nodelets" default="false" doc="sim and controller as nodelets in one process"/>
-  <arg name="run_dir" default="$(env HOME)/.ros/agri_fly/runs/figure8"/>
+  <arg name="run_dir" default="runs/figure8" doc="a folder in the run root ($AGRI_FLY_RUN_ROOT, default ~/.ros/agri_fly), or a path inside it"/>
   <arg name="figure8_config" default="$(find agri_fly)/config/figure8.yaml"/>
 
   <arg name="record_start_gate" value=", record" if="$(arg record)"/>

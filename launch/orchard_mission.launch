@@ -5,6 +5,8 @@
          [mission:=FILE] [seed:=N] [run_dir:=DIR] [planner:=depth_planner|straight_line]
          [planner_class:=PKG/CLASS] [initial_position:=[x,y,z]] [initial_yaw:=RAD] -->
 <launch>
+  <!-- Loopback unless the user chose an address (docs/configuration.md "Network"). -->
+  <env name="ROS_IP" value="$(optenv ROS_IP 127.0.0.1)"/>
   <!-- Progress lines reach a piped terminal (scripts/run) as they happen. -->
   <env name="ROSCONSOLE_STDOUT_LINE_BUFFERED" value="1"/>
   <arg name="scene" default="almond_orchard" doc="a scene in scenes/ or a path to a scene file"/>
@@ -15,16 +17,19 @@
   <arg name="rviz" default="false"/>
   <arg name="record" default="false" doc="rosbag of the flight in run_dir (cameras: record_cameras)"/>
   <arg name="record_cameras" default="false" doc="also record the camera streams"/>
-  <arg name="run_dir" default="$(env HOME)/.ros/agri_fly/runs/mission"/>
+  <arg name="run_dir" default="runs/mission" doc="a folder in the run root ($AGRI_FLY_RUN_ROOT, default ~/.ros/agri_fly), or a path inside it"/>
   <arg name="planner" default="depth_planner" doc="runs launch/planners/NAME.launch"/>
   <arg name="planner_launch" default="$(find agri_fly)/launch/planners/$(arg planner).launch"/>
   <arg name="planner_class" default="" doc="depth_planner only: a C++ planner plugin (base agri_fly::Planner) instead of the built-in one"/>
   <arg name="nodelets" default="true" doc="sim, estimator and controller in one nodelet thread (false: separate processes, the same flight, slower)"/>
   <arg name="airframe" default="large_quad"/>
   <arg name="cameras_config" default="$(find agri_fly)/config/cameras.yaml"/>
+  <arg name="sim_config" default="$(find agri_fly)/config/sim.yaml"/>
   <arg name="sensors_config" default="$(find agri_fly)/config/sensors.yaml"/>
   <arg name="collect_data" default="true" doc="the side cameras write an annotated dataset into run_dir/dataset"/>
   <arg name="cameras" default="[front, left, right, chase]" doc="cameras of cameras_config the renderer serves ([front]: navigation only, fastest)"/>
+  <arg name="scene_manager_config" default="$(find agri_fly)/config/scene_manager.yaml"/>
+  <arg name="planner_config" default="" doc="depth_planner only: its planner.yaml (empty: config/planner.yaml)"/>
   <arg name="timing_config" default="$(find agri_fly)/config/timing.yaml" doc="the lockstep timing contract every node checks its config against"/>
 
   <!-- One timing contract for every node below (namespace-relative: planners included from their
@@ -44,6 +49,7 @@
     <arg name="airframe" value="$(arg airframe)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="nodelets" value="$(arg nodelets)"/>
+    <arg name="sim_config" value="$(arg sim_config)"/>
     <arg name="sensors_config" value="$(arg sensors_config)"/>
     <arg name="initial_position" value="$(arg initial_position)"/>
     <arg name="initial_yaw" value="$(arg initial_yaw)"/>
@@ -66,8 +72,10 @@
     <param name="capture_from_mission" value="true"/>  <!-- dataset frames while the mission captures -->
   </node>
 
-  <node pkg="agri_fly" type="scene_manager" name="scene_manager" output="screen">
+  <!-- Required: a mission without its ground truth (clearance, collisions, parts) is no mission. -->
+  <node pkg="agri_fly" type="scene_manager" name="scene_manager" output="screen" required="true">
     <param name="scene" value="$(arg scene)"/>
+    <param name="config" value="$(arg scene_manager_config)"/>
   </node>
 
   <!-- The planner flies at the mission's speeds (max_speed_mps, a waypoint's speed). -->
@@ -76,14 +84,19 @@
   <include file="$(arg planner_launch)">
     <arg name="planner" value="$(arg planner)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg if="$(eval arg('planner_config') != '')" name="config" value="$(arg planner_config)"/>
   </include>
 
+  <arg name="vehicle_nodes" if="$(arg nodelets)" value="vehicle_manager"/>
+  <arg name="vehicle_nodes" unless="$(arg nodelets)" value="quadcopter_sim, controller, state_estimator"/>
   <node pkg="agri_fly" type="mission_manager" name="mission_manager" output="screen" required="true">
     <param name="mission" value="$(arg mission)"/>
     <param name="config" value="$(find agri_fly)/config/mission_manager.yaml"/>
     <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
     <param name="run_dir" value="$(arg run_dir)"/>
     <param name="scene" value="$(arg scene)"/>
+    <!-- Named in the report when one of them dies or never starts (docs/mission.md). -->
+    <rosparam param="watch_nodes" subst_value="true">[$(arg vehicle_nodes), renderer, scene_manager, '$(arg planner)']</rosparam>
   </node>
 
   <arg name="camera_topics" if="$(arg record_cameras)"

@@ -6,6 +6,8 @@
      ground_truth/odometry (scripts/replay_path); planner markers and camera images play from the bag
      where they were recorded (record_cameras:=true). docs/mission.md, "Replay". -->
 <launch>
+  <!-- Loopback unless the user chose an address (docs/configuration.md "Network"). -->
+  <env name="ROS_IP" value="$(optenv ROS_IP 127.0.0.1)"/>
   <arg name="bag" doc="the mission bag"/>
   <arg name="rviz" default="false"/>
   <arg name="rate" default="1.0" doc="playback speed (rosbag play -r)"/>

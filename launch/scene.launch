@@ -2,6 +2,8 @@
      scene_manager publishes latched scene/plants and scene/markers, scene/parts (one message per
      plant, re-sent to every new subscriber) and the services scene/get_parts and scene/export. -->
 <launch>
+  <!-- Loopback unless the user chose an address (docs/configuration.md "Network"). -->
+  <env name="ROS_IP" value="$(optenv ROS_IP 127.0.0.1)"/>
   <arg name="scene" default="almond_orchard" doc="a name in scenes/ (without .yaml) or a path to a scene file"/>
   <arg name="seed" default="-1" doc=">= 0 overrides the scene file's seed"/>
   <arg name="rviz" default="false"/>

@@ -14,7 +14,7 @@
   <arg name="initial_position" default="" doc="[x, y, z] where the vehicle stands at t = 0; empty: the mission's start, else config/sim.yaml"/>
   <arg name="initial_yaw" default="" doc="yaw at t = 0 [rad]; empty: the mission's start, else config/sim.yaml"/>
   <arg name="mission" default="" doc="mission file whose start pose the simulator and the estimator take"/>
-  <arg name="sim_required" default="false" doc="end the launch when the simulator exits"/>
+  <arg name="sim_required" default="false" doc="end the launch when the simulator, estimator or controller exits"/>
   <arg name="lockstep_requirements" default="[]" doc="YAML list of periodic acknowledgements the simulator waits for"/>
   <arg name="scene" default="" doc="scene for collision checks (empty: ground only)"/>
   <arg name="start_gate" default="[controller]" doc="sources that must acknowledge something before the first step"/>
@@ -42,12 +42,13 @@
       <param unless="$(arg estimator)" name="ground_truth_as_frame" value="base_link"/>
       <param name="scene" value="$(arg scene)"/>
     </node>
-    <node pkg="agri_fly" type="controller" name="controller" output="screen">
+    <node pkg="agri_fly" type="controller" name="controller" output="screen" required="$(arg sim_required)">
       <param name="config" value="$(arg controller_config)"/>
       <param name="airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
       <param unless="$(arg estimator)" name="odometry_topic" value="ground_truth/odometry"/>
     </node>
-    <node if="$(arg estimator)" pkg="agri_fly" type="state_estimator" name="state_estimator" output="screen">
+    <node if="$(arg estimator)" pkg="agri_fly" type="state_estimator" name="state_estimator" output="screen"
+          required="$(arg sim_required)">
       <param name="config" value="$(arg estimator_config)"/>
       <rosparam if="$(eval arg('initial_position') != '')" param="initial_position_m" subst_value="true">$(arg initial_position)</rosparam>
       <param if="$(eval arg('initial_yaw') != '')" name="initial_yaw_rad" value="$(arg initial_yaw)"/>

@@ -7,7 +7,7 @@
   <arg name="initial_yaw" default="" doc="overrides the mission's start yaw [rad]"/>
   <arg name="rviz" default="false"/>
   <arg name="record" default="false"/>
-  <arg name="run_dir" default="$(env HOME)/.ros/agri_fly/runs/walnut_demo"/>
+  <arg name="run_dir" default="runs/walnut_demo" doc="a folder in the run root ($AGRI_FLY_RUN_ROOT, default ~/.ros/agri_fly), or a path inside it"/>
   <arg name="planner" default="depth_planner"/>
   <arg name="collect_data" default="true"/>
   <arg name="cameras" default="[front, left, right, chase]"/>

@@ -6,7 +6,7 @@
   <arg name="seed" default="1"/>
   <arg name="config" default="$(find agri_fly)/config/planner.yaml"/>
   <arg name="vehicle_radius" default="0.375" doc="planning sphere [m]: the airframe's collision radius with a margin"/>
-  <node pkg="agri_fly" type="depth_planner" name="$(arg planner)" output="screen">
+  <node pkg="agri_fly" type="depth_planner" name="$(arg planner)" output="screen" required="true">
     <param name="config" value="$(arg config)"/>
     <param name="camera_frame" value="front_optical"/>
     <param name="seed" value="$(arg seed)"/>

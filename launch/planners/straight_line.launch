@@ -3,7 +3,7 @@
 <launch>
   <arg name="planner" default="straight_line"/>
   <arg name="seed" default="1"/>
-  <node pkg="agri_fly" type="straight_line_planner" name="$(arg planner)" output="screen">
+  <node pkg="agri_fly" type="straight_line_planner" name="$(arg planner)" output="screen" required="true">
     <param name="name" value="$(arg planner)"/>
     <remap from="camera/depth/camera_info" to="front/depth/camera_info"/>
   </node>

@@ -26,6 +26,15 @@ MissionReport composeMissionReport(const MissionSpec& spec, const MissionOutcome
   r.success = outcome.succeeded && !interrupted;
   r.reason = interrupted ? run.interrupted : r.success ? "landed" : outcome.abort_reason;
   r.end_reason = interrupted ? "interrupted" : missionEndCodeName(outcome.end_code);
+  if (!run.failed_nodes.empty()) {
+    // Named first: what stopped the run (or left it without a part of it), not who waited for it.
+    std::string nodes;
+    for (const auto& [name, what] : run.failed_nodes) nodes += (nodes.empty() ? "" : ", ") + name + " " + what;
+    r.reason = nodes + "; " + (outcome.succeeded && !interrupted ? "the flight landed, but the run is incomplete" : r.reason);
+    r.success = false;
+    r.end_reason = "node_failed";
+    r.failed_nodes = run.failed_nodes;
+  }
   r.planner_fallback_frames = run.planner_fallback_frames;
   r.route_goals_passed = outcome.route_goals_passed;
   r.route_problem = outcome.route_problem;
@@ -53,6 +62,7 @@ std::string missionReportJson(const MissionReport& r) {
       {"success", r.success},
       {"reason", r.reason},
       {"end_reason", r.end_reason},
+      {"failed_nodes", r.failed_nodes},
       {"planner_fallback_frames", r.planner_fallback_frames},
       {"route_goals_passed", r.route_goals_passed},
       {"route_problem", r.route_problem},

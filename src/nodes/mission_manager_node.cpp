@@ -17,6 +17,8 @@
 #include <std_msgs/UInt32.h>
 
 #include <signal.h>
+
+#include <csignal>
 #include <unistd.h>
 
 #include <chrono>
@@ -39,6 +41,7 @@
 #include "agri_fly/mission/mission_scene_check.h"
 #include "agri_fly/mission/mission_spec.h"
 #include "lockstep_ready.h"
+#include "node_watch.h"
 #include "scene_param.h"
 #include "ros_conversions.h"
 #include "startup_failure.h"
@@ -54,7 +57,8 @@ class MissionManagerNode {
         config_(loadMissionManagerConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "config")),
                            ros_conversions::loadTimingContractParam())),
         manager_(spec_, withAirframe(config_.manager, pnh)),
-        run_dir_(ros_conversions::requiredParam(pnh, "run_dir")) {
+        run_dir_(ros_conversions::runRootParam(pnh, "run_dir")),
+        watch_(pnh.param("watch_nodes", std::vector<std::string>{})) {
     checkAgainstScene(pnh);
     const auto hints = ros::TransportHints().tcpNoDelay();
     goal_pub_ = nh.advertise<geometry_msgs::PoseStamped>("mission/goal", 10);
@@ -85,14 +89,18 @@ class MissionManagerNode {
     if (!truth_in && std::chrono::steady_clock::now() < report_deadline_) return;
     if (!truth_in) ROS_WARN("mission_manager: ground truth up to %.3f s did not arrive; the log ends early", report_due_s_);
     while (!truth_.empty() && truth_.back().stamp_s > report_due_s_ + 1e-9) truth_.pop_back();
+    failed_nodes_ = watch_.failed();  // e.g. scene_manager gone in flight: no success without it
     writeReport(report_due_s_);
   }
-  int exitCode() const { return manager_.succeeded() ? 0 : 2; }
+  int exitCode() const { return report_success_ ? 0 : 2; }
 
   /// The launch is going down before the mission ended (Ctrl-C, a required node died, a wall-clock
   /// time-out): the report says so, with everything measured up to the last tick.
+  /// Before the first tick a report is written only if a watched node failed (it says which).
   void writeInterruptedReport() {
-    if (written_ || first_stamp_s_ < 0.0) return;
+    if (written_) return;
+    failed_nodes_ = watch_.failed();
+    if (first_stamp_s_ < 0.0 && failed_nodes_.empty()) return;
     std::ostringstream why;
     why << "interrupted at " << last_tick_s_ << " s (" << missionPhaseName(manager_.phase())
         << "): the launch was shut down (Ctrl-C, a required node died, or a time-out) before the mission ended";
@@ -337,8 +345,11 @@ class MissionManagerNode {
     run.end_s = t;
     run.first_stamp_s = first_stamp_s_;
     // Simulated over wall time from the first estimate to now: how fast the whole system ran.
-    run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - first_wall_).count();
+    if (first_stamp_s_ >= 0.0)
+      run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - first_wall_).count();
     run.interrupted = interrupted_;
+    run.failed_nodes = failed_nodes_;
+    for (const auto& [name, what] : failed_nodes_) ROS_ERROR("mission_manager: %s %s", name.c_str(), what.c_str());
     run.collisions = collisions_;
     run.planner_fallback_frames = fallback_frames_;
     run.planner_behaviour_frames = behaviour_frames_;
@@ -353,6 +364,7 @@ class MissionManagerNode {
     writeFileAtomically(run_dir_ + "/report.md", missionReportMarkdown(report));
     ROS_INFO("mission_manager: %s; report %s/report.json", report.success ? "success" : "FAILED", run_dir_.c_str());
     written_ = true;
+    report_success_ = report.success;
   }
 
   LockstepReadyAnnouncer ready_;  // the simulator's start gate waits for "mission_manager"
@@ -360,6 +372,8 @@ class MissionManagerNode {
   MissionManagerConfig config_;
   MissionManager manager_;
   std::string run_dir_;
+  NodeWatch watch_;  // the nodes the mission depends on (~watch_nodes)
+  std::map<std::string, std::string> failed_nodes_;
   TickClock clock_{0.001};
   ros::Publisher goal_pub_, trajectory_pub_, status_pub_, path_pub_;
   nav_msgs::Path flown_path_;
@@ -392,6 +406,7 @@ class MissionManagerNode {
   std::chrono::steady_clock::time_point status_wait_since_;
   ros::WallTimer status_timer_;  // a tick waiting for a status that never comes is taken up anyway
   bool written_ = false;
+  bool report_success_ = false;
   double report_due_s_ = -1.0;
   double last_clearance_s_ = -1.0;  // the mission's last tick, once it is over [s]
   std::chrono::steady_clock::time_point report_deadline_;
@@ -435,7 +450,13 @@ bool askRoslaunchToShutDown() {
 }  // namespace agri_fly
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, "mission_manager");
+  // Our own SIGINT handler (roscpp's does only the shutdown request): it also marks when the launch
+  // began to shut down, so a node that died before is told from those roslaunch stops after.
+  ros::init(argc, argv, "mission_manager", ros::init_options::NoSigintHandler);
+  std::signal(SIGINT, [](int) {
+    agri_fly::NodeWatch::markShutdown();
+    ros::requestShutdown();
+  });
   ros::NodeHandle nh, pnh("~");
   try {
     agri_fly::MissionManagerNode node(nh, pnh);

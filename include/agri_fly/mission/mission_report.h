@@ -31,6 +31,9 @@ struct MissionRunRecord {
   double first_stamp_s = -1.0;        ///< the first estimate [s]; < 0: none came
   double wall_s = 0.0;                ///< wall time since the first estimate [s]
   std::string interrupted;            ///< why the run stopped before the mission ended ("" when it did not)
+  /// Nodes the mission depends on that died or never started: name -> what ("died", ...). Any
+  /// entry fails the run (end_reason node_failed), whatever the flight did.
+  std::map<std::string, std::string> failed_nodes;
   int collisions = 0;
   int planner_fallback_frames = 0;
   std::map<std::string, int> planner_behaviour_frames;  ///< frames per recovery behaviour (brake, scan, ...)
@@ -47,7 +50,8 @@ struct MissionReport {
   double max_speed_mps = 0.0;   ///< the mission's speed limit (the plots' reference line)
   bool success = false;         ///< landed, every waypoint reached, not interrupted
   std::string reason;           ///< "landed", the abort reason, or why it was interrupted
-  std::string end_reason;       ///< missionEndCodeName of the end, or "interrupted"
+  std::string end_reason;       ///< missionEndCodeName of the end, "interrupted", or "node_failed"
+  std::map<std::string, std::string> failed_nodes;  ///< see MissionRunRecord::failed_nodes
   int planner_fallback_frames = 0;
   int route_goals_passed = 0;
   std::string route_problem;

@@ -8,7 +8,7 @@
 <launch>
   <arg name="planner" default="my_planner"/>
   <arg name="seed" default="1"/>
-  <node pkg="my_planner" type="my_planner" name="$(arg planner)" output="screen">
+  <node pkg="my_planner" type="my_planner" name="$(arg planner)" output="screen" required="true">
     <param name="stop_distance_m" value="1.0"/>
     <remap from="camera/depth/image" to="front/depth/image"/>
   </node>

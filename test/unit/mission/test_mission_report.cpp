@@ -53,12 +53,13 @@ nlohmann::json roundTrip(const MissionOutcome& o, const MissionRunRecord& r) {
 
 TEST(MissionReport, RoundTripKeepsEveryField) {
   const nlohmann::json j = roundTrip(landed(), run());
-  EXPECT_EQ(j.size(), 21u);  // every field below, no more
+  EXPECT_EQ(j.size(), 22u);  // every field below, no more
   EXPECT_EQ(j.at("mission"), "two rows");
   EXPECT_DOUBLE_EQ(j.at("max_speed_mps").get<double>(), 1.25);
   EXPECT_TRUE(j.at("success").get<bool>());
   EXPECT_EQ(j.at("reason"), "landed");
   EXPECT_EQ(j.at("end_reason"), "completed");
+  EXPECT_EQ(j.at("failed_nodes"), nlohmann::json::object());
   EXPECT_EQ(j.at("planner_fallback_frames"), 17);
   EXPECT_EQ(j.at("route_goals_passed"), 4);
   EXPECT_EQ(j.at("route_problem"), "");
@@ -81,7 +82,7 @@ TEST(MissionReport, EndReasonCodes) {
   const std::pair<MissionEndCode, const char*> codes[] = {
       {MissionEndCode::kCollision, "collision"},       {MissionEndCode::kEstimatorDiverged, "estimator_diverged"},
       {MissionEndCode::kTimeLimit, "time_limit"},      {MissionEndCode::kPlannerExhausted, "planner_exhausted"},
-      {MissionEndCode::kPlannerFailure, "planner_failure"}};
+      {MissionEndCode::kPlannerFailure, "planner_failure"}, {MissionEndCode::kLandingTimeout, "landing_timeout"}};
   for (const auto& [code, name] : codes) {
     MissionOutcome o = landed();
     o.succeeded = false;
@@ -101,6 +102,24 @@ TEST(MissionReport, AnInterruptedRunIsNoSuccessWhateverTheStateMachineSays) {
   EXPECT_FALSE(j.at("success").get<bool>());
   EXPECT_EQ(j.at("end_reason"), "interrupted");
   EXPECT_EQ(j.at("reason"), r.interrupted);
+}
+
+// A flight that landed while its ground truth (scene_manager) was gone is no success, and a run
+// stopped because a node died names that node before the shutdown that followed.
+TEST(MissionReport, AFailedNodeFailsTheRunAndIsNamedFirst) {
+  MissionRunRecord r = run();
+  r.failed_nodes = {{"scene_manager", "died"}};
+  nlohmann::json j = roundTrip(landed(), r);
+  EXPECT_FALSE(j.at("success").get<bool>());
+  EXPECT_EQ(j.at("end_reason"), "node_failed");
+  EXPECT_EQ(j.at("reason"), "scene_manager died; the flight landed, but the run is incomplete");
+  EXPECT_EQ(j.at("failed_nodes"), (nlohmann::json{{"scene_manager", "died"}}));
+
+  r.failed_nodes = {{"state_estimator", "died"}, {"depth_planner", "not running"}};
+  r.interrupted = "interrupted at 12 s (flying): the launch was shut down";
+  j = roundTrip(landed(), r);
+  EXPECT_EQ(j.at("end_reason"), "node_failed");
+  EXPECT_EQ(j.at("reason"), "depth_planner not running, state_estimator died; " + r.interrupted);
 }
 
 TEST(MissionReport, NothingMeasuredIsNullOrZero) {

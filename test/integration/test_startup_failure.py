@@ -1,0 +1,155 @@
+"""A run through scripts/run ends cleanly however it ends: a refused input stops it within seconds with
+the message and exit 1, and nothing of it is left in the process table; during a mission the master
+and roslaunch listen on loopback only; a node killed in flight fails the run with a report that names it."""
+import json
+import os
+import signal
+import subprocess
+import time
+
+import pytest
+import yaml
+
+from conftest import REPO
+
+SHORT = REPO / "test/fixtures/missions/almond_short.json"
+NAV = ("cameras:=[front]", "collect_data:=false", f"mission:={SHORT}")
+
+
+def run_env(ros_env, run_dir):
+    # scripts/setup has built the workspace already (scripts/test ran it): no second check per run.
+    return dict(ros_env, AGRI_FLY_RUN_DIR=str(run_dir), AGRI_FLY_SKIP_SETUP="1")
+
+
+def leftovers(ros_env, tmp_path):
+    """Processes of this run still alive: their command lines carry its ROS home or run folder, or
+    they serve its master's port (rosmaster, roslaunch)."""
+    ps = subprocess.run(["ps", "-eo", "pid=,stat=,args="], capture_output=True, text=True).stdout
+    marks = (str(tmp_path), f"-p {ros_env['AGRI_FLY_TEST_PORT']}", f":{ros_env['AGRI_FLY_TEST_PORT']}")
+    return [line for line in ps.splitlines()
+            if any(m in line for m in marks) and line.split()[1][0] != "Z" and " ps -eo" not in line]
+
+
+def run(ros_env, tmp_path, *args, timeout=240):
+    started = time.monotonic()
+    result = subprocess.run([str(REPO / "scripts/run"), *NAV, *args], env=run_env(ros_env, tmp_path / "run"),
+                            capture_output=True, text=True, timeout=timeout, stdin=subprocess.DEVNULL)
+    return result, time.monotonic() - started
+
+
+def edited_copy(tmp_path, source, old, new, name=None):
+    text = source.read_text()
+    assert old in text, f"{source} has no {old!r}"
+    path = tmp_path / (name or source.name)
+    path.write_text(text.replace(old, new, 1))
+    return path
+
+
+def bad_scene(tmp_path):
+    return "scene", edited_copy(tmp_path, REPO / "scenes/almond_orchard.yaml", "\nseed:", "\nsed:"), "sed: unknown key"
+
+
+def bad_urdf(tmp_path):
+    urdf = edited_copy(tmp_path, REPO / "models/large_quad.urdf", 'mass value="0.76"', 'mass value="0"',
+                       name="zero_mass.urdf")
+    # `airframe` names a file in models/: this one is reached from there.
+    airframe = os.path.relpath(urdf.with_suffix(""), REPO / "models")
+    return "airframe", airframe, f"{airframe}.urdf: link[base_link]/inertial/mass: must be positive"
+
+
+def bad_sim(tmp_path):
+    return "sim_config", edited_copy(tmp_path, REPO / "config/sim.yaml", "\ntf_rate_hz:", "\ntf_rat_hz:"), \
+        "tf_rat_hz: unknown key; did you mean 'tf_rate_hz'?"
+
+
+def bad_sensors(tmp_path):
+    sensors = yaml.safe_load((REPO / "config/sensors.yaml").read_text())
+    sensors["imu"] = "fast"
+    path = tmp_path / "sensors.yaml"
+    path.write_text(yaml.safe_dump(sensors))
+    return "sensors_config", path, "imu: expected a map"
+
+
+def bad_planner(tmp_path):
+    path = tmp_path / "planner.yaml"
+    path.write_text((REPO / "config/planner.yaml").read_text() + "\nmistake_m: 1.0\n")
+    return "planner_config", path, "mistake_m: unknown key"
+
+
+def bad_scene_manager(tmp_path):
+    path = tmp_path / "scene_manager.yaml"
+    path.write_text((REPO / "config/scene_manager.yaml").read_text() + "\nmistake_m: 1.0\n")
+    return "scene_manager_config", path, "mistake_m: unknown key"
+
+
+@pytest.mark.parametrize("bad, extra", [
+    (bad_scene, ()), (bad_urdf, ()), (bad_sim, ("nodelets:=false",)), (bad_sensors, ()), (bad_planner, ()),
+    (bad_scene_manager, ())],
+    ids=["scene", "urdf", "sim_processes", "sensors_nodelet", "planner", "scene_manager"])
+def test_a_refused_input_ends_the_whole_run(ros_env, tmp_path, bad, extra):
+    arg, value, message = bad(tmp_path)
+    result, took_s = run(ros_env, tmp_path, f"{arg}:={value}", *extra)
+    out = result.stdout + result.stderr
+    assert result.returncode == 1, out[-3000:]
+    assert message in out, out[-3000:]
+    if isinstance(value, os.PathLike):
+        assert f"{value}:" in out, out[-3000:]  # the file is named
+    report_path = tmp_path / "run/report.json"
+    if report_path.exists():  # the mission manager was up: its report names the node that went
+        report = json.loads(report_path.read_text())
+        assert report["success"] is False and report["end_reason"] == "node_failed", report
+        assert report["failed_nodes"], report
+    else:
+        assert "ended without a report" in out
+    # Within seconds of the refusal, not the mission's time limit (the launch starts in ~10-20 s).
+    assert took_s < 120, took_s
+    assert not leftovers(ros_env, tmp_path), leftovers(ros_env, tmp_path)
+
+
+def listening(env, pids):
+    """The listening TCP and UDP sockets of these processes: (local address, process)."""
+    out = subprocess.run(["ss", "-ltnupH"], capture_output=True, text=True, env=env).stdout
+    sockets = [(line.split()[4], line.split()[-1]) for line in out.splitlines() if line.strip()]
+    return [(address, users) for address, users in sockets if any(f"pid={pid}," in users for pid in pids)]
+
+
+def loopback(address):
+    host = address.rsplit(":", 1)[0].strip("[]")
+    return host.startswith("127.") or host == "::1"
+
+
+def node_pid(tmp_path, name):
+    ps = subprocess.run(["pgrep", "-f", f"__name:={name} .*{tmp_path}"], capture_output=True, text=True).stdout
+    pids = [int(p) for p in ps.split()]
+    assert len(pids) == 1, (name, pids)
+    return pids[0]
+
+
+def test_in_flight_nothing_listens_beyond_loopback_and_a_dead_scene_manager_fails_the_run(ros_env, tmp_path):
+    launch = subprocess.Popen([str(REPO / "scripts/run"), *NAV], env=run_env(ros_env, tmp_path / "run"),
+                              stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True, stdin=subprocess.DEVNULL)
+    lines = []
+    deadline = time.time() + 300
+    for line in launch.stdout:  # until the vehicle is on its way
+        lines.append(line)
+        if "flying to waypoint 1" in line or time.time() > deadline:
+            break
+    assert "flying to waypoint 1" in lines[-1], "".join(lines)[-3000:]
+    ours = [int(line.split()[0]) for line in leftovers(ros_env, tmp_path)]
+    sockets = listening(ros_env, ours)
+    master = [s for s in sockets if s[0].endswith(f":{ros_env['AGRI_FLY_TEST_PORT']}")]
+    assert master and all(loopback(address) for address, _ in master), master
+    # rospy (roslaunch, rosmaster) binds loopback only. roscpp's XML-RPC servers bind every
+    # interface whatever ROS_IP says (docs/configuration.md, "Network"): not checked here.
+    python = [s for s in sockets if '"rosmaster"' in s[1] or '"roslaunch"' in s[1] or '"python3"' in s[1]]
+    assert python and [s for s in python if not loopback(s[0])] == [], python
+    os.kill(node_pid(tmp_path, "scene_manager"), signal.SIGKILL)
+    rest, _ = launch.communicate(timeout=180)
+    out = "".join(lines) + rest
+    assert launch.returncode == 1, out[-3000:]
+    report = json.loads((tmp_path / "run/report.json").read_text())
+    assert report["success"] is False
+    assert report["end_reason"] == "node_failed", report
+    assert report["failed_nodes"] == {"scene_manager": "died"}, report
+    assert report["reason"].startswith("scene_manager died; interrupted at "), report
+    assert not leftovers(ros_env, tmp_path), leftovers(ros_env, tmp_path)
