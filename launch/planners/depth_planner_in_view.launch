@@ -4,9 +4,11 @@
 <launch>
   <arg name="planner" default="depth_planner_in_view"/>
   <arg name="seed" default="1"/>
+  <arg name="config" default="$(find agri_fly)/config/planner.yaml"/>
   <include file="$(find agri_fly)/launch/planners/depth_planner.launch">
     <arg name="planner" value="$(arg planner)"/>
     <arg name="seed" value="$(arg seed)"/>
+    <arg name="config" value="$(arg config)"/>
     <arg name="near_field_sphere_in_fov" value="true"/>
   </include>
 </launch>
