@@ -24,11 +24,14 @@ long long monotonicNs() {
 }
 
 // One XML-RPC call with a client of its own (ros::master::execute stops asking once this node
-// shuts down); the reply's value ([code, message, value] with code 1), or false.
-bool call(const std::string& host, int port, const char* method, XmlRpc::XmlRpcValue& value) {
+// shuts down), with the caller's name and `argument` (if not empty); the reply's value
+// ([code, message, value] with code 1), or false.
+bool call(const std::string& host, int port, const char* method, XmlRpc::XmlRpcValue& value,
+          const std::string& argument = "") {
   XmlRpc::XmlRpcClient client(host.c_str(), port, "/");
   XmlRpc::XmlRpcValue args, result;
   args[0] = ros::this_node::getName();
+  if (!argument.empty()) args[1] = argument;
   const bool ok = client.execute(method, args, result) && !client.isFault() &&
                   result.getType() == XmlRpc::XmlRpcValue::TypeArray && result.size() == 3 &&
                   result[0].getType() == XmlRpc::XmlRpcValue::TypeInt && static_cast<int>(result[0]) == 1;
@@ -92,16 +95,9 @@ void NodeWatch::look(Node& node, long long now_ns) {
     if (!callUri(node.uri, "getPid", value)) node.dead_ns = now_ns;
     return;
   }
-  XmlRpc::XmlRpcClient master(ros::master::getHost().c_str(), static_cast<int>(ros::master::getPort()), "/");
-  XmlRpc::XmlRpcValue args, result;
-  args[0] = ros::this_node::getName();
-  args[1] = node.name;
-  const bool known = master.execute("lookupNode", args, result) && !master.isFault() &&
-                     result.getType() == XmlRpc::XmlRpcValue::TypeArray && result.size() == 3 &&
-                     static_cast<int>(result[0]) == 1;
-  master.close();
-  if (!known) return;
-  node.uri = static_cast<std::string>(result[2]);
+  XmlRpc::XmlRpcValue uri;
+  if (!call(ros::master::getHost(), static_cast<int>(ros::master::getPort()), "lookupNode", uri, node.name)) return;
+  node.uri = static_cast<std::string>(uri);
   if (!callUri(node.uri, "getPid", value)) {
     node.dead_ns = now_ns;  // registered, but its address refuses: it has gone
   } else {

@@ -397,12 +397,7 @@ int DepthPyramidPlanner::firstCoveringPyramid(double x, double y, double z, Hold
 }
 
 bool DepthPyramidPlanner::pointInPyramids(double x, double y, double z) const {
-  return firstCoveringPyramid(x, y, z, [&](const PyramidPlanes& P) {
-           bool inside = z <= P.base;
-           for (int i = 0; i < 2 && inside; ++i)
-             inside = P.lr_x[i] * x + P.lr_z[i] * z >= P.offset && P.tb_y[i] * y + P.tb_z[i] * z >= P.offset;
-           return inside;
-         }) >= 0;
+  return firstCoveringPyramid(x, y, z, [&](const PyramidPlanes& P) { return pointInside(P, x, y, z); }) >= 0;
 }
 
 bool DepthPyramidPlanner::sectionInPyramids(const Quintics& q, double ta, double tb, bool may_build) {
@@ -452,11 +447,7 @@ bool DepthPyramidPlanner::endPointProvable(double x, double y, double z) const {
   if (cellOf(x, y, z, cu, cv) && z <= depth_[static_cast<std::size_t>(cv) * grid_w_ + cu] - params_.vehicle_radius_m)
     return true;
   if (!params_.local_near_field || !(near_field_depth_m_ < params_.near_field_max_depth_m)) return false;
-  const PyramidPlanes& P = local_fov_planes_;
-  if (z > P.base + kMarginM) return false;
-  for (int i = 0; i < 2; ++i)
-    if (P.lr_x[i] * x + P.lr_z[i] * z < P.offset - kMarginM || P.tb_y[i] * y + P.tb_z[i] * z < P.offset - kMarginM)
-      return false;
+  if (!pointInside(local_fov_planes_, x, y, z, kMarginM)) return false;
   return near_tiles_.pointClear(Eigen::Vector3d(x, y, z), params_.vehicle_radius_m - kMarginM);
 }
 

@@ -52,18 +52,19 @@ inline PyramidPlanes pyramidPlanes(const Eigen::Vector3d normals[4], double offs
   return p;
 }
 
+// The point (camera frame [m]) is inside the pyramid, with `slack_m` of tolerance on every face.
+inline bool pointInside(const PyramidPlanes& P, double x, double y, double z, double slack_m = 0.0) {
+  if (z > P.base + slack_m) return false;
+  for (int i = 0; i < 2; ++i)
+    if (P.lr_x[i] * x + P.lr_z[i] * z < P.offset - slack_m || P.tb_y[i] * y + P.tb_z[i] * z < P.offset - slack_m)
+      return false;
+  return true;
+}
+
 // Cheapest definite rejection: a section end point outside the pyramid (end points lie on the
 // curve, so this proves nothing can be gained from the hull).
 inline bool endPointsInside(const SectionHull& h, const PyramidPlanes& P) {
-  const double* x = h.b[0];
-  const double* y = h.b[1];
-  const double* z = h.b[2];
-  if (z[0] > P.base || z[5] > P.base) return false;
-  for (int i = 0; i < 2; ++i) {
-    if (P.lr_x[i] * x[0] + P.lr_z[i] * z[0] < P.offset || P.lr_x[i] * x[5] + P.lr_z[i] * z[5] < P.offset) return false;
-    if (P.tb_y[i] * y[0] + P.tb_z[i] * z[0] < P.offset || P.tb_y[i] * y[5] + P.tb_z[i] * z[5] < P.offset) return false;
-  }
-  return true;
+  return pointInside(P, h.b[0][0], h.b[1][0], h.b[2][0]) && pointInside(P, h.b[0][5], h.b[1][5], h.b[2][5]);
 }
 
 // Proves, for all s in [0, 1], that the curve is inside the pyramid, by the convex hull property
