@@ -1,7 +1,7 @@
 # IMU/GPS error-state Kalman filter (node `state_estimator`, core agri_fly::ImuGpsEstimatorParams;
 # docs/estimator.md). Only `origin` is required; every other key falls back to the value shown.
-# Noise figures default to the simulator's sensors (config/sensors.yaml), so the filter is matched
-# to the simulated IMU and GPS; change both together.
+# The IMU model follows the simulator's sensors file (imu.match_sensors) and the GPS noise defaults
+# to its figures, so the filter is matched to the simulated IMU and GPS.
 
 origin:                       # world (0,0,0): MUST equal the simulator's gps.origin
   latitude_deg: 37.7596
@@ -9,13 +9,18 @@ origin:                       # world (0,0,0): MUST equal the simulator's gps.or
   altitude_m: 100.0
 
 imu:
-  rate_hz: 500.0                          # the rate the per-sample noise figures refer to
-  accel_noise_stddev_mps2: 0.2            # white noise per sample
-  gyro_noise_stddev_radps: 0.1            # white noise per sample
-  accel_bias_random_walk_mps2_sqrts: 0.002
-  gyro_bias_random_walk_radps_sqrts: 0.0002
-  accel_bias_initial_stddev_mps2: 0.05    # prior on the turn-on bias
-  gyro_bias_initial_stddev_radps: 0.005
+  # true: the filter's IMU model is the simulated IMU's, read from the node's ~sensors_config (the
+  # simulator's sensors file, passed by vehicle.launch; default config/sensors.yaml) for whichever
+  # preset it selects: per-sample white noise density * sqrt(rate), bias instability folded into the
+  # bias random walk (docs/estimator.md). The figures below are then refused; set false to give them:
+  match_sensors: true
+  # rate_hz: 500.0                          # the rate the per-sample noise figures refer to
+  # accel_noise_stddev_mps2: 0.038371       # white noise per sample (BMI088 at 500 Hz)
+  # gyro_noise_stddev_radps: 0.0054627      # white noise per sample
+  # accel_bias_random_walk_mps2_sqrts: 1.0e-4
+  # gyro_bias_random_walk_radps_sqrts: 1.00937e-5
+  # accel_bias_initial_stddev_mps2: 0.05    # prior on the turn-on bias
+  # gyro_bias_initial_stddev_radps: 0.01745
 
 initialisation:
   # Align from a still IMU window (roll/pitch from gravity, gyro bias from the mean rate) and the

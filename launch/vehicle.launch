@@ -54,6 +54,7 @@
     <node if="$(arg estimator)" pkg="agri_fly" type="state_estimator" name="state_estimator" output="screen"
           required="$(arg sim_required)">
       <param name="config" value="$(arg estimator_config)"/>
+      <param name="sensors_config" value="$(arg sensors_config)"/>
       <rosparam if="$(eval arg('initial_position') != '')" param="initial_position_m" subst_value="true">$(arg initial_position)</rosparam>
       <param if="$(eval arg('initial_yaw') != '')" name="initial_yaw_rad" value="$(arg initial_yaw)"/>
       <param name="mission" value="$(arg mission)"/>
@@ -88,6 +89,7 @@
       <param name="controller/airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
       <param unless="$(arg estimator)" name="controller/odometry_topic" value="ground_truth/odometry"/>
       <param name="state_estimator/config" value="$(arg estimator_config)"/>
+      <param name="state_estimator/sensors_config" value="$(arg sensors_config)"/>
     </node>
   </group>
 

@@ -16,7 +16,7 @@ constexpr double kDegToRad = M_PI / 180.0;
 ConfigSchema estimatorSchema() {
   ConfigSchema origin, imu, init, gps, health, node;
   origin.number("latitude_deg").required().number("longitude_deg").required().number("altitude_m").required();
-  imu.number("rate_hz").number("accel_noise_stddev_mps2").number("gyro_noise_stddev_radps")
+  imu.boolean("match_sensors").number("rate_hz").number("accel_noise_stddev_mps2").number("gyro_noise_stddev_radps")
       .number("accel_bias_random_walk_mps2_sqrts").number("gyro_bias_random_walk_radps_sqrts")
       .number("accel_bias_initial_stddev_mps2").number("gyro_bias_initial_stddev_radps");
   init.number("static_duration_s").integer("fix_count").number("static_accel_rms_mps2").number("static_gyro_rms_radps")
@@ -36,6 +36,14 @@ ConfigSchema estimatorSchema() {
       .map("health", health).map("node", node);
   return s;
 }
+
+const char* const kImuFigureKeys[] = {"rate_hz",
+                                     "accel_noise_stddev_mps2",
+                                     "gyro_noise_stddev_radps",
+                                     "accel_bias_random_walk_mps2_sqrts",
+                                     "gyro_bias_random_walk_radps_sqrts",
+                                     "accel_bias_initial_stddev_mps2",
+                                     "gyro_bias_initial_stddev_radps"};
 
 /// An optional number that must be > 0 (or >= 0 when zero_ok).
 double positive(const YamlReader& r, const std::string& key, double fallback, bool zero_ok = false) {
@@ -60,6 +68,12 @@ ImuGpsEstimatorParams loadEstimatorParams(const YamlReader& r) {
   if (std::abs(p.origin.latitude_deg) > 89.0) r.fail("origin.latitude_deg", "must be within +-89 deg");
   if (std::abs(p.origin.longitude_deg) > 180.0) r.fail("origin.longitude_deg", "must be within +-180 deg");
 
+  if (matchesSensors(r))
+    for (const char* key : kImuFigureKeys)
+      if (r.has(std::string("imu.") + key))
+        r.fail(std::string("imu.") + key,
+               "given while imu.match_sensors is true (the figures then come from the sensors file); "
+               "remove it or set match_sensors: false");
   auto& f = p.filter;
   f.imu_rate_hz = positive(r, "imu.rate_hz", f.imu_rate_hz);
   f.accel_noise_stddev_mps2 = positive(r, "imu.accel_noise_stddev_mps2", f.accel_noise_stddev_mps2, true);
@@ -106,6 +120,23 @@ ImuGpsEstimatorParams loadEstimatorParams(const YamlReader& r) {
 
   throwIfInvalid(p.validate(), r.file(), r.prefix());
   return p;
+}
+
+bool matchesSensors(const YamlReader& root) { return root.getBool("imu.match_sensors", false); }
+
+void matchImuNoise(const ImuParams& imu, ImuGpsEstimatorParams& p) {
+  auto& f = p.filter;
+  f.imu_rate_hz = imu.rate_hz;
+  f.accel_noise_stddev_mps2 = imu.accelNoiseStddevPerSample();
+  f.gyro_noise_stddev_radps = imu.gyroNoiseStddevPerSample();
+  const double tau = imu.bias_instability_time_s;
+  f.accel_bias_random_walk_mps2_sqrts = std::sqrt(std::pow(imu.accel_bias_random_walk_mps2_sqrts, 2) +
+                                                  2.0 * std::pow(imu.accel_bias_instability_mps2, 2) / tau);
+  f.gyro_bias_random_walk_radps_sqrts = std::sqrt(std::pow(imu.gyro_bias_random_walk_radps_sqrts, 2) +
+                                                  2.0 * std::pow(imu.gyro_bias_instability_radps, 2) / tau);
+  p.accel_bias_initial_stddev_mps2 =
+      std::hypot(imu.accel_bias_initial_stddev_mps2, imu.accel_bias_instability_mps2);
+  p.gyro_bias_initial_stddev_radps = std::hypot(imu.gyro_bias_initial_stddev_radps, imu.gyro_bias_instability_radps);
 }
 
 ImuGpsEstimatorParams loadEstimatorParamsFile(const std::string& path) {

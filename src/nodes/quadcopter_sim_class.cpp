@@ -376,8 +376,8 @@ class QuadcopterSimNode::Impl {
       imu.orientation_covariance[0] = -1.0;  // no orientation estimate (REP 145)
       imu.angular_velocity = ros_conversions::toVector3(out.imu->angular_velocity_radps);
       imu.linear_acceleration = ros_conversions::toVector3(out.imu->specific_force_mps2);
-      const double g2 = config_.imu.gyro_noise_stddev_radps * config_.imu.gyro_noise_stddev_radps;
-      const double a2 = config_.imu.accel_noise_stddev_mps2 * config_.imu.accel_noise_stddev_mps2;
+      const double g2 = std::pow(config_.imu.gyroNoiseStddevPerSample(), 2);
+      const double a2 = std::pow(config_.imu.accelNoiseStddevPerSample(), 2);
       for (int i = 0; i < 3; ++i) {
         imu.angular_velocity_covariance[4 * i] = g2;
         imu.linear_acceleration_covariance[4 * i] = a2;

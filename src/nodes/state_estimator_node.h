@@ -29,9 +29,13 @@ struct EstimatorNodeConfig {
   bool gps_every_tick = true;
   double gps_rate_hz = 10.0;         ///< GPS ticks are the multiples of 1 / gps_rate_hz [s]
   double hold_timeout_wall_s = 0.25; ///< wall-clock cap on holding IMU for a fix that never comes
+  /// The sensors file the IMU model was matched to (estimator.yaml imu.match_sensors), else "".
+  std::string imu_source;
 };
 
-/// Reads the YAML file named by the private `config` parameter. Throws ConfigError.
+/// Reads the YAML file named by the private `config` parameter; with `imu.match_sensors: true`
+/// the IMU model comes from the private `sensors_config` (default: the package's
+/// config/sensors.yaml). Throws ConfigError.
 EstimatorNodeConfig loadNodeConfig(const ros::NodeHandle& pnh);
 
 /// Private param `config` (estimator.yaml, its `node` section for frames and the GPS hold) and the

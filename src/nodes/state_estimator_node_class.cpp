@@ -17,8 +17,10 @@
 #include <cstdint>
 #include <deque>
 
+#include "agri_fly/common/package_paths.h"
 #include "agri_fly/common/tick_clock.h"
 #include "agri_fly/estimation/estimator_config.h"
+#include "agri_fly/sensors/sensor_config.h"
 #include "ros_conversions.h"
 #include "start_pose_param.h"
 
@@ -30,6 +32,14 @@ EstimatorNodeConfig loadNodeConfig(const ros::NodeHandle& pnh) {
   const YamlReader root = YamlReader::fromFile(path);
   EstimatorNodeConfig c;
   c.estimator = loadEstimatorParams(root);
+  if (matchesSensors(root)) {
+    // A filter matched to the simulated IMU, whichever preset the simulator's sensors file selects.
+    std::string sensors_path;
+    pnh.param<std::string>("sensors_config", sensors_path, packageDataDir() + "/config/sensors.yaml");
+    matchImuNoise(loadSensorImu(YamlReader::fromFile(sensors_path)), c.estimator);
+    throwIfInvalid(c.estimator.validate(), sensors_path, "imu");
+    c.imu_source = sensors_path;
+  }
   // The estimate starts where the vehicle stands, whatever its heading (yaw is unobservable at rest).
   if (pnh.hasParam("mission") || pnh.hasParam("initial_position_m") || pnh.hasParam("initial_yaw_rad")) {
     const MissionStart start =
@@ -69,6 +79,10 @@ class StateEstimatorRos::Impl {
     ROS_INFO("state_estimator: origin %.7f, %.7f, %.2f m; gate %.1f sigma; GPS velocity %s", o.latitude_deg,
              o.longitude_deg, o.altitude_m, config_.estimator.gate_sigma,
              config_.estimator.use_gps_velocity ? "used" : "ignored");
+    const auto& f = config_.estimator.filter;
+    ROS_INFO("state_estimator: IMU model %s: %.4g m/s^2, %.4g rad/s per sample at %.0f Hz",
+             config_.imu_source.empty() ? "from the estimator file" : ("matched to " + config_.imu_source).c_str(),
+             f.accel_noise_stddev_mps2, f.gyro_noise_stddev_radps, f.imu_rate_hz);
   }
 
  private:

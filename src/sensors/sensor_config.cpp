@@ -2,17 +2,27 @@
 
 #include "agri_fly/common/config_schema.h"
 
+#include <algorithm>
+#include <string>
+#include <vector>
+
 namespace agri_fly {
 
 namespace {
-ConfigSchema imuSchema() {
+// The figures of one IMU (a preset, or the overrides in `imu`).
+ConfigSchema imuSchema(bool with_preset) {
   ConfigSchema s;
-  s.number("rate_hz", ConfigRange::positive()).number("accel_noise_stddev_mps2", ConfigRange::nonNegative())
-      .number("gyro_noise_stddev_radps", ConfigRange::nonNegative())
+  s.number("rate_hz", ConfigRange::positive())
+      .number("accel_noise_density_mps2_sqrthz", ConfigRange::nonNegative())
+      .number("gyro_noise_density_radps_sqrthz", ConfigRange::nonNegative())
       .number("accel_bias_initial_stddev_mps2", ConfigRange::nonNegative())
       .number("gyro_bias_initial_stddev_radps", ConfigRange::nonNegative())
       .number("accel_bias_random_walk_mps2_sqrts", ConfigRange::nonNegative())
-      .number("gyro_bias_random_walk_radps_sqrts", ConfigRange::nonNegative());
+      .number("gyro_bias_random_walk_radps_sqrts", ConfigRange::nonNegative())
+      .number("accel_bias_instability_mps2", ConfigRange::nonNegative())
+      .number("gyro_bias_instability_radps", ConfigRange::nonNegative())
+      .number("bias_instability_time_s", ConfigRange::positive());
+  if (with_preset) s.string("preset");
   return s;
 }
 
@@ -30,27 +40,57 @@ ConfigSchema gpsSchema() {
       .number("dropout_mean_duration_s", ConfigRange::positive()).mapList("dropouts", dropout).mapList("jumps", jump);
   return s;
 }
-}  // namespace
-
-SensorConfig loadSensorConfig(const YamlReader& r) {
-  ConfigSchema s;
-  s.map("imu", imuSchema()).required().map("gps", gpsSchema()).required();
-  s.check(r);
-  return SensorConfig{loadImuParams(r.child("imu")), loadGpsParams(r.child("gps"))};
-}
-
-ImuParams loadImuParams(const YamlReader& r) {
-  imuSchema().check(r);
-  ImuParams p;
+void readImuFigures(const YamlReader& r, ImuParams& p) {
   p.rate_hz = r.getDouble("rate_hz", p.rate_hz);
-  p.accel_noise_stddev_mps2 = r.getDouble("accel_noise_stddev_mps2", p.accel_noise_stddev_mps2);
-  p.gyro_noise_stddev_radps = r.getDouble("gyro_noise_stddev_radps", p.gyro_noise_stddev_radps);
+  p.accel_noise_density_mps2_sqrthz = r.getDouble("accel_noise_density_mps2_sqrthz", p.accel_noise_density_mps2_sqrthz);
+  p.gyro_noise_density_radps_sqrthz = r.getDouble("gyro_noise_density_radps_sqrthz", p.gyro_noise_density_radps_sqrthz);
   p.accel_bias_initial_stddev_mps2 = r.getDouble("accel_bias_initial_stddev_mps2", p.accel_bias_initial_stddev_mps2);
   p.gyro_bias_initial_stddev_radps = r.getDouble("gyro_bias_initial_stddev_radps", p.gyro_bias_initial_stddev_radps);
   p.accel_bias_random_walk_mps2_sqrts =
       r.getDouble("accel_bias_random_walk_mps2_sqrts", p.accel_bias_random_walk_mps2_sqrts);
   p.gyro_bias_random_walk_radps_sqrts =
       r.getDouble("gyro_bias_random_walk_radps_sqrts", p.gyro_bias_random_walk_radps_sqrts);
+  p.accel_bias_instability_mps2 = r.getDouble("accel_bias_instability_mps2", p.accel_bias_instability_mps2);
+  p.gyro_bias_instability_radps = r.getDouble("gyro_bias_instability_radps", p.gyro_bias_instability_radps);
+  p.bias_instability_time_s = r.getDouble("bias_instability_time_s", p.bias_instability_time_s);
+}
+}  // namespace
+
+SensorConfig loadSensorConfig(const YamlReader& r) {
+  ConfigSchema s;
+  s.map("imu", imuSchema(true)).required().map("gps", gpsSchema()).required().any("imu_presets");
+  s.check(r);
+  // Every preset is checked, not only the one selected: a typo in another is found now, not when
+  // someone switches to it.
+  if (r.has("imu_presets"))
+    for (const std::string& name : r.keys("imu_presets")) loadImuParams(r.child("imu_presets").child(name));
+  return SensorConfig{loadSensorImu(r), loadGpsParams(r.child("gps"))};
+}
+
+ImuParams loadSensorImu(const YamlReader& r) {
+  const YamlReader imu = r.child("imu");
+  imuSchema(true).check(imu);
+  ImuParams base;
+  if (imu.has("preset")) {
+    const std::string name = imu.getString("preset");
+    const std::vector<std::string> known = r.has("imu_presets") ? r.keys("imu_presets") : std::vector<std::string>();
+    if (std::find(known.begin(), known.end(), name) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      imu.fail("preset", "unknown preset '" + name + "' (imu_presets has: " + (list.empty() ? "none" : list) + ")");
+    }
+    base = loadImuParams(r.child("imu_presets").child(name));
+  }
+  ImuParams p = base;
+  readImuFigures(imu, p);
+  throwIfInvalid(p.validate(), imu.file(), imu.prefix());
+  return p;
+}
+
+ImuParams loadImuParams(const YamlReader& r, const ImuParams& base) {
+  imuSchema(false).check(r);
+  ImuParams p = base;
+  readImuFigures(r, p);
   throwIfInvalid(p.validate(), r.file(), r.prefix());
   return p;
 }

@@ -36,11 +36,12 @@ struct NavState {
 struct ErrorStateFilterParams {
   /// IMU rate the per-sample noise figures refer to [Hz]; converts them to noise densities so a
   /// step of any length gets the right process noise.
+  /// Defaults: matchImuNoise(ImuParams()) (estimator_config.h), the BMI088 at 500 Hz.
   double imu_rate_hz = 500.0;
-  double accel_noise_stddev_mps2 = 0.2;   ///< white noise per IMU sample
-  double gyro_noise_stddev_radps = 0.1;   ///< white noise per IMU sample
-  double accel_bias_random_walk_mps2_sqrts = 0.002;   ///< bias diffusion [m/s^2/sqrt(s)]
-  double gyro_bias_random_walk_radps_sqrts = 0.0002;  ///< bias diffusion [rad/s/sqrt(s)]
+  double accel_noise_stddev_mps2 = 0.038371;   ///< white noise per IMU sample
+  double gyro_noise_stddev_radps = 0.0054627;  ///< white noise per IMU sample
+  double accel_bias_random_walk_mps2_sqrts = 1.0e-4;     ///< bias diffusion [m/s^2/sqrt(s)]
+  double gyro_bias_random_walk_radps_sqrts = 1.00937e-5; ///< bias diffusion [rad/s/sqrt(s)]
 
   /// "" if usable, else the reason.
   std::string validate() const;

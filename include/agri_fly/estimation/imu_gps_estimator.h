@@ -41,8 +41,8 @@ struct ImuGpsEstimatorParams {
   double initial_position_stddev_m = 3.0;     ///< before alignment, on a moving start and on resets
   double initial_velocity_stddev_mps = 3.0;
   double initial_attitude_stddev_rad = 0.17453292519943295;  ///< tilt prior before the gravity alignment
-  double accel_bias_initial_stddev_mps2 = 0.05;
-  double gyro_bias_initial_stddev_radps = 0.005;
+  double accel_bias_initial_stddev_mps2 = 0.05;     ///< prior on the turn-on bias (matched: ImuParams())
+  double gyro_bias_initial_stddev_radps = 0.017450; ///< [rad/s]
   double static_velocity_stddev_mps = 0.02;  ///< zero-velocity pseudo-measurement at alignment
 
   // --- GPS ---

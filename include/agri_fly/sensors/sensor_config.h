@@ -11,10 +11,14 @@ struct SensorConfig {
   ImuParams imu;
   GpsParams gps;
 };
-/// Reads a sensors file: its `imu` and `gps` maps (both required), and nothing else. Validates.
+/// Reads a sensors file: its `imu` and `gps` maps (both required), the optional `imu_presets`,
+/// and nothing else. Validates.
 SensorConfig loadSensorConfig(const YamlReader& file);
-/// Reads the `imu` map (every key optional; defaults are ImuParams'). Validates.
-ImuParams loadImuParams(const YamlReader& imu);
+/// A sensors file's IMU: the section of `imu_presets` that `imu.preset` names (if it names one;
+/// unknown: ConfigError "imu.preset: unknown preset ..."), then the other keys of `imu` over it.
+ImuParams loadSensorImu(const YamlReader& file);
+/// Reads one map of IMU figures (every key optional) over `base`. Validates.
+ImuParams loadImuParams(const YamlReader& imu, const ImuParams& base = ImuParams());
 /// Reads the `gps` map (origin, noise, dropouts [{start_s, end_s}], jumps [{start_s, end_s, offset_m}]). Validates.
 GpsParams loadGpsParams(const YamlReader& gps);
 

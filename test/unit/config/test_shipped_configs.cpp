@@ -146,9 +146,16 @@ TEST_P(ShippedConfig, EveryMisspeltKeyIsRefusedNamingFileKeyAndSuggestion) {
   const fs::path dir = fs::temp_directory_path() / ("agri_fly_typo_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string copy = (dir / fs::path(source).filename()).string();
-  int checked = 0;
+  int checked = 0, data = 0;
   for (const std::string& path : paths) {
     const std::string key = lastKey(path);
+    // Preset names are data (any name a user gives a preset), not keys a schema knows; the keys
+    // inside each preset are checked like any other.
+    const std::string parent = path.substr(0, path.size() - key.size());
+    if (parent == "imu_presets." || parent == "effects_presets.") {
+      ++data;
+      continue;
+    }
     const std::string bad = typo(key);
     const std::string bad_path = path.substr(0, path.size() - key.size()) + bad;
     YAML::Emitter out;
@@ -160,7 +167,7 @@ TEST_P(ShippedConfig, EveryMisspeltKeyIsRefusedNamingFileKeyAndSuggestion) {
     ++checked;
   }
   fs::remove_all(dir);
-  EXPECT_EQ(checked, static_cast<int>(paths.size()));
+  EXPECT_EQ(checked + data, static_cast<int>(paths.size()));
 }
 
 INSTANTIATE_TEST_SUITE_P(AllFiles, ShippedConfig, ::testing::ValuesIn(shippedFiles()),

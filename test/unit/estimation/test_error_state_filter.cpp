@@ -114,6 +114,7 @@ TEST(ErrorStateFilter, CovarianceGrowthAtRestMatchesContinuousClosedForm) {
   // Only accelerometer white noise, level at rest: velocity variance q t and position variance
   // q t^3 / 3 per axis, q = sigma^2 / rate (the noise density squared).
   ErrorStateFilterParams params;
+  params.accel_noise_stddev_mps2 = 0.2;
   params.gyro_noise_stddev_radps = 0.0;
   params.accel_bias_random_walk_mps2_sqrts = 0.0;
   params.gyro_bias_random_walk_radps_sqrts = 0.0;

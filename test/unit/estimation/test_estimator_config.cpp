@@ -38,6 +38,39 @@ TEST(EstimatorConfig, ShippedFileLoadsAndMatchesTheDefaults) {
   EXPECT_TRUE(p.use_gps_velocity);  // shipped on: quadcopter_sim publishes gps/velocity
 }
 
+TEST(EstimatorConfig, DefaultsAreMatchedToTheDefaultImuAndTheShippedFileFollowsTheSensors) {
+  // The filter's defaults are the datasheet IMU's figures (ImuParams()) through matchImuNoise.
+  ImuGpsEstimatorParams matched;
+  matched.filter.imu_rate_hz = 1.0;  // overwritten
+  matchImuNoise(ImuParams(), matched);
+  const ImuGpsEstimatorParams d;
+  EXPECT_DOUBLE_EQ(matched.filter.imu_rate_hz, d.filter.imu_rate_hz);
+  EXPECT_NEAR(matched.filter.accel_noise_stddev_mps2, d.filter.accel_noise_stddev_mps2, 1e-4 * d.filter.accel_noise_stddev_mps2);
+  EXPECT_NEAR(matched.filter.gyro_noise_stddev_radps, d.filter.gyro_noise_stddev_radps, 1e-4 * d.filter.gyro_noise_stddev_radps);
+  EXPECT_NEAR(matched.filter.accel_bias_random_walk_mps2_sqrts, d.filter.accel_bias_random_walk_mps2_sqrts, 1e-9);
+  EXPECT_NEAR(matched.filter.gyro_bias_random_walk_radps_sqrts, d.filter.gyro_bias_random_walk_radps_sqrts, 1e-10);
+  EXPECT_NEAR(matched.accel_bias_initial_stddev_mps2, d.accel_bias_initial_stddev_mps2, 1e-6);
+  EXPECT_NEAR(matched.gyro_bias_initial_stddev_radps, d.gyro_bias_initial_stddev_radps, 1e-6);
+
+  // Per-sample white noise follows the rate; the bias instability adds 2 B^2 / tau of diffusion.
+  ImuParams imu;
+  imu.rate_hz = 200.0;
+  imu.gyro_noise_density_radps_sqrthz = 0.001;
+  imu.gyro_bias_random_walk_radps_sqrts = 3e-5;
+  imu.gyro_bias_instability_radps = 4e-4;
+  imu.bias_instability_time_s = 50.0;
+  matchImuNoise(imu, matched);
+  EXPECT_NEAR(matched.filter.gyro_noise_stddev_radps, 0.001 * std::sqrt(200.0), 1e-12);
+  EXPECT_NEAR(matched.filter.gyro_bias_random_walk_radps_sqrts, std::sqrt(9e-10 + 2 * 1.6e-7 / 50.0), 1e-12);
+
+  const YamlReader shipped = YamlReader::fromFile(std::string(AGRI_FLY_SOURCE_DIR) + "/config/estimator.yaml");
+  EXPECT_TRUE(matchesSensors(shipped));
+  EXPECT_NE(errorOf(kOrigin + "imu: {match_sensors: true, gyro_noise_stddev_radps: 0.1}\n")
+                .find("est.yaml: imu.gyro_noise_stddev_radps: given while imu.match_sensors is true"),
+            std::string::npos);
+  EXPECT_EQ(errorOf(kOrigin + "imu: {match_sensors: false, gyro_noise_stddev_radps: 0.1}\n"), "");
+}
+
 TEST(EstimatorConfig, OriginOnlyIsEnoughAndDegreesAreConverted) {
   const auto p = loadEstimatorParams(YamlReader::fromString(kOrigin + "initialisation: {initial_yaw_deg: 90}\n"));
   EXPECT_NEAR(p.initial_yaw_rad, M_PI / 2, 1e-12);

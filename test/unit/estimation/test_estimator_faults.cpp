@@ -141,9 +141,11 @@ TEST(ImuGpsEstimator, ConvergesFrom3mAnd10DegInitialError) {
     start.velocity_mps = t0.velocity_mps + rng.gaussian3(1.0).normalized();
     start.attitude = t0.attitude * quaternionExp(dtheta);
     ErrorStateCovariance p0 = ErrorStateCovariance::Zero();
-    const double d[5] = {3.0 * 3.0, 3.0 * 3.0, std::pow(10 * kDeg, 2), 0.05 * 0.05, 0.005 * 0.005};
-    for (int b = 0; b < 5; ++b) p0.block<3, 3>(3 * b, 3 * b) = Eigen::Matrix3d::Identity() * d[b];
     ImuGpsEstimatorParams params;
+    // The bias priors are the simulated IMU's turn-on spreads (the filter's defaults are matched).
+    const double d[5] = {3.0 * 3.0, 3.0 * 3.0, std::pow(10 * kDeg, 2), std::pow(params.accel_bias_initial_stddev_mps2, 2),
+                         std::pow(params.gyro_bias_initial_stddev_radps, 2)};
+    for (int b = 0; b < 5; ++b) p0.block<3, 3>(3 * b, 3 * b) = Eigen::Matrix3d::Identity() * d[b];
     ImuGpsEstimator estimator(params);
     estimator.initialize(-0.002, start, p0);
     double worst_late_position = 0, worst_late_tilt = 0, worst_late_yaw = 0;

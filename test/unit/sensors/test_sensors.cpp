@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include "agri_fly/sensors/gps_model.h"
 #include "agri_fly/sensors/imu_model.h"
@@ -22,23 +24,111 @@ struct RunningStats {
 };
 }  // namespace
 
-TEST(ImuModel, AtRestMeasuresGravityUpPlusBiasAndConfiguredNoise) {
-  ImuParams p;
-  p.accel_bias_random_walk_mps2_sqrts = 0.0;
-  p.gyro_bias_random_walk_radps_sqrts = 0.0;
-  ImuModel imu(p, 11);
-  RigidBodyState rest;
-  RunningStats accel, gyro;
-  for (int i = 0; i < 40000; ++i) {
-    const auto s = imu.measure(i * 0.002, rest, Eigen::Vector3d::Zero(), 0.002);
-    accel.add(s.specific_force_mps2 - imu.accelBias());
-    gyro.add(s.angular_velocity_radps - imu.gyroBias());
+/// Only white noise: no turn-on bias, random walk or bias instability.
+ImuParams whiteOnly(double rate_hz) {
+  ImuParams p;  // BMI088 densities
+  p.rate_hz = rate_hz;
+  p.accel_bias_initial_stddev_mps2 = p.gyro_bias_initial_stddev_radps = 0.0;
+  p.accel_bias_random_walk_mps2_sqrts = p.gyro_bias_random_walk_radps_sqrts = 0.0;
+  p.accel_bias_instability_mps2 = p.gyro_bias_instability_radps = 0.0;
+  return p;
+}
+
+/// Overlapping Allan variance of x (one axis, sample interval dt) at cluster time m * dt.
+double allanVariance(const std::vector<double>& x, int m) {
+  std::vector<double> cum(x.size() + 1, 0.0);
+  for (std::size_t i = 0; i < x.size(); ++i) cum[i + 1] = cum[i] + x[i];
+  double sum = 0.0;
+  int n = 0;
+  for (std::size_t k = 0; k + 2 * m <= x.size(); ++k, ++n) {
+    const double a = (cum[k + m] - cum[k]) / m, b = (cum[k + 2 * m] - cum[k + m]) / m;
+    sum += (b - a) * (b - a);
   }
-  // Sample statistics of 40k draws: mean within ~4 sigma/sqrt(n), stddev within 2 %.
-  EXPECT_LT((accel.mean() - Eigen::Vector3d(0, 0, kGravity)).norm(), 4 * 0.2 / std::sqrt(40000.0) * 1.8);
-  for (int a = 0; a < 3; ++a) {
-    EXPECT_NEAR(accel.stddev()[a], 0.2, 0.004);
-    EXPECT_NEAR(gyro.stddev()[a], 0.1, 0.002);
+  return sum / (2.0 * n);
+}
+
+TEST(ImuModel, AtRestMeasuresGravityUpPlusBiasAndPerSampleNoiseOfTheDensity) {
+  // Per-sample white noise of density N at rate r is N sqrt(r) (sigma_d = N / sqrt(dt)), at any rate.
+  for (double rate : {100.0, 500.0, 2000.0}) {
+    const ImuParams p = whiteOnly(rate);
+    ImuModel imu(p, 11);
+    RigidBodyState rest;
+    RunningStats accel, gyro;
+    const int n = 40000;
+    for (int i = 0; i < n; ++i) {
+      const auto s = imu.measure(i / rate, rest, Eigen::Vector3d::Zero(), 1.0 / rate);
+      accel.add(s.specific_force_mps2);
+      gyro.add(s.angular_velocity_radps);
+    }
+    const double sa = 1.716e-3 * std::sqrt(rate), sg = 2.443e-4 * std::sqrt(rate);
+    EXPECT_NEAR(p.accelNoiseStddevPerSample(), sa, 1e-12);
+    EXPECT_LT((accel.mean() - Eigen::Vector3d(0, 0, kGravity)).norm(), 4 * sa / std::sqrt(n) * 1.8) << rate;
+    // The stddev of a sample stddev of n draws is sigma / sqrt(2n) = 0.35 % here: 2 % is 5.6 of them.
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_NEAR(accel.stddev()[a], sa, 0.02 * sa) << rate;
+      EXPECT_NEAR(gyro.stddev()[a], sg, 0.02 * sg) << rate;
+    }
+  }
+}
+
+TEST(ImuModel, AllanDeviationOfAStaticDatasheetImuIsTheDensityAtAnyRate) {
+  // A static BMI088 (every error source on) for 300 s. At tau = 0.1 s and 1 s the white noise
+  // dominates: sigma_A(tau) = N / sqrt(tau), whatever the sample rate. The other terms are below
+  // 0.1 % of it there: random walk K sqrt(tau / 3), Gauss-Markov about B sqrt(tau / T_c).
+  for (double rate : {200.0, 1000.0}) {
+    ImuParams p;
+    p.rate_hz = rate;
+    ImuModel imu(p, 21);
+    const int n = static_cast<int>(300 * rate);
+    std::vector<std::vector<double>> accel(3, std::vector<double>(n)), gyro(3, std::vector<double>(n));
+    for (int i = 0; i < n; ++i) {
+      const auto s = imu.measure(i / rate, RigidBodyState(), Eigen::Vector3d::Zero(), 1.0 / rate);
+      for (int a = 0; a < 3; ++a) {
+        accel[a][i] = s.specific_force_mps2[a];
+        gyro[a][i] = s.angular_velocity_radps[a];
+      }
+    }
+    for (double tau : {0.1, 1.0}) {
+      const int m = static_cast<int>(std::lround(tau * rate));
+      double va = 0.0, vg = 0.0;  // averaged over the three axes
+      for (int a = 0; a < 3; ++a) {
+        va += allanVariance(accel[a], m) / 3.0;
+        vg += allanVariance(gyro[a], m) / 3.0;
+      }
+      // Relative error of an overlapping Allan deviation from T / tau = 300 clusters on three axes:
+      // about 1 / sqrt(2 * 300 * 3 * 1.5) = 2 %; 8 % is four of them.
+      EXPECT_NEAR(std::sqrt(va), p.accel_noise_density_mps2_sqrthz / std::sqrt(tau),
+                  0.08 * p.accel_noise_density_mps2_sqrthz / std::sqrt(tau)) << rate << " Hz, tau " << tau;
+      EXPECT_NEAR(std::sqrt(vg), p.gyro_noise_density_radps_sqrthz / std::sqrt(tau),
+                  0.08 * p.gyro_noise_density_radps_sqrthz / std::sqrt(tau)) << rate << " Hz, tau " << tau;
+    }
+  }
+}
+
+TEST(ImuModel, BiasInstabilityIsAStationaryGaussMarkovProcessAtAnyStep) {
+  // b' = phi b + sqrt(1 - phi^2) B n: variance B^2 at every time, correlation exp(-lag / tau).
+  for (double dt : {0.01, 0.001}) {
+    ImuParams p = whiteOnly(1.0 / dt);
+    p.gyro_bias_instability_radps = 0.01;
+    p.bias_instability_time_s = 2.0;
+    const double lag = 1.0;
+    double c00 = 0.0, c01 = 0.0, c11 = 0.0;
+    const int runs = 400;
+    for (int run = 0; run < runs; ++run) {
+      ImuModel imu(p, 3000 + run);
+      const Eigen::Vector3d b0 = imu.gyroBias();
+      for (int i = 0; i < static_cast<int>(std::lround(lag / dt)); ++i)
+        imu.measure(i * dt, RigidBodyState(), Eigen::Vector3d::Zero(), dt);
+      const Eigen::Vector3d b1 = imu.gyroBias();
+      c00 += b0.squaredNorm();
+      c01 += b0.dot(b1);
+      c11 += b1.squaredNorm();
+    }
+    const double n = 3.0 * runs;
+    // Sample variance of 1200 draws: relative stddev sqrt(2 / 1200) = 4 %; correlation: (1 - rho^2) / sqrt(n) = 0.018.
+    EXPECT_NEAR(std::sqrt(c00 / n), 0.01, 0.1 * 0.01) << dt;
+    EXPECT_NEAR(std::sqrt(c11 / n), 0.01, 0.1 * 0.01) << dt;
+    EXPECT_NEAR(c01 / std::sqrt(c00 * c11), std::exp(-lag / 2.0), 0.06) << dt;
   }
 }
 
@@ -51,19 +141,23 @@ TEST(ImuModel, SpecificForceRotatesIntoBody) {
   EXPECT_NEAR(specificForce(roll90, Eigen::Vector3d(0, 0, -kGravity)).norm(), 0.0, 1e-9);
 }
 
-TEST(ImuModel, BiasRandomWalkVarianceGrowsLinearly) {
-  ImuParams p;
-  p.accel_bias_initial_stddev_mps2 = 0.0;
-  p.accel_bias_random_walk_mps2_sqrts = 0.01;
-  const double T = 10.0, dt = 0.01;
-  RunningStats bias;
-  for (int run = 0; run < 400; ++run) {
-    ImuModel imu(p, 1000 + run);
-    for (double t = 0; t < T - 1e-9; t += dt) imu.measure(t, RigidBodyState(), Eigen::Vector3d::Zero(), dt);
-    bias.add(imu.accelBias());
+TEST(ImuModel, BiasRandomWalkVarianceGrowsLinearlyAtAnyStep) {
+  // K^2 T after T seconds, for a coarse and a fine step (sigma per step K sqrt(dt)).
+  for (double dt : {0.01, 0.001}) {
+    ImuParams p = whiteOnly(1.0 / dt);
+    p.accel_bias_random_walk_mps2_sqrts = 0.01;
+    const double T = 4.0;
+    RunningStats bias;
+    for (int run = 0; run < 300; ++run) {
+      ImuModel imu(p, 1000 + run);
+      for (int i = 0; i < static_cast<int>(std::lround(T / dt)); ++i)
+        imu.measure(i * dt, RigidBodyState(), Eigen::Vector3d::Zero(), dt);
+      bias.add(imu.accelBias());
+    }
+    const double expected = 0.01 * std::sqrt(T);  // stddev after T seconds
+    // 300 draws per axis: relative stddev of the sample stddev 4 %; 15 % is 3.7 of them.
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(bias.stddev()[a], expected, 0.15 * expected) << dt;
   }
-  const double expected = 0.01 * std::sqrt(T);  // stddev after T seconds
-  for (int a = 0; a < 3; ++a) EXPECT_NEAR(bias.stddev()[a], expected, 0.15 * expected);
 }
 
 TEST(ImuModel, SameSeedSameSequence) {
@@ -133,13 +227,13 @@ TEST(SensorConfig, LoadsAndRejectsBadValues) {
   const GpsParams gps = loadGpsParams(ok.child("gps"));
   EXPECT_DOUBLE_EQ(gps.origin.latitude_deg, 38.5);
   ASSERT_EQ(gps.dropouts.size(), 1u);
-  const auto bad = YamlReader::fromString("imu:\n  accel_noise_stddev_mps2: -1\n", "sensors.yaml");
+  const auto bad = YamlReader::fromString("imu:\n  accel_bias_initial_stddev_mps2: -1\n", "sensors.yaml");
   try {
     loadImuParams(bad.child("imu"));
     FAIL() << "negative noise accepted";
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.file(), "sensors.yaml");
-    EXPECT_EQ(e.key(), "imu.accel_noise_stddev_mps2");
+    EXPECT_EQ(e.key(), "imu.accel_bias_initial_stddev_mps2");
     EXPECT_EQ(e.reason(), "must be >= 0 m/s^2, got -1");
   }
   const auto nan_key = YamlReader::fromString("gps:\n  rate_hz: abc\n", "sensors.yaml");
@@ -149,4 +243,58 @@ TEST(SensorConfig, LoadsAndRejectsBadValues) {
   } catch (const ConfigError& e) {
     EXPECT_EQ(e.key(), "gps.rate_hz");
   }
+}
+
+namespace {
+const char* kGps = "gps: {rate_hz: 10}\n";
+const char* kPresets =
+    "imu_presets:\n"
+    "  fast: {accel_noise_density_mps2_sqrthz: 0.001, gyro_noise_density_radps_sqrthz: 0.0001}\n"
+    "  degraded: {accel_noise_density_mps2_sqrthz: 8.944e-3, gyro_noise_density_radps_sqrthz: 4.472e-3}\n";
+std::string sensorsError(const std::string& yaml) {
+  try {
+    loadSensorConfig(YamlReader::fromString(yaml, "sensors.yaml"));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(SensorConfig, ImuPresetIsSelectedAndOverriddenByName) {
+  const auto c = loadSensorConfig(
+      YamlReader::fromString(std::string("imu: {preset: degraded, rate_hz: 500}\n") + kGps + kPresets, "sensors.yaml"));
+  // The old per-sample figures at 500 Hz.
+  EXPECT_NEAR(c.imu.accelNoiseStddevPerSample(), 0.2, 1e-4);
+  EXPECT_NEAR(c.imu.gyroNoiseStddevPerSample(), 0.1, 1e-4);
+  EXPECT_DOUBLE_EQ(c.imu.gyro_bias_instability_radps, ImuParams().gyro_bias_instability_radps);  // not in the preset
+  const auto o = loadSensorConfig(YamlReader::fromString(
+      std::string("imu: {preset: fast, gyro_noise_density_radps_sqrthz: 0.0003}\n") + kGps + kPresets, "s.yaml"));
+  EXPECT_DOUBLE_EQ(o.imu.accel_noise_density_mps2_sqrthz, 0.001);
+  EXPECT_DOUBLE_EQ(o.imu.gyro_noise_density_radps_sqrthz, 0.0003);
+  EXPECT_EQ(sensorsError(std::string("imu: {preset: bmi08}\n") + kGps + kPresets),
+            "sensors.yaml: imu.preset: unknown preset 'bmi08' (imu_presets has: fast, degraded)");
+  EXPECT_EQ(sensorsError(std::string("imu: {preset: fast}\n") + kGps),
+            "sensors.yaml: imu.preset: unknown preset 'fast' (imu_presets has: none)");
+  EXPECT_NE(sensorsError(std::string("imu: {preset: fast}\n") + kGps +
+                         "imu_presets:\n  fast: {gyro_noise_density_radps_sqrthz: -1}\n")
+                .find("sensors.yaml: imu_presets.fast.gyro_noise_density_radps_sqrthz: must be >= 0"),
+            std::string::npos);
+  EXPECT_NE(sensorsError(std::string("imu: {accel_noise_stddev_mps2: 0.2}\n") + kGps).find("imu.accel_noise_stddev_mps2"),
+            std::string::npos);
+}
+
+TEST(SensorConfig, ShippedFileDefaultsToTheBmi088AndHasTheDegradedPreset) {
+  const std::string path = std::string(AGRI_FLY_SOURCE_DIR) + "/config/sensors.yaml";
+  const auto file = YamlReader::fromFile(path);
+  const ImuParams shipped = loadSensorConfig(file).imu, d;
+  EXPECT_EQ(file.getString("imu.preset"), "bmi088");
+  EXPECT_DOUBLE_EQ(shipped.accel_noise_density_mps2_sqrthz, d.accel_noise_density_mps2_sqrthz);
+  EXPECT_DOUBLE_EQ(shipped.gyro_noise_density_radps_sqrthz, d.gyro_noise_density_radps_sqrthz);
+  EXPECT_DOUBLE_EQ(shipped.gyro_bias_instability_radps, d.gyro_bias_instability_radps);
+  EXPECT_DOUBLE_EQ(shipped.gyro_bias_random_walk_radps_sqrts, d.gyro_bias_random_walk_radps_sqrts);
+  const ImuParams old = loadImuParams(file.child("imu_presets").child("degraded"));
+  EXPECT_NEAR(old.accelNoiseStddevPerSample(), 0.2, 1e-4);
+  EXPECT_NEAR(old.gyroNoiseStddevPerSample(), 0.1, 1e-4);
+  EXPECT_DOUBLE_EQ(old.accel_bias_random_walk_mps2_sqrts, 0.002);
 }
