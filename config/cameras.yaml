@@ -28,6 +28,18 @@ renderer:
     - {from_distance_m: 16.0, leaf_keep_fraction: 0.1}
   llvmpipe_threads: 2                # LP_NUM_THREADS when unset
 
+# Sensor-effect presets (SensorEffectsParams; every key 0 = off). Sources and rules: docs/sensors.md.
+effects_presets:
+  ground_truth: {}                   # the render as it is
+  d455:                              # Intel RealSense D455 stereo depth at this camera's resolution
+    depth_stereo_baseline_m: 0.095   # 95 mm baseline (D455 datasheet)
+    depth_subpixel_rms_px: 0.08      # subpixel RMS: sigma_z = z^2 * 0.08 / (fx * 0.095)
+    depth_min_structure_px: 3        # narrower than 3 px: not matched, the background shows (assumed)
+    depth_min_range_m: 0.52          # Min-Z ~52 cm at 1280x720 (D455 datasheet); nearer -> -inf
+    depth_max_range_m: 6.0           # end of the ideal range 0.6-6 m; beyond -> +inf (no return)
+    depth_edge_hole_probability: 0.3 # holes at depth discontinuities (assumed)
+    depth_edge_relative_step: 0.05
+
 cameras:
   # D455-like depth camera with aligned RGB; the planner's input (launch remaps camera/* -> front/*).
   - name: front
@@ -43,16 +55,10 @@ cameras:
     rgb: true
     depth: true
     instance: true
-    # All zero = ground truth. RealSense-like values: depth_noise_sigma_at_1m_m: 0.003,
-    # depth_edge_hole_probability: 0.3, depth_blur_sigma_px: 0.7, rgb_noise_sigma: 2, rgb_blur_sigma_px: 0.6
+    # Sensor effects: a preset of effects_presets, keys given here override it. ground_truth: perfect
+    # depth; d455: the RealSense D455 model (docs/sensors.md). The missions take depth_preset:=d455.
     effects:
-      depth_noise_sigma_const_m: 0.0
-      depth_noise_sigma_at_1m_m: 0.0
-      depth_edge_hole_probability: 0.0
-      depth_edge_relative_step: 0.05
-      depth_blur_sigma_px: 0.0
-      rgb_noise_sigma: 0.0
-      rgb_blur_sigma_px: 0.0
+      preset: ground_truth
 
   # Data-collection cameras yawed +-90 deg (the paper saves side images every 0.3 s).
   - name: left

@@ -14,6 +14,7 @@
   <arg name="lidar" default="false" doc="a spinning LiDAR on lidar/points (docs/lidar.md)"/>
   <arg name="wind_speed_mps" default="" doc="mean wind at the canopy top [m/s] (docs/wind.md)"/>
   <arg name="wind_direction_deg" default="" doc="toward which it blows, counter-clockwise from world +x [deg]"/>
+  <arg name="depth_preset" default="" doc="navigation depth camera effects preset (d455; empty: as config/cameras.yaml)"/>
   <include file="$(find agri_fly)/launch/orchard_mission.launch">
     <arg name="scene" value="greenhouse"/>
     <arg name="mission" value="$(find agri_fly)/config/missions/greenhouse_aisle.json"/>
@@ -29,5 +30,6 @@
     <arg name="lidar" value="$(arg lidar)"/>
     <arg name="wind_speed_mps" value="$(arg wind_speed_mps)"/>
     <arg name="wind_direction_deg" value="$(arg wind_direction_deg)"/>
+    <arg name="depth_preset" value="$(arg depth_preset)"/>
   </include>
 </launch>

@@ -26,6 +26,7 @@
   <arg name="nodelets" default="true" doc="sim, estimator and controller in one nodelet thread (false: separate processes, the same flight, slower)"/>
   <arg name="airframe" default="large_quad"/>
   <arg name="cameras_config" default="$(find agri_fly)/config/cameras.yaml"/>
+  <arg name="depth_preset" default="" doc="sensor effects of the navigation depth camera from cameras_config's effects_presets (ground_truth, d455); empty: as cameras_config says"/>
   <arg name="sim_config" default="$(find agri_fly)/config/sim.yaml"/>
   <arg name="sensors_config" default="$(find agri_fly)/config/sensors.yaml"/>
   <arg name="collect_data" default="true" doc="the side cameras write an annotated dataset into run_dir/dataset"/>
@@ -81,6 +82,7 @@
 
   <node pkg="agri_fly" type="renderer" name="renderer" output="screen" required="true">
     <param name="config" value="$(arg cameras_config)"/>
+    <param name="depth_preset" value="$(arg depth_preset)"/>
     <param name="scene" value="$(arg scene)"/>
     <param name="dataset_dir" value="$(arg run_dir)/dataset" if="$(arg collect_data)"/>
     <rosparam param="cameras" subst_value="true">$(arg cameras)</rosparam>

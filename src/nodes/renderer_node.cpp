@@ -75,7 +75,15 @@ NodeSettings loadSettings(const ros::NodeHandle& pnh) {
   s.config = loadRendererConfig(YamlReader::fromFile(s.config_path));
   // The simulator waits for the depth camera's frames at the contract's rate: a camera config
   // that disagrees would hang the mission, so it stops here.
-  checkRendererTiming(s.config, ros_conversions::loadTimingContractParam(), s.config_path);
+  const TimingContract timing = ros_conversions::loadTimingContractParam();
+  checkRendererTiming(s.config, timing, s.config_path);
+  // ~depth_preset: the navigation depth camera's sensor effects from a preset of the cameras
+  // config (the missions' depth_preset:= argument), e.g. d455; "" keeps what the file says.
+  const std::string depth_preset = pnh.param<std::string>("depth_preset", "");
+  if (!depth_preset.empty()) {
+    const std::string why = selectEffectsPreset(&s.config, timing.depth_camera, depth_preset);
+    if (!why.empty()) throw ConfigError("ROS parameter server", pnh.resolveName("depth_preset"), why + " in " + s.config_path);
+  }
   pnh.param<std::string>("scene", s.scene, "almond_orchard");
   s.scenes_dir = packageDataPath("scenes", pnh.param<std::string>("scenes_dir", ""));
   s.models_dir = packageDataPath("models", pnh.param<std::string>("models_dir", ""));
@@ -168,7 +176,8 @@ class RendererNode {
       rates_.push_back(c.rate_hz);
       ROS_INFO("renderer: camera '%s' %dx%d, %.1f deg HFOV, %.3f Hz, frame %s%s", name.c_str(), c.intrinsics.width_px,
                c.intrinsics.height_px, c.intrinsics.horizontalFovDeg(), c.rate_hz, c.opticalFrame().c_str(),
-               c.effects.any() ? ", sensor effects on" : "");
+               c.effects.any() ? (", sensor effects " + (c.effects_preset.empty() ? std::string("on") : c.effects_preset)).c_str()
+                               : "");
     }
     if (!s_.dataset_dir.empty()) {
       DatasetWriterParams params;

@@ -1,6 +1,7 @@
 #include "agri_fly/render/camera_config.h"
 
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -50,10 +51,15 @@ std::string RendererConfig::validate() const {
 
 namespace {
 
-SensorEffectsParams loadEffects(const YamlReader& y) {
-  SensorEffectsParams e;
+// The keys of an effects map over `e` (a preset's figures or the defaults).
+SensorEffectsParams readEffects(const YamlReader& y, SensorEffectsParams e) {
   e.depth_noise_sigma_const_m = y.getDouble("depth_noise_sigma_const_m", e.depth_noise_sigma_const_m);
   e.depth_noise_sigma_at_1m_m = y.getDouble("depth_noise_sigma_at_1m_m", e.depth_noise_sigma_at_1m_m);
+  e.depth_stereo_baseline_m = y.getDouble("depth_stereo_baseline_m", e.depth_stereo_baseline_m);
+  e.depth_subpixel_rms_px = y.getDouble("depth_subpixel_rms_px", e.depth_subpixel_rms_px);
+  e.depth_min_structure_px = y.getDouble("depth_min_structure_px", e.depth_min_structure_px);
+  e.depth_min_range_m = y.getDouble("depth_min_range_m", e.depth_min_range_m);
+  e.depth_max_range_m = y.getDouble("depth_max_range_m", e.depth_max_range_m);
   e.depth_edge_hole_probability = y.getDouble("depth_edge_hole_probability", e.depth_edge_hole_probability);
   e.depth_edge_relative_step = y.getDouble("depth_edge_relative_step", e.depth_edge_relative_step);
   e.depth_blur_sigma_px = y.getDouble("depth_blur_sigma_px", e.depth_blur_sigma_px);
@@ -63,7 +69,27 @@ SensorEffectsParams loadEffects(const YamlReader& y) {
   return e;
 }
 
-CameraConfig loadCamera(const YamlReader& y) {
+std::string presetNames(const std::map<std::string, SensorEffectsParams>& presets) {
+  std::string names;
+  for (const auto& kv : presets) names += (names.empty() ? "" : ", ") + kv.first;
+  return names.empty() ? "none" : names;
+}
+
+// A camera's `effects`: the preset it names (if any), then its own keys over it.
+SensorEffectsParams loadEffects(const YamlReader& y, const std::map<std::string, SensorEffectsParams>& presets,
+                                std::string* preset_name) {
+  SensorEffectsParams base;
+  if (y.has("preset")) {
+    *preset_name = y.getString("preset");
+    const auto it = presets.find(*preset_name);
+    if (it == presets.end())
+      y.fail("preset", "unknown preset '" + *preset_name + "' (effects_presets has: " + presetNames(presets) + ")");
+    base = it->second;
+  }
+  return readEffects(y, base);
+}
+
+CameraConfig loadCamera(const YamlReader& y, const std::map<std::string, SensorEffectsParams>& presets) {
   CameraConfig c;
   PinholeCameraParams& k = c.intrinsics;
   k.name = y.getString("name");
@@ -106,7 +132,7 @@ CameraConfig loadCamera(const YamlReader& y) {
   c.instance = y.getBool("instance", c.instance);
   c.dataset = y.getBool("dataset", c.dataset);
   c.full_detail = y.getBool("full_detail", c.dataset);
-  if (y.has("effects")) c.effects = loadEffects(y.child("effects"));
+  if (y.has("effects")) c.effects = loadEffects(y.child("effects"), presets, &c.effects_preset);
   throwIfInvalid(c.validate(), y.file(), y.prefix());
   return c;
 }
@@ -114,12 +140,22 @@ CameraConfig loadCamera(const YamlReader& y) {
 }  // namespace
 
 namespace {
-// Names and types (and the ranges no validate() covers); cross-key rules stay in the loaders.
-ConfigSchema camerasSchema() {
+// An effects map without a preset of its own (a preset, or a camera's effects before `preset`).
+ConfigSchema effectsPresetSchema() {
   ConfigSchema effects;
   effects.number("depth_noise_sigma_const_m").number("depth_noise_sigma_at_1m_m").number("depth_edge_hole_probability")
       .number("depth_edge_relative_step").number("depth_blur_sigma_px").number("rgb_noise_sigma")
-      .number("rgb_blur_sigma_px");
+      .number("rgb_blur_sigma_px").number("depth_stereo_baseline_m").number("depth_subpixel_rms_px")
+      .number("depth_min_structure_px").number("depth_min_range_m").number("depth_max_range_m");
+  return effects;
+}
+
+// Names and types (and the ranges no validate() covers); cross-key rules stay in the loaders.
+ConfigSchema camerasSchema() {
+  ConfigSchema effects = effectsPresetSchema();
+  effects.string("preset");
+  ConfigSchema presets;  // names are data; each is checked against effectsPresetSchema by the loader
+  presets.openKeys();
   ConfigSchema camera;
   camera.string("name").required().number("rate_hz", ConfigRange::positive()).required()
       .integer("width_px", ConfigRange::positive()).required().integer("height_px", ConfigRange::positive()).required()
@@ -138,9 +174,10 @@ ConfigSchema camerasSchema() {
   ConfigSchema dataset;
   dataset.strings("annotate");
   s.number("tick_s", ConfigRange::positive()).integer("seed", ConfigRange::nonNegative()).map("renderer", renderer)
-      .map("dataset", dataset).mapList("cameras", camera).required();
+      .map("dataset", dataset).mapList("cameras", camera).required().map("effects_presets", presets);
   return s;
 }
+
 }  // namespace
 
 RendererConfig loadRendererConfig(const YamlReader& y) {
@@ -197,10 +234,17 @@ RendererConfig loadRendererConfig(const YamlReader& y) {
       cfg.dataset_annotate.push_back(what);
     }
   }
+  if (y.has("effects_presets")) {
+    for (const std::string& name : y.keys("effects_presets")) {
+      const YamlReader preset = y.child("effects_presets").child(name);
+      effectsPresetSchema().check(preset);
+      cfg.effects_presets[name] = readEffects(preset, SensorEffectsParams());
+    }
+  }
   const std::vector<YamlReader> cams = y.sequence("cameras");
   if (cams.empty()) y.fail("cameras", "needs at least one camera");
   for (const auto& c : cams) {
-    cfg.cameras.push_back(loadCamera(c));
+    cfg.cameras.push_back(loadCamera(c, cfg.effects_presets));
     for (std::size_t i = 0; i + 1 < cfg.cameras.size(); ++i) {
       if (cfg.cameras[i].intrinsics.name == cfg.cameras.back().intrinsics.name) {
         c.fail("name", "duplicate camera name '" + cfg.cameras.back().intrinsics.name + "'");
@@ -209,6 +253,19 @@ RendererConfig loadRendererConfig(const YamlReader& y) {
   }
   throwIfInvalid(cfg.validate(), y.file());
   return cfg;
+}
+
+std::string selectEffectsPreset(RendererConfig* config, const std::string& camera, const std::string& preset) {
+  const auto it = config->effects_presets.find(preset);
+  if (it == config->effects_presets.end())
+    return "unknown preset '" + preset + "' (effects_presets has: " + presetNames(config->effects_presets) + ")";
+  for (CameraConfig& c : config->cameras) {
+    if (c.intrinsics.name != camera) continue;
+    c.effects = it->second;
+    c.effects_preset = preset;
+    return "";
+  }
+  return "no camera '" + camera + "'";
 }
 
 std::uint64_t frameNoiseSeed(std::uint64_t config_seed, std::size_t camera_index, std::int64_t tick) {

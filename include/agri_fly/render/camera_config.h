@@ -3,6 +3,7 @@
 // outputs and sensor effects per camera, plus the renderer's lighting and culling options.
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@ struct CameraConfig {
   /// Draw every chunk at full detail (no LOD): exact labels at a higher cost. Default: = dataset.
   bool full_detail = false;
   SensorEffectsParams effects;
+  std::string effects_preset;            ///< the effects preset the effects start from ("" = none)
 
   /// base_T_optical.
   Eigen::Isometry3d baseToOptical() const { return mountToOptical(position_m, rpy_rad); }
@@ -39,6 +41,8 @@ struct RendererConfig {
   std::uint64_t seed = 1;                ///< sensor-effect noise seed (per camera and tick streams are derived)
   RendererParams renderer;
   std::vector<CameraConfig> cameras;
+  /// `effects_presets`: named sensor-effect sets a camera's `effects: {preset: NAME}` starts from.
+  std::map<std::string, SensorEffectsParams> effects_presets;
   /// `dataset.annotate`: what dataset frames annotate, of fruit, trunk, branch, leaf (leaf and
   /// branch masks are most of a canopy frame's annotation bytes).
   std::vector<std::string> dataset_annotate = {"fruit", "trunk"};
@@ -50,6 +54,10 @@ struct RendererConfig {
 /// Reads the `cameras.yaml` layout (see config/cameras.yaml). Throws ConfigError naming the file
 /// and key of a missing or bad value (zero resolution, FOV >= 180 deg, duplicate names, ...).
 RendererConfig loadRendererConfig(const YamlReader& yaml);
+
+/// Gives camera `camera` the effects of preset `preset` (its own keys are dropped). "" on
+/// success, else the reason (unknown preset, listing the known ones; no such camera).
+std::string selectEffectsPreset(RendererConfig* config, const std::string& camera, const std::string& preset);
 
 struct TimingContract;
 /// Throws ConfigError naming `file` (the cameras config) and the timing contract's file unless

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "agri_fly/common/tick_clock.h"
 #include "agri_fly/common/timing_contract.h"
@@ -60,6 +61,32 @@ TEST(CameraConfig, ShippedFileLoadsWithTheD455LikeFrontCamera) {
   int frames = 0;
   for (std::int64_t tick = 0; tick < clock.toTick(1.0); ++tick) frames += clock.fires(front->rate_hz, tick);
   EXPECT_EQ(frames, 30);
+}
+
+TEST(CameraConfig, EffectsPresetsAreSelectedPerCameraAndOverriddenByName) {
+  const std::string presets = "effects_presets:\n  noisy: {depth_noise_sigma_at_1m_m: 0.01, rgb_noise_sigma: 2}\n";
+  const RendererConfig cfg = loadRendererConfig(YamlReader::fromString(
+      presets + replaced("hfov_deg: 87", "hfov_deg: 87\n    effects: {preset: noisy, rgb_noise_sigma: 0}"), "c.yaml"));
+  EXPECT_DOUBLE_EQ(cfg.cameras[0].effects.depth_noise_sigma_at_1m_m, 0.01);
+  EXPECT_DOUBLE_EQ(cfg.cameras[0].effects.rgb_noise_sigma, 0.0);
+  EXPECT_EQ(cfg.cameras[0].effects_preset, "noisy");
+  EXPECT_EQ(errorOf(presets + replaced("hfov_deg: 87", "hfov_deg: 87\n    effects: {preset: d455}")),
+            "cams.yaml: cameras[0].effects.preset: unknown preset 'd455' (effects_presets has: noisy)");
+  EXPECT_NE(errorOf("effects_presets:\n  bad: {depth_subpixel_rms_px: 0.1}\n" + std::string(kMinimal))
+                .find("cams.yaml: effects_presets.bad: depth_subpixel_rms_px needs depth_stereo_baseline_m > 0"),
+            std::string::npos);
+
+  // The shipped file: the navigation camera is ground truth, d455 is there to select (the
+  // renderer's ~depth_preset does it for the timing contract's depth camera).
+  RendererConfig shipped =
+      loadRendererConfig(YamlReader::fromFile(std::string(AGRI_FLY_SOURCE_DIR) + "/config/cameras.yaml"));
+  EXPECT_EQ(shipped.find("front")->effects_preset, "ground_truth");
+  EXPECT_FALSE(shipped.find("front")->effects.any());
+  EXPECT_EQ(selectEffectsPreset(&shipped, "front", "d455"), "");
+  EXPECT_DOUBLE_EQ(shipped.find("front")->effects.depth_stereo_baseline_m, 0.095);
+  EXPECT_EQ(shipped.find("front")->effects_preset, "d455");
+  EXPECT_EQ(selectEffectsPreset(&shipped, "front", "d435"), "unknown preset 'd435' (effects_presets has: d455, ground_truth)");
+  EXPECT_EQ(selectEffectsPreset(&shipped, "rear", "d455"), "no camera 'rear'");
 }
 
 TEST(CameraConfig, BadInputNamesTheFileAndKey) {

@@ -2,8 +2,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <string>
+#include <vector>
 
+#include "agri_fly/common/yaml_reader.h"
+#include "agri_fly/render/camera_config.h"
 #include "agri_fly/render/camera_model.h"
 #include "agri_fly/render/osmesa_renderer.h"
 #include "agri_fly/render/sensor_effects.h"
@@ -157,6 +162,137 @@ TEST(SensorEffects, NoEffectsLeavesTheFrameBitIdenticalAndNoisePastFarIsNoReturn
     }
   }
   EXPECT_GT(beyond, 100);  // about half of 400 pixels are pushed beyond 10 m
+}
+
+/// The shipped `d455` preset and front camera (640x480, 87 deg: fx = 337 px).
+struct D455 {
+  SensorEffectsParams effects;
+  PinholeCameraParams camera;
+  D455() {
+    const RendererConfig cfg =
+        loadRendererConfig(YamlReader::fromFile(std::string(AGRI_FLY_SOURCE_DIR) + "/config/cameras.yaml"));
+    effects = cfg.effects_presets.at("d455");
+    camera = cfg.find("front")->intrinsics;
+  }
+  /// The white paper's formula, the independent truth: z^2 * subpixel / (fx * baseline).
+  double sigma(double z) const { return z * z * 0.08 / (camera.fx_px * 0.095); }
+};
+
+TEST(StereoDepth, D455ErrorOnAPlaneMatchesZSquaredSubpixelOverFocalTimesBaseline) {
+  // A fronto-parallel plane filling the image at 1..6 m: the mean error is ~0 and its standard
+  // deviation is the formula's, with fx of this camera's resolution. The range limit is lifted for
+  // the statistics (6 m is the preset's limit: half of the pixels would be pushed beyond it).
+  D455 d;
+  d.effects.depth_max_range_m = 0.0;
+  EXPECT_NEAR(d.camera.fx_px, 320.0 / std::tan(43.5 * M_PI / 180.0), 1e-6);
+  for (double z : {1.0, 2.0, 3.0, 4.0, 5.0, 6.0}) {
+    RenderedFrame f = flatFrame(d.camera.width_px, d.camera.height_px, static_cast<float>(z), 128);
+    applySensorEffects(d.effects, d.camera, 11, &f);
+    std::vector<double> err;
+    int left_band = 0;
+    for (int v = 0; v < f.height_px; ++v)
+      for (int u = 0; u < f.width_px; ++u) {
+        const float m = f.depth_m[f.index(u, v)];
+        if (std::isfinite(m)) err.push_back(m - z);
+        if (v == 0 && std::isnan(m)) ++left_band;
+      }
+    // The left columns whose match lies outside the right image: disparity fx b / z pixels wide
+    // (plus the random holes next to them, at most the one edge column).
+    const double disparity = d.camera.fx_px * 0.095 / z;
+    EXPECT_GE(left_band, static_cast<int>(std::floor(disparity)) - 1) << z;
+    EXPECT_LE(left_band, static_cast<int>(std::ceil(disparity)) + 1) << z;
+    ASSERT_GT(err.size(), 250000u);
+    double mean, sd;
+    meanStd(err, &mean, &sd);
+    // ~290k samples: the sample stddev is within 0.15 % of sigma (1 sigma), the mean within 0.2 %.
+    EXPECT_NEAR(sd, d.sigma(z), 0.01 * d.sigma(z)) << "z " << z;
+    EXPECT_NEAR(mean, 0.0, 0.02 * d.sigma(z)) << "z " << z;
+  }
+}
+
+/// A background plane at 5 m with one vertical bar at `z_bar`, `width_px` wide from column u0.
+RenderedFrame barFrame(const PinholeCameraParams& cam, int u0, int width_px, float z_bar) {
+  RenderedFrame f = flatFrame(cam.width_px, cam.height_px, 5.0f, 90);
+  for (int v = 0; v < f.height_px; ++v)
+    for (int u = u0; u < u0 + width_px; ++u) f.depth_m[f.index(u, v)] = z_bar;
+  return f;
+}
+
+TEST(StereoDepth, A1cmTwigAt4mVanishesWhileA5cmBranchStays) {
+  D455 d;
+  // Projected widths at 4 m: 1 cm -> 0.84 px (drawn as 1 px), 5 cm -> 4.2 px (drawn as 4 px).
+  const int twig_px = std::max(1, static_cast<int>(std::lround(d.camera.fx_px * 0.01 / 4.0)));
+  const int branch_px = static_cast<int>(std::lround(d.camera.fx_px * 0.05 / 4.0));
+  ASSERT_EQ(twig_px, 1);
+  ASSERT_EQ(branch_px, 4);
+  const int u0 = 320;
+  auto near4m = [&](const RenderedFrame& f, int u) {
+    int n = 0;
+    for (int v = 0; v < f.height_px; ++v) {
+      const float m = f.depth_m[f.index(u, v)];
+      n += std::isfinite(m) && std::abs(m - 4.0) < 5 * d.sigma(4.0);
+    }
+    return n;
+  };
+  // Ground truth sees both; the D455 model loses the twig (the background shows through: the
+  // column reads 5 m within its noise) and keeps the branch's inner columns.
+  RenderedFrame twig = barFrame(d.camera, u0, twig_px, 4.0f), truth = twig;
+  applySensorEffects(SensorEffectsParams(), d.camera, 3, &truth);
+  EXPECT_EQ(near4m(truth, u0), truth.height_px);
+  applySensorEffects(d.effects, d.camera, 3, &twig);
+  EXPECT_EQ(near4m(twig, u0), 0);
+  int background = 0;
+  for (int v = 0; v < twig.height_px; ++v) {
+    const float m = twig.depth_m[twig.index(u0, v)];
+    background += std::isfinite(m) && std::abs(m - 5.0) < 5 * d.sigma(5.0);
+  }
+  EXPECT_EQ(background, twig.height_px);
+
+  RenderedFrame branch = barFrame(d.camera, u0, branch_px, 4.0f);
+  applySensorEffects(d.effects, d.camera, 3, &branch);
+  for (int u = u0 + 1; u < u0 + branch_px - 1; ++u) EXPECT_GT(near4m(branch, u), 0.6 * branch.height_px) << u;
+  // Its occlusion shadow: the background just left of it is unseen by the right imager, a band of
+  // fx b (1/4 - 1/5) = 1.6 px: 2 px of NaN.
+  const int shadow = static_cast<int>(std::lround(d.camera.fx_px * 0.095 * (1.0 / 4.0 - 1.0 / 5.0)));
+  ASSERT_EQ(shadow, 2);
+  for (int u = u0 - shadow; u < u0; ++u) EXPECT_TRUE(std::isnan(branch.depth_m[branch.index(u, 240)])) << u;
+  EXPECT_FALSE(std::isnan(branch.depth_m[branch.index(u0 - shadow - 3, 240)]));
+}
+
+TEST(StereoDepth, RangeLimitsAndOpenSkyKeepTheirRep117Meanings) {
+  D455 d;
+  d.effects.depth_edge_hole_probability = 0.0;
+  // Top half open sky (+inf from the renderer), bottom half a plane at 0.45 m (below the D455's
+  // 0.52 m minimum range) or at 7 m (beyond its 6 m limit).
+  const int w = d.camera.width_px, h = d.camera.height_px, half = w * h / 2;
+  for (float z : {0.45f, 7.0f}) {
+    RenderedFrame f = flatFrame(w, h, z, 100);
+    for (int i = 0; i < half; ++i) f.depth_m[i] = std::numeric_limits<float>::infinity();
+    applySensorEffects(d.effects, d.camera, 9, &f);
+    for (int i = 0; i < half; ++i) ASSERT_EQ(f.depth_m[i], std::numeric_limits<float>::infinity());
+    int too_near = 0, no_return = 0, band = 0;
+    for (int i = half; i < w * h; ++i) {
+      too_near += f.depth_m[i] == -std::numeric_limits<float>::infinity();
+      no_return += f.depth_m[i] == std::numeric_limits<float>::infinity();
+      band += std::isnan(f.depth_m[i]);
+    }
+    // Every pixel outside the left band (NaN: its match is outside the right image, fx b / z
+    // columns) is out of range the REP 117 way: -inf too near, +inf no return.
+    EXPECT_EQ((z < 1.0f ? too_near : no_return) + band, half) << z;
+    const double columns = d.camera.fx_px * 0.095 / z;
+    EXPECT_NEAR(band, columns * h / 2, 1.5 * h / 2) << z;
+  }
+}
+
+TEST(StereoDepth, SameSeedSameFrame) {
+  D455 d;
+  RenderedFrame a = barFrame(d.camera, 100, 6, 3.0f), b = a, c = a;
+  applySensorEffects(d.effects, d.camera, 21, &a);
+  applySensorEffects(d.effects, d.camera, 21, &b);
+  applySensorEffects(d.effects, d.camera, 22, &c);
+  ASSERT_EQ(a.depth_m.size(), b.depth_m.size());
+  EXPECT_EQ(0, std::memcmp(a.depth_m.data(), b.depth_m.data(), a.depth_m.size() * sizeof(float)));
+  EXPECT_NE(0, std::memcmp(a.depth_m.data(), c.depth_m.data(), a.depth_m.size() * sizeof(float)));
 }
 
 TEST(SensorEffects, InvalidParametersAreRejected) {
