@@ -50,3 +50,13 @@ gps:
   dropout_mean_duration_s: 2.0
   dropouts: []                          # scheduled: [{start_s: 10, end_s: 13}]
   jumps: []                             # scheduled outliers: [{start_s: 5, end_s: 5.5, offset_m: [20, 0, 0]}]
+  canopy:                               # satellites hidden by the scene (docs/sensors.md); canopy_gps:=true
+    enabled: false
+    elevation_mask_deg: 15.0
+    rings: 3                            # sky grid: 3 rings x 4 azimuths = 12 satellites above the mask
+    satellites_per_ring: 4
+    min_satellites: 4                   # fewer in view: no fix
+    antenna_height_m: 0.05
+    max_ray_m: 80.0
+    multipath_stddev_m: 1.5             # per axis at full obstruction (assumed)
+    multipath_time_s: 10.0

@@ -26,6 +26,7 @@
   <arg name="nodelets" default="true" doc="sim, estimator and controller in one nodelet thread (false: separate processes, the same flight, slower)"/>
   <arg name="airframe" default="large_quad"/>
   <arg name="cameras_config" default="$(find agri_fly)/config/cameras.yaml"/>
+  <arg name="canopy_gps" default="" doc="true: GPS satellites hidden by the scene (sensors_config gps.canopy; docs/sensors.md); empty: as sensors_config says"/>
   <arg name="depth_preset" default="" doc="sensor effects of the navigation depth camera from cameras_config's effects_presets (ground_truth, d455); empty: as cameras_config says"/>
   <arg name="sim_config" default="$(find agri_fly)/config/sim.yaml"/>
   <arg name="sensors_config" default="$(find agri_fly)/config/sensors.yaml"/>
@@ -65,6 +66,7 @@
     <arg name="nodelets" value="$(arg nodelets)"/>
     <arg name="sim_config" value="$(arg sim_config)"/>
     <arg name="sensors_config" value="$(arg sensors_config)"/>
+    <arg name="canopy_gps" value="$(arg canopy_gps)"/>
     <arg name="initial_position" value="$(arg initial_position)"/>
     <arg name="initial_yaw" value="$(arg initial_yaw)"/>
     <arg name="mission" value="$(arg mission)"/>

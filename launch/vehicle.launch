@@ -19,6 +19,7 @@
   <arg name="scene" default="" doc="scene for collision checks (empty: ground only)"/>
   <arg name="wind_speed_mps" default="" doc="mean wind at the canopy top [m/s] (docs/wind.md); empty: sim_config's wind (still air)"/>
   <arg name="wind_direction_deg" default="" doc="toward which it blows, counter-clockwise from world +x [deg]; empty: sim_config's"/>
+  <arg name="canopy_gps" default="" doc="true: satellites hidden by the scene (gps.canopy); empty: as sensors_config says"/>
   <arg name="start_gate" default="[controller]" doc="sources that must acknowledge something before the first step"/>
 
   <arg name="nodelets" default="false" doc="sim, estimator and controller in one nodelet and one thread (fastest lockstep)"/>
@@ -45,6 +46,7 @@
       <param name="scene" value="$(arg scene)"/>
       <param if="$(eval arg('wind_speed_mps') != '')" name="wind_speed_mps" value="$(arg wind_speed_mps)" type="double"/>
       <param if="$(eval arg('wind_direction_deg') != '')" name="wind_direction_deg" value="$(arg wind_direction_deg)" type="double"/>
+      <param if="$(eval arg('canopy_gps') != '')" name="gps_canopy" type="bool" value="$(arg canopy_gps)"/>
     </node>
     <node pkg="agri_fly" type="controller" name="controller" output="screen" required="$(arg sim_required)">
       <param name="config" value="$(arg controller_config)"/>
@@ -85,6 +87,7 @@
       <param name="quadcopter_sim/scene" value="$(arg scene)"/>
       <param if="$(eval arg('wind_speed_mps') != '')" name="quadcopter_sim/wind_speed_mps" value="$(arg wind_speed_mps)" type="double"/>
       <param if="$(eval arg('wind_direction_deg') != '')" name="quadcopter_sim/wind_direction_deg" value="$(arg wind_direction_deg)" type="double"/>
+      <param if="$(eval arg('canopy_gps') != '')" name="quadcopter_sim/gps_canopy" type="bool" value="$(arg canopy_gps)"/>
       <param name="controller/config" value="$(arg controller_config)"/>
       <param name="controller/airframe_urdf" value="$(find agri_fly)/models/$(arg airframe).urdf"/>
       <param unless="$(arg estimator)" name="controller/odometry_topic" value="ground_truth/odometry"/>

@@ -15,6 +15,7 @@
   <arg name="wind_speed_mps" default="" doc="mean wind at the canopy top [m/s] (docs/wind.md)"/>
   <arg name="wind_direction_deg" default="" doc="toward which it blows, counter-clockwise from world +x [deg]"/>
   <arg name="depth_preset" default="" doc="navigation depth camera effects preset (d455; empty: as config/cameras.yaml)"/>
+  <arg name="canopy_gps" default="" doc="true: GPS satellites hidden by the scene (docs/sensors.md)"/>
   <include file="$(find agri_fly)/launch/orchard_mission.launch">
     <arg name="scene" value="vertical_farm"/>
     <arg name="mission" value="$(find agri_fly)/config/missions/vertical_farm_aisle.json"/>
@@ -31,5 +32,6 @@
     <arg name="wind_speed_mps" value="$(arg wind_speed_mps)"/>
     <arg name="wind_direction_deg" value="$(arg wind_direction_deg)"/>
     <arg name="depth_preset" value="$(arg depth_preset)"/>
+    <arg name="canopy_gps" value="$(arg canopy_gps)"/>
   </include>
 </launch>

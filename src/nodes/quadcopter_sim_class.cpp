@@ -116,6 +116,9 @@ SimNodeConfig loadConfig(const ros::NodeHandle& pnh) {
   const SensorConfig sensors = loadSensorConfig(YamlReader::fromFile(ros_conversions::requiredParam(pnh, "sensors_config")));
   c.imu = sensors.imu;
   c.gps = sensors.gps;
+  // ~gps_canopy (the launches' canopy_gps:=): satellites hidden by the scene, over the file's
+  // gps.canopy.enabled.
+  pnh.getParam("gps_canopy", c.gps.canopy.enabled);
   c.airframe = loadAirframeUrdf(ros_conversions::requiredParam(pnh, "airframe_urdf"));
   return c;
 }
@@ -198,7 +201,20 @@ class QuadcopterSimNode::Impl {
   // and structures (the ground is the dynamics' own contact model).
   void loadSceneForCollisions(const ros::NodeHandle& pnh) {
     scene_ = loadSceneParam(pnh, "quadcopter_sim");
-    if (!scene_) return;
+    if (!scene_) {
+      if (config_.gps.canopy.enabled) ROS_WARN("quadcopter_sim: canopy GPS without a scene: the whole sky is in view");
+      return;
+    }
+    if (config_.gps.canopy.enabled) {
+      // Canopy GPS: a satellite is hidden when the ray from the antenna toward it meets any
+      // full-detail triangle of the scene (trunks, branches, leaves).
+      const float range_m = static_cast<float>(config_.gps.canopy.max_ray_m);
+      sim_.setGpsSkyOcclusion([this, range_m](const Eigen::Vector3d& origin_m, const Eigen::Vector3d& direction) {
+        return scene_->raycast(origin_m.cast<float>(), direction.cast<float>(), range_m).has_value();
+      });
+      ROS_INFO("quadcopter_sim: canopy GPS through scene '%s' (%d satellites, at least %d for a fix)",
+               scene_->params().name.c_str(), config_.gps.canopy.satellites(), config_.gps.canopy.min_satellites);
+    }
     sim_.setObstacleQuery([this](const Eigen::Vector3d& c, double r) -> std::optional<ObstacleContact> {
       const auto contact = scene_->sphereCollision(c.cast<float>(), static_cast<float>(r));
       if (!contact || contact->type == PartType::kGround) return std::nullopt;

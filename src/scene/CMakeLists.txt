@@ -42,5 +42,6 @@ agri_fly_add_bench(scene DEPS agri_fly_scene)
 
 file(GLOB AGRI_FLY_SCENE_TESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/unit/scene/test_*.cpp)
 if(AGRI_FLY_SCENE_TESTS)
-  agri_fly_add_gtest(test_scene SOURCES ${AGRI_FLY_SCENE_TESTS} DEPS agri_fly_scene)
+  # agri_fly_sensors: the canopy GPS against the prebuilt walnut rows.
+  agri_fly_add_gtest(test_scene SOURCES ${AGRI_FLY_SCENE_TESTS} DEPS agri_fly_scene agri_fly_sensors)
 endif()

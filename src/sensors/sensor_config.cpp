@@ -27,7 +27,12 @@ ConfigSchema imuSchema(bool with_preset) {
 }
 
 ConfigSchema gpsSchema() {
-  ConfigSchema origin, dropout, jump, s;
+  ConfigSchema origin, dropout, jump, canopy, s;
+  canopy.boolean("enabled").number("elevation_mask_deg", ConfigRange::halfOpen(0, 90))
+      .integer("rings", ConfigRange::atLeast(1)).integer("satellites_per_ring", ConfigRange::atLeast(1))
+      .integer("min_satellites", ConfigRange::atLeast(1)).number("antenna_height_m", ConfigRange::nonNegative())
+      .number("max_ray_m", ConfigRange::positive()).number("multipath_stddev_m", ConfigRange::nonNegative())
+      .number("multipath_time_s", ConfigRange::positive());
   origin.number("latitude_deg", ConfigRange::closed(-89, 89)).required()
       .number("longitude_deg", ConfigRange::closed(-180, 180)).required().number("altitude_m").required();
   dropout.number("start_s").required().number("end_s").required();
@@ -37,7 +42,7 @@ ConfigSchema gpsSchema() {
       .number("vertical_noise_stddev_m", ConfigRange::nonNegative())
       .number("velocity_noise_stddev_mps", ConfigRange::nonNegative())
       .number("dropout_probability_per_s", ConfigRange::nonNegative())
-      .number("dropout_mean_duration_s", ConfigRange::positive()).mapList("dropouts", dropout).mapList("jumps", jump);
+      .number("dropout_mean_duration_s", ConfigRange::positive()).mapList("dropouts", dropout).mapList("jumps", jump).map("canopy", canopy);
   return s;
 }
 void readImuFigures(const YamlReader& r, ImuParams& p) {
@@ -115,6 +120,19 @@ GpsParams loadGpsParams(const YamlReader& r) {
   if (r.has("jumps"))
     for (const auto& j : r.sequence("jumps"))
       p.jumps.push_back({j.getDouble("start_s"), j.getDouble("end_s"), j.getVector3("offset_m")});
+  if (r.has("canopy")) {
+    const YamlReader c = r.child("canopy");
+    GpsCanopyParams& k = p.canopy;
+    k.enabled = c.getBool("enabled", k.enabled);
+    k.elevation_mask_deg = c.getDouble("elevation_mask_deg", k.elevation_mask_deg);
+    k.rings = c.getInt("rings", k.rings);
+    k.satellites_per_ring = c.getInt("satellites_per_ring", k.satellites_per_ring);
+    k.min_satellites = c.getInt("min_satellites", k.min_satellites);
+    k.antenna_height_m = c.getDouble("antenna_height_m", k.antenna_height_m);
+    k.max_ray_m = c.getDouble("max_ray_m", k.max_ray_m);
+    k.multipath_stddev_m = c.getDouble("multipath_stddev_m", k.multipath_stddev_m);
+    k.multipath_time_s = c.getDouble("multipath_time_s", k.multipath_time_s);
+  }
   throwIfInvalid(p.validate(), r.file(), r.prefix());
   return p;
 }

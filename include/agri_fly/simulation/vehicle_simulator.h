@@ -74,6 +74,8 @@ class VehicleSimulator {
 
   /// Reports obstacle contacts (e.g. the scene's sphere-vs-woody query). Optional.
   void setObstacleQuery(ObstacleQuery query) { obstacle_query_ = std::move(query); }
+  /// Where the GPS model asks whether a satellite is hidden (gps.canopy; e.g. the scene's ray cast).
+  void setGpsSkyOcclusion(SkyOcclusionQuery query) { gps_.setSkyOcclusion(std::move(query)); }
 
   /// The outputs of the current tick. Call exactly once per tick, before step().
   TickOutputs sample();

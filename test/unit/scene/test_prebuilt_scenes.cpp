@@ -8,6 +8,7 @@
 #include "agri_fly/common/yaml_reader.h"
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/scene/scene.h"
+#include "agri_fly/sensors/gps_model.h"
 
 namespace agri_fly {
 namespace {
@@ -47,6 +48,75 @@ TEST(PrebuiltScenes, OrchardCorridorsAreFlyable) {
     for (float x = static_cast<float>(b.origin_m.x()); x <= x1; x += 0.25f)
       for (float z : {1.5f, 2.0f, 2.5f}) EXPECT_GT(scene.distanceToWoody({x, y, z}), 0.5f) << x << " " << z;
   }
+}
+
+/// Canopy GPS hovering at `at` in `scene`: satellites in view, fixes of n, error and normalised
+/// error (error / reported std) statistics per axis.
+struct CanopyFixes {
+  int visible = 0, fixes = 0;
+  Eigen::Vector3d error_rms = Eigen::Vector3d::Zero(), normalised_rms = Eigen::Vector3d::Zero();
+};
+CanopyFixes hoverCanopyGps(const Scene& scene, const Eigen::Vector3d& at, int n) {
+  GpsParams p;
+  p.canopy.enabled = true;
+  p.canopy.multipath_time_s = 0.5;  // many independent biases in n / 10 s
+  GpsModel gps(p, 12);
+  gps.setSkyOcclusion([&](const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+    return scene.raycast(o.cast<float>(), d.cast<float>(), static_cast<float>(p.canopy.max_ray_m)).has_value();
+  });
+  CanopyFixes r;
+  for (int i = 0; i < n; ++i) {
+    const auto fix = gps.measure(i * 0.1, at, Eigen::Vector3d::Zero());
+    r.visible = gps.satellitesVisible();
+    if (!fix) continue;
+    ++r.fixes;
+    const Eigen::Vector3d e = gps.tangentPlane().toEnu(fix->position) - at;
+    r.error_rms += e.cwiseAbs2();
+    r.normalised_rms += e.cwiseQuotient(Eigen::Vector3d(fix->horizontal_stddev_m, fix->horizontal_stddev_m,
+                                                          fix->vertical_stddev_m)).cwiseAbs2();
+  }
+  if (r.fixes > 0) {
+    r.error_rms = (r.error_rms / r.fixes).cwiseSqrt();
+    r.normalised_rms = (r.normalised_rms / r.fixes).cwiseSqrt();
+  }
+  return r;
+}
+
+TEST(PrebuiltScenes, CanopyGpsKeepsTheSkyInTheOpenAndLosesItMidRowUnderWalnuts) {
+  const PlantFactory factory(kRoot + "/models");
+  const Scene scene = buildShrunk("walnut_orchard", 2, 4, factory);
+  const PlantBlockParams& b = scene.params().blocks[0];
+  // Open field: 2 m up, 35 m beyond the last tree of the first row.
+  const Eigen::Vector3d open(b.origin_m.x() + 3 * b.plant_spacing_m + 35.0, b.origin_m.y(), 2.0);
+  // Mid-row: between the rows, between the 2nd and 3rd tree, 2 m up (the walnut demo's corridor).
+  const Eigen::Vector3d mid_row(b.origin_m.x() + 1.5 * b.plant_spacing_m, b.origin_m.y() + 0.5 * b.row_spacing_m, 2.0);
+  // Under a crown: beside the 2nd tree's trunk at 3 m.
+  const Eigen::Vector3d under(b.origin_m.x() + b.plant_spacing_m + 0.5, b.origin_m.y(), 3.0);
+  const CanopyFixes o = hoverCanopyGps(scene, open, 3000), m = hoverCanopyGps(scene, mid_row, 3000),
+                    u = hoverCanopyGps(scene, under, 300);
+  std::printf("visible open %d mid-row %d under %d; fixes %d %d %d\n", o.visible, m.visible, u.visible, o.fixes, m.fixes,
+              u.fixes);
+  std::printf("rms open %.3f %.3f %.3f mid %.3f %.3f %.3f; normalised open %.3f mid %.3f %.3f %.3f\n", o.error_rms.x(),
+              o.error_rms.y(), o.error_rms.z(), m.error_rms.x(), m.error_rms.y(), m.error_rms.z(), o.normalised_rms.x(),
+              m.normalised_rms.x(), m.normalised_rms.y(), m.normalised_rms.z());
+  // Open field: the whole grid, the open-sky noise, the reported std the errors have.
+  EXPECT_EQ(o.visible, 12);
+  EXPECT_EQ(o.fixes, 3000);
+  // Mid-row: the crowns hide the low sky across the rows; still a fix, with noise and multipath
+  // several times the open field's, and a covariance that says so (normalised RMS 1: 3000 fixes,
+  // some 600 independent multipath biases, a few % of spread).
+  EXPECT_GE(m.visible, 4);
+  EXPECT_LT(m.visible, 12);
+  EXPECT_EQ(m.fixes, 3000);
+  for (int a = 0; a < 3; ++a) {
+    EXPECT_NEAR(o.error_rms[a], 0.25, 0.0125) << a;
+    EXPECT_NEAR(o.normalised_rms[a], 1.0, 0.05) << a;
+    EXPECT_GT(m.error_rms[a], 2.0 * o.error_rms[a]) << a;
+    EXPECT_NEAR(m.normalised_rms[a], 1.0, 0.1) << a;
+  }
+  // Under the crown: too few satellites, no fix at all.
+  EXPECT_LT(u.visible, 4);
+  EXPECT_EQ(u.fixes, 0);
 }
 
 TEST(PrebuiltScenes, CropsSitOnTheirStructures) {

@@ -298,3 +298,122 @@ TEST(SensorConfig, ShippedFileDefaultsToTheBmi088AndHasTheDegradedPreset) {
   EXPECT_NEAR(old.gyroNoiseStddevPerSample(), 0.1, 1e-4);
   EXPECT_DOUBLE_EQ(old.accel_bias_random_walk_mps2_sqrts, 0.002);
 }
+
+namespace {
+/// Canopy GPS fixes at a fixed point through `sky`: the normalised error (error / reported std)
+/// per axis, the fix count, and the last reported std.
+struct CanopyRun {
+  RunningStats normalised, error;
+  int fixes = 0, visible = -1;
+  double reported_h = 0.0, reported_v = 0.0;
+};
+CanopyRun runCanopy(const GpsParams& p, const SkyOcclusionQuery& sky, int n, std::uint64_t seed) {
+  GpsModel gps(p, seed);
+  gps.setSkyOcclusion(sky);
+  const Eigen::Vector3d truth(3.0, 40.0, 2.0);
+  CanopyRun r;
+  for (int i = 0; i < n; ++i) {
+    const auto fix = gps.measure(i * 0.1, truth, Eigen::Vector3d::Zero());
+    r.visible = gps.satellitesVisible();
+    if (!fix) continue;
+    ++r.fixes;
+    const Eigen::Vector3d e = gps.tangentPlane().toEnu(fix->position) - truth;
+    r.error.add(e);
+    r.normalised.add(e.cwiseQuotient(
+        Eigen::Vector3d(fix->horizontal_stddev_m, fix->horizontal_stddev_m, fix->vertical_stddev_m)));
+    r.reported_h = fix->horizontal_stddev_m;
+    r.reported_v = fix->vertical_stddev_m;
+  }
+  return r;
+}
+GpsParams canopyParams() {
+  GpsParams p;
+  p.canopy.enabled = true;
+  p.canopy.multipath_time_s = 0.5;  // short, so that 2000 s of fixes hold many independent biases
+  return p;
+}
+}  // namespace
+
+TEST(GpsCanopy, OpenSkySeesEverySatelliteWithTheOpenFieldNoise) {
+  const GpsParams p = canopyParams();
+  const CanopyRun r = runCanopy(p, [](const Eigen::Vector3d&, const Eigen::Vector3d&) { return false; }, 20000, 4);
+  EXPECT_EQ(r.visible, 12);
+  EXPECT_EQ(r.fixes, 20000);
+  EXPECT_DOUBLE_EQ(r.reported_h, 0.25);
+  for (int a = 0; a < 3; ++a) EXPECT_NEAR(r.error.stddev()[a], 0.25, 0.01);
+  // The grid: 12 distinct unit directions, all above the mask.
+  for (int i = 0; i < p.canopy.satellites(); ++i) {
+    EXPECT_NEAR(p.canopy.direction(i).norm(), 1.0, 1e-12);
+    EXPECT_GT(p.canopy.direction(i).z(), std::sin(15.0 * M_PI / 180.0));
+  }
+}
+
+TEST(GpsCanopy, AHiddenThirdOfTheSkyGrowsTheNoiseAddsMultipathAndReportsBoth) {
+  // A row of trees to the east: every satellite with an eastward component hidden. On the 3 x 4
+  // grid that is 4 of 12 (one per outer ring at azimuth 90, two on the middle ring at 45 and 135).
+  const GpsParams p = canopyParams();
+  const SkyOcclusionQuery east = [](const Eigen::Vector3d&, const Eigen::Vector3d& d) { return d.x() > 0.1; };
+  const CanopyRun r = runCanopy(p, east, 20000, 5);
+  EXPECT_EQ(r.visible, 8);
+  // The model: noise x sqrt(12 / 8), multipath std 1.5 m x the hidden third.
+  const double h = std::hypot(0.25 * std::sqrt(12.0 / 8.0), 1.5 / 3.0);
+  EXPECT_NEAR(r.reported_h, h, 1e-12);
+  for (int a = 0; a < 3; ++a) {
+    // The errors have the reported spread: normalised std 1 (2000 s, 0.5 s bias correlation:
+    // some 2000 independent biases; 6 % is about 3 of the estimate's sigma), mean ~0.
+    EXPECT_NEAR(r.normalised.stddev()[a], 1.0, 0.06) << a;
+    EXPECT_NEAR(r.normalised.mean()[a], 0.0, 0.08) << a;
+  }
+  EXPECT_GT(r.error.stddev()[0], 1.5 * 0.25);  // clearly worse than the open field
+}
+
+TEST(GpsCanopy, NoFixWhenFewerThanTheMinimumAreInView) {
+  const GpsParams p = canopyParams();
+  // Fully covered: nothing in view, never a fix.
+  const CanopyRun covered = runCanopy(p, [](const Eigen::Vector3d&, const Eigen::Vector3d&) { return true; }, 500, 6);
+  EXPECT_EQ(covered.visible, 0);
+  EXPECT_EQ(covered.fixes, 0);
+  // Only the top ring (4 satellites, elevation > 60 deg) in view: exactly the minimum, fixes.
+  const SkyOcclusionQuery top = [](const Eigen::Vector3d&, const Eigen::Vector3d& d) { return d.z() < 0.85; };
+  EXPECT_EQ(runCanopy(p, top, 500, 6).visible, 4);
+  EXPECT_EQ(runCanopy(p, top, 500, 6).fixes, 500);
+  GpsParams five = p;
+  five.canopy.min_satellites = 5;
+  EXPECT_EQ(runCanopy(five, top, 500, 6).fixes, 0);
+}
+
+TEST(GpsCanopy, SameSeedSameFixesAndTheRaysStartAtTheAntenna) {
+  const GpsParams p = canopyParams();
+  std::vector<Eigen::Vector3d> origins;
+  const SkyOcclusionQuery half = [&](const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+    origins.push_back(o);
+    return d.y() > 0.0;
+  };
+  GpsModel a(p, 8), b(p, 8);
+  a.setSkyOcclusion(half);
+  b.setSkyOcclusion(half);
+  for (int i = 0; i < 50; ++i) {
+    const auto fa = a.measure(i * 0.1, Eigen::Vector3d(1, 2, 3), Eigen::Vector3d::Zero());
+    const auto fb = b.measure(i * 0.1, Eigen::Vector3d(1, 2, 3), Eigen::Vector3d::Zero());
+    ASSERT_EQ(fa.has_value(), fb.has_value());
+    if (fa) {
+      EXPECT_EQ(fa->position.latitude_deg, fb->position.latitude_deg);
+    }
+  }
+  ASSERT_FALSE(origins.empty());
+  EXPECT_TRUE(origins.front().isApprox(Eigen::Vector3d(1, 2, 3.05)));
+}
+
+TEST(GpsCanopy, ConfigLoadsAndRefusesAnImpossibleMinimum) {
+  const auto ok = YamlReader::fromString("gps:\n  canopy: {enabled: true, rings: 2, satellites_per_ring: 6}\n", "s.yaml");
+  const GpsParams p = loadGpsParams(ok.child("gps"));
+  EXPECT_TRUE(p.canopy.enabled);
+  EXPECT_EQ(p.canopy.satellites(), 12);
+  const auto bad = YamlReader::fromString("gps:\n  canopy: {rings: 1, satellites_per_ring: 3}\n", "s.yaml");
+  try {
+    loadGpsParams(bad.child("gps"));
+    FAIL() << "a minimum above the constellation accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(e.key(), "gps.canopy.min_satellites") << e.what();
+  }
+}
