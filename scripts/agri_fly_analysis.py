@@ -31,6 +31,23 @@ def rmse(errors):
     return float(math.sqrt(squared.mean()))
 
 
+def nees(errors, covariances):
+    """Normalised estimation error squared e^T P^-1 e per sample, errors (N, d) and covariances
+    (N, d, d); NaN where a covariance is not positive definite. A consistent estimator's NEES has
+    mean d (its chi-square's degrees of freedom)."""
+    e = np.asarray(errors, dtype=float)
+    p = np.asarray(covariances, dtype=float)
+    out = np.full(len(e), np.nan)
+    for i in range(len(e)):
+        try:
+            lower = np.linalg.cholesky(p[i])
+        except np.linalg.LinAlgError:
+            continue
+        y = np.linalg.solve(lower, e[i])
+        out[i] = float(y @ y)
+    return out
+
+
 def time_average(t, values):
     """Time-weighted (trapezoidal) mean of a sampled signal; the sample itself for one sample."""
     t = np.asarray(t, dtype=float)

@@ -48,6 +48,33 @@ void faceNormals(const PinholeIntrinsics& k, double u_left, double u_right, doub
 
 }  // namespace
 
+const float* fillStereoHoles(const float* row, float* scratch, int width, int max_run_px) {
+  bool any_nan = false;
+  for (int u = 0; u < width; ++u) any_nan |= row[u] != row[u];  // one vectorised pass
+  if (!any_nan) return row;
+  std::copy(row, row + width, scratch);
+  for (int u = 0; u < width;) {
+    if (!std::isnan(row[u])) {
+      ++u;
+      continue;
+    }
+    const int begin = u;
+    while (u < width && std::isnan(row[u])) ++u;
+    // [begin, u): a run of NaN; left at the row's ends, longer than the limit, or next to -inf / <= 0.
+    if (begin == 0 || u == width || u - begin > max_run_px) continue;
+    if (!(row[begin - 1] > 0.0f) || !(row[u] > 0.0f)) continue;
+    // The nearest measured depth within max_run_px of the run (its bounds included): between two
+    // no-return pixels this finds the nearer object whose occlusion shadow or edge the run is.
+    float nearest = std::numeric_limits<float>::infinity();
+    for (int i = std::max(0, begin - max_run_px); i < begin; ++i)
+      if (row[i] > 0.0f && row[i] < nearest) nearest = row[i];
+    for (int i = u; i < std::min(width, u + max_run_px); ++i)
+      if (row[i] > 0.0f && row[i] < nearest) nearest = row[i];
+    if (std::isfinite(nearest)) std::fill(scratch + begin, scratch + u, nearest);
+  }
+  return scratch;
+}
+
 double ProgressRateCost::evaluate(const Eigen::Vector3d& start, const Eigen::Vector3d& end, double T) const {
   return -((start - goal_).norm() - (end - goal_).norm()) / T;
 }
@@ -66,6 +93,8 @@ std::string DepthPyramidPlannerParams::validate() const {
   positive("brake_deceleration_mps2", brake_deceleration_mps2);
   if (why.tellp() == 0 && !(unknown_depth_radii >= 1 && std::isfinite(unknown_depth_radii)))
     why << "unknown_depth_radii must be finite and >= 1 (got " << unknown_depth_radii << ")";
+  if (why.tellp() == 0 && stereo_hole_fill_max_px < 0)
+    why << "stereo_hole_fill_max_px must be >= 0 (got " << stereo_hole_fill_max_px << ")";
   positive("min_brake_duration_s", min_brake_duration_s);
   if (why.tellp() != 0) return why.str();
   if (!(max_end_depth_m >= min_end_depth_m) || !std::isfinite(max_end_depth_m))
@@ -162,19 +191,44 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   // Rows are folded into a full-width accumulator first (vectorised), then each block's
   // columns once per grid row.
   row_.resize(k.width_px);
+  hole_row_.resize(k.width_px);
+  const int hole_fill = params_.stereo_hole_fill_max_px;
+  // A stereo camera's band at the image border (no match in the other imager) narrows the field of
+  // view: the widest NaN run from either border over all rows, up to hole_fill, in whole grid cells.
+  int band_left_px = 0, band_right_px = 0;
+  if (hole_fill > 0)
+    for (int v = 0; v < k.height_px; ++v) {
+      const float* row = depth.data + static_cast<std::size_t>(v) * stride;
+      int l = 0, r = 0;
+      while (l < std::min(hole_fill, k.width_px) && std::isnan(row[l])) ++l;
+      while (r < std::min(hole_fill, k.width_px - l) && std::isnan(row[k.width_px - 1 - r])) ++r;
+      band_left_px = std::max(band_left_px, l);
+      band_right_px = std::max(band_right_px, r);
+    }
+  crop_left_cells_ = (band_left_px + stride_ - 1) / stride_;
+  crop_right_cells_ = (band_right_px + stride_ - 1) / stride_;
+  if (crop_left_cells_ + crop_right_cells_ >= grid_w_) crop_left_cells_ = crop_right_cells_ = 0;
   for (int cv = 0; cv < grid_h_; ++cv) {
     float* out = depth_.data() + static_cast<std::size_t>(cv) * grid_w_;
     float* acc = stride_ == 1 ? out : row_.data();  // at stride 1 the grid row is the accumulator
     std::fill(acc, acc + k.width_px, far);
-    for (int v = cv * stride_; v < std::min((cv + 1) * stride_, k.height_px); ++v)
-      valid_pixels_ += foldRow(depth.data + static_cast<std::size_t>(v) * stride, acc, k.width_px, far, unknown);
+    for (int v = cv * stride_; v < std::min((cv + 1) * stride_, k.height_px); ++v) {
+      const float* row = depth.data + static_cast<std::size_t>(v) * stride;
+      if (hole_fill > 0) row = fillStereoHoles(row, hole_row_.data(), k.width_px, hole_fill);
+      valid_pixels_ += foldRow(row, acc, k.width_px, far, unknown);
+    }
     if (stride_ > 1)
       for (int cu = 0; cu < grid_w_; ++cu) {
         const int u0 = cu * stride_, u1 = std::min(u0 + stride_, k.width_px);
         out[cu] = *std::min_element(acc + u0, acc + u1);
       }
   }
-  const float min_depth = *std::min_element(depth_.begin(), depth_.end());
+  // The nearest depth in the field of view (a border band's unknown pixels are outside it).
+  float min_depth = std::numeric_limits<float>::infinity();
+  for (int cv = 0; cv < grid_h_; ++cv) {
+    const float* r = depth_.data() + static_cast<std::size_t>(cv) * grid_w_;
+    min_depth = std::min(min_depth, *std::min_element(r + crop_left_cells_, r + grid_w_ - crop_right_cells_));
+  }
   if (valid_pixels_ == 0) return "depth image has no valid pixel (all NaN, -inf or <= 0)";
   if (valid_pixels_ < params_.min_valid_pixel_fraction * k.width_px * k.height_px) {
     std::ostringstream s;
@@ -187,7 +241,9 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   // them all; this is what lets a trajectory leave the pyramids' apex region.
   // (capped: the allowance to leave the field of view is for the first stretch only).
   near_field_depth_m_ = std::min(min_depth_m_ - params_.vehicle_radius_m, params_.near_field_max_depth_m);
-  faceNormals(k, -0.5, k.width_px - 0.5, -0.5, k.height_px - 0.5, fov_normals_);
+  const double fov_left_px = crop_left_cells_ > 0 ? std::min(crop_left_cells_ * stride_, k.width_px) - 0.5 : -0.5;
+  const double fov_right_px = crop_right_cells_ > 0 ? (grid_w_ - crop_right_cells_) * stride_ - 0.5 : k.width_px - 0.5;
+  faceNormals(k, fov_left_px, std::min(fov_right_px, k.width_px - 0.5), -0.5, k.height_px - 0.5, fov_normals_);
   fov_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, near_field_depth_m_);
   local_fov_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, params_.near_field_max_depth_m);
   // A sphere on the optical axis fits in the field of view from depth r / sin(half the narrower
@@ -213,7 +269,8 @@ bool DepthPyramidPlanner::buildPyramid(const Eigen::Vector3d& seed, DepthPyramid
   const double u = k.fx_px * seed.x() / seed.z() + k.cx_px, v = k.fy_px * seed.y() / seed.z() + k.cy_px;
   if (!(u >= -0.5 && u < k.width_px - 0.5 && v >= -0.5 && v < k.height_px - 0.5)) return false;
   const int m = (params_.fov_margin_px + stride_ - 1) / stride_;  // margin in grid cells
-  const int lo_u = m, hi_u = grid_w_ - 1 - m, lo_v = m, hi_v = grid_h_ - 1 - m;
+  const int lo_u = std::max(m, crop_left_cells_), hi_u = grid_w_ - 1 - std::max(m, crop_right_cells_);
+  const int lo_v = m, hi_v = grid_h_ - 1 - m;
   if (lo_u > hi_u || lo_v > hi_v) return false;
   const int fu = std::clamp(static_cast<int>(std::floor(u + 0.5)), 0, k.width_px - 1);
   const int fv = std::clamp(static_cast<int>(std::floor(v + 0.5)), 0, k.height_px - 1);

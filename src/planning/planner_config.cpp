@@ -20,7 +20,7 @@ ConfigSchema plannerSchema() {
                           "min_end_range_m", "near_field_max_depth_m", "unknown_depth_radii"})
     s.number(key);
   for (const char* key : {"max_candidates", "max_pyramids", "fov_margin_px", "pyramid_grid_stride_px",
-                          "stop_check_interval", "recorded_candidates"})
+                          "stop_check_interval", "recorded_candidates", "stereo_hole_fill_max_px"})
     s.integer(key);
   s.boolean("prune_by_cost").boolean("adaptive_sampling").boolean("local_near_field").boolean("unknown_depth_is_free").boolean("near_field_sphere_in_fov");
   return s;
@@ -81,6 +81,7 @@ DepthPyramidPlannerParams loadDepthPyramidPlannerParams(const YamlReader& r) {
   p.local_near_field = r.getBool("local_near_field", p.local_near_field);
   p.unknown_depth_is_free = r.getBool("unknown_depth_is_free", p.unknown_depth_is_free);
   p.unknown_depth_radii = r.getDouble("unknown_depth_radii", p.unknown_depth_radii);
+  p.stereo_hole_fill_max_px = r.getInt("stereo_hole_fill_max_px", p.stereo_hole_fill_max_px);
   p.near_field_sphere_in_fov = r.getBool("near_field_sphere_in_fov", p.near_field_sphere_in_fov);
   p.min_valid_pixel_fraction = r.getDouble("min_valid_pixel_fraction", p.min_valid_pixel_fraction);
   p.goal_reach_distance_m = r.getDouble("goal_reach_distance_m", p.goal_reach_distance_m);

@@ -196,6 +196,9 @@ def test_summary_matches_the_closed_form(full):
     aligned = [k for k in range(1001) if k / 100.0 >= SETTLE]
     outside = [k for k in aligned if k < 0.4 * 1001]
     assert s["estimation_outside_3sigma_fraction"] == pytest.approx(len(outside) / len(aligned), abs=1e-9)
+    # NEES |offset|^2 / sigma^2: 25 while sigma is 0.1 m, 1 once it is 0.5 m.
+    nees = [0.25 / (0.1 ** 2 if k < 0.4 * 1001 else 0.5 ** 2) for k in aligned]
+    assert s["estimation_position_nees_mean"] == pytest.approx(np.mean(nees), rel=1e-9)
     assert s["min_clearance_m"] == pytest.approx(0.4, abs=1e-9)
     assert s["min_clearance_time_s"] == pytest.approx(6.2, abs=1e-6)
     assert s["min_clearance_part_id"] == 7
@@ -312,6 +315,20 @@ def test_path_length_and_rmse_closed_forms():
     assert fa.rmse([[3.0, 4.0, 0.0], [0.0, 0.0, 0.0]]) == pytest.approx(math.sqrt(12.5))
     assert fa.rmse(np.zeros((0, 3))) is None
     assert fa.time_average([0.0, 1.0, 3.0], [0.0, 2.0, 2.0]) == pytest.approx((1.0 + 4.0) / 3.0)
+
+
+def test_nees_against_a_brute_force_inverse():
+    rng = np.random.default_rng(7)
+    errors = rng.normal(size=(50, 3))
+    a = rng.normal(size=(50, 3, 3))
+    covariances = a @ np.transpose(a, (0, 2, 1)) + 0.1 * np.eye(3)
+    expected = [e @ np.linalg.inv(p) @ e for e, p in zip(errors, covariances)]
+    assert fa.nees(errors, covariances) == pytest.approx(expected, rel=1e-9)
+    # A consistent sample (errors drawn from the covariance) averages to its dof.
+    draws = np.array([rng.multivariate_normal(np.zeros(3), covariances[i % 50]) for i in range(20000)])
+    assert np.mean(fa.nees(draws, covariances[np.arange(20000) % 50])) == pytest.approx(3.0, rel=0.05)
+    # Not positive definite: NaN, not a number that means nothing.
+    assert np.isnan(fa.nees([[1.0, 0.0, 0.0]], [np.zeros((3, 3))])[0])
 
 
 def test_evaluate_trajectory_holds_outside_and_switches_at_boundaries():

@@ -146,6 +146,10 @@ def test_shipped_campaign_files_expand_to_their_runs():
     assert len(wind["runs"]) == 48
     assert {(r["columns"]["wind_speed_mps"], r["columns"]["wind_direction_deg"]) for r in wind["runs"]} == \
         {(s, d) for s in ("0", "3", "6", "9") for d in ("0", "90")}
+    sensors = campaign_spec.load(REPO / "config/campaigns/sensors.yaml")  # 2 missions x 2 depths x 2 GPS x 5 seeds
+    assert len(sensors["runs"]) == 40 and len({r["id"] for r in sensors["runs"]}) == 40
+    assert {(r["columns"]["depth_preset"], r["columns"]["canopy_gps"]) for r in sensors["runs"]} == \
+        {(d, g) for d in ("ground_truth", "d455") for g in ("false", "true")}
 
 
 def test_keep_sets_the_launch_arguments_it_needs(tmp_path):

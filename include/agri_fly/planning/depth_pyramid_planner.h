@@ -49,6 +49,13 @@ struct DepthImageView {
   int row_stride = 0;
 };
 
+/// One depth image row (`width` pixels [m], REP 117) with its stereo holes filled: each run of NaN
+/// pixels of at most `max_run_px`, not at the row's ends and with a positive depth (measured or
+/// +inf) on both sides, takes the nearest measured depth within `max_run_px` of it (its bounds
+/// included); a run with no measured depth that near stays NaN, as does every other pixel. Returns
+/// `row` itself when it holds no NaN, else `scratch` (`width` floats) holding the filled row.
+const float* fillStereoHoles(const float* row, float* scratch, int width, int max_run_px);
+
 /// A rectangular pyramid of free space: apex at the camera, lateral faces through the pixel edges
 /// of [u_min, u_max] x [v_min, v_max], base at base_depth_m. Inward unit normals; a point p is
 /// inside the inflated pyramid when normal . p >= vehicle radius for the four faces and
@@ -122,6 +129,22 @@ struct DepthPyramidPlannerParams {
   /// true: unknown pixels count as no return (free up to no_return_depth_m), for sources that
   /// encode "nothing in range" as NaN or 0. Not conservative: what they hide may be near.
   bool unknown_depth_is_free = false;
+  /// Stereo holes: a run of NaN pixels along an image row of at most this many pixels, with a
+  /// positive depth on both sides (measured or +inf), takes the nearest measured depth within this
+  /// many pixels of it (fillStereoHoles), as a RealSense
+  /// hole-filling filter in its "nearest from around" mode would. A stereo camera writes NaN where
+  /// matching failed: the occlusion shadow left of every nearer object (up to f b / z_min px wide:
+  /// 62 px for the D455 front camera at its 0.52 m Min-Z) and random holes on depth edges; what such
+  /// a run hides is either of the surfaces that bound it or lies behind the object that casts the
+  /// shadow (a far twig in a branch's shadow against open sky is NaN between two no-return pixels),
+  /// so the nearest measured depth around it is the conservative guess. Runs next to -inf / <= 0,
+  /// or with no measured depth within the limit, stay unknown. A run from the
+  /// image's left or right border (stereo's band without a match, left of a left-reference pair's
+  /// image: f b / z wide) narrows the field of view instead: the widest such run over all rows, up
+  /// to this limit and rounded up to whole grid cells, is treated as outside the image (its pixels
+  /// stay unknown in the grid, but no longer bound the near field).
+  /// 0 = off (every NaN unknown); ground-truth depth has no NaN, so it is unaffected [px].
+  int stereo_hole_fill_max_px = 64;
   int fov_margin_px = 0;               ///< pyramids stay this many pixels inside the image border
   /// Pyramids are grown on a grid of stride x stride pixel cells holding each block's nearest
   /// depth (conservative), which makes building them ~stride^2 cheaper. 0 = auto: width / 160.
@@ -250,6 +273,8 @@ class DepthPyramidPlanner {
   PinholeIntrinsics intrinsics_;
   std::vector<float> depth_;  ///< grid of block minima; no return = no_return_depth_m, unknown = its obstacle depth
   std::vector<float> row_;    ///< one cleaned image row (scratch of prepareFrame)
+  std::vector<float> hole_row_;  ///< one image row with its stereo holes filled (scratch of prepareFrame)
+  int crop_left_cells_ = 0, crop_right_cells_ = 0;  ///< grid columns of a stereo border band (outside the view)
   int stride_ = 1, grid_w_ = 0, grid_h_ = 0;
   double min_depth_m_ = 0;    ///< over the whole image
   double near_field_depth_m_ = 0;  ///< sections below this depth are free of every observed point

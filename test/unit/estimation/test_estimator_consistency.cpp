@@ -7,7 +7,13 @@
 #include <cstdio>
 #include <vector>
 
+#include <algorithm>
+#include <string>
+
+#include "agri_fly/common/yaml_reader.h"
+#include "agri_fly/estimation/estimator_config.h"
 #include "agri_fly/estimation/imu_gps_estimator.h"
+#include "agri_fly/sensors/sensor_config.h"
 #include "figure8_truth.h"
 
 namespace agri_fly {
@@ -202,6 +208,84 @@ TEST(EstimatorConsistency, TheNeesCheckCatchesAnOverconfidentFilter) {
   int above = 0;
   for (std::size_t i = 0; i < r.sample_times_s.size(); ++i) above += r.nees_pos[i] > hi;
   EXPECT_GT(above, static_cast<int>(0.8 * r.sample_times_s.size()));
+}
+
+// --- A 10 s GPS outage with the datasheet IMU --------------------------------------------------
+
+/// One preset of the shipped config/sensors.yaml.
+ImuParams shippedImuPreset(const std::string& name) {
+  const YamlReader file = YamlReader::fromFile(std::string(AGRI_FLY_SOURCE_DIR) + "/config/sensors.yaml");
+  return loadImuParams(file.child("imu_presets").child(name));
+}
+
+struct OutageDrift {
+  std::vector<double> drift_m;  ///< position error at the outage's end, per run
+  double nees_avg = 0.0;        ///< run-averaged 3-dof position NEES there
+};
+
+/// `runs` figure-8 flights with GPS position + velocity (the shipped config) and the IMU `imu`
+/// (the filter matched to it, 3 deg heading prior); GPS lost from 20 to 30 s.
+OutageDrift outageDrift(const ImuParams& imu, int runs) {
+  OutageDrift r;
+  ImuGpsEstimatorParams params;
+  matchImuNoise(imu, params);
+  params.use_gps_velocity = true;
+  params.initial_yaw_stddev_rad = 3.0 * M_PI / 180.0;
+  for (int run = 0; run < runs; ++run) {
+    SimulationSetup setup;
+    setup.seed = 5000 + run;
+    setup.duration_s = 30.0;
+    setup.imu = imu;
+    setup.gps.dropouts.push_back({20.0, 30.0});
+    Random yaw_rng(Random::deriveSeed(setup.seed, 3));
+    setup.trajectory.yaw0_rad = params.initial_yaw_rad + yaw_rng.gaussian(params.initial_yaw_stddev_rad);
+    ImuGpsEstimator estimator(params);
+    simulate(setup, estimator, [&](const TickView& v) {
+      if (std::abs(v.t_s - 29.998) < 1e-6) {
+        const Eigen::Vector3d e = v.truth.position_m - v.estimate.state.position_m;
+        r.drift_m.push_back(e.norm());
+        r.nees_avg += nees(e, v.estimate.covariance.block<3, 3>(kErrPos, kErrPos));
+      }
+    });
+  }
+  r.nees_avg /= std::max<std::size_t>(r.drift_m.size(), 1);
+  return r;
+}
+
+double percentile(std::vector<double> v, double q) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::lround(q * (v.size() - 1)))];
+}
+
+// The drift over a 10 s outage is covered by the filter's covariance (the position NEES at the end
+// of the outage, averaged over 40 runs, below its 95 % interval's upper end: not overconfident; and
+// not below 1, a third of consistent: not uselessly pessimistic), and the datasheet IMU drifts far
+// less than the former per-sample figures (the `degraded` preset). The figures are in
+// docs/estimator.md.
+TEST(EstimatorConsistency, TenSecondOutageDriftIsCoveredAndSmallWithTheDatasheetImu) {
+  const int runs = 40;
+  const double lo = test::chiSquareQuantile(0.025, runs * 3.0) / runs;  // printed for reference
+  const double hi = test::chiSquareQuantile(0.975, runs * 3.0) / runs;
+  const OutageDrift datasheet = outageDrift(shippedImuPreset("bmi088"), runs);
+  const OutageDrift degraded = outageDrift(shippedImuPreset("degraded"), runs);
+  ASSERT_EQ(static_cast<int>(datasheet.drift_m.size()), runs);
+  ASSERT_EQ(static_cast<int>(degraded.drift_m.size()), runs);
+  auto mean = [](const std::vector<double>& v) {
+    double s = 0;
+    for (double x : v) s += x;
+    return s / v.size();
+  };
+  for (const auto& [name, d] : {std::pair<const char*, const OutageDrift&>{"bmi088", datasheet}, {"degraded", degraded}})
+    std::printf("10 s outage, %s: drift mean %.3f m, median %.3f, 95th percentile %.3f, max %.3f; NEES %.2f [%.2f, %.2f]\n",
+                name, mean(d.drift_m), percentile(d.drift_m, 0.5), percentile(d.drift_m, 0.95),
+                percentile(d.drift_m, 1.0), d.nees_avg, lo, hi);
+  // Coasting, the filter folds the gyro's bias instability into a random walk (matchImuNoise),
+  // which over 10 s is a little pessimistic: the NEES sits near the interval's lower end.
+  EXPECT_GT(datasheet.nees_avg, 1.0);
+  EXPECT_LT(datasheet.nees_avg, hi);
+  EXPECT_GT(degraded.nees_avg, 1.0);
+  EXPECT_LT(degraded.nees_avg, hi);
+  EXPECT_LT(mean(datasheet.drift_m), 0.5 * mean(degraded.drift_m));
 }
 
 }  // namespace

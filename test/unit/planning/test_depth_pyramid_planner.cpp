@@ -133,6 +133,13 @@ int unseenSphereViolations(bool sphere_in_fov, int trials, std::uint64_t seed) {
     for (float& d : depth)
       if (rng.bernoulli(0.002)) d = kNaN;  // a few stereo holes
     EXPECT_EQ(planner.prepareFrame(view(depth, k), k), "");
+    // The planner sees the holes filled (stereo_hole_fill_max_px); so does the reference.
+    std::vector<float> scratch(k.width_px);
+    for (int v = 0; v < k.height_px; ++v) {
+      float* row = depth.data() + v * k.width_px;
+      const float* filled = fillStereoHoles(row, scratch.data(), k.width_px, params.stereo_hole_fill_max_px);
+      if (filled != row) std::copy(filled, filled + k.width_px, row);
+    }
     MinJerkPrimitive p;
     p.reset(Eigen::Vector3d(0, 0, rng.uniform(-0.1, 0.0)),
             Eigen::Vector3d(rng.symmetric(1), rng.symmetric(1), rng.uniform(0, 3)),
@@ -244,6 +251,110 @@ TEST(DepthPyramidPlanner, NoReturnIsFreeAndUnknownIsNot) {
     ASSERT_EQ(trusting.prepareFrame(view(hole, k), k), "");
     EXPECT_TRUE(trusting.checkCollision(straightTo(ahead))) << unknown;
   }
+}
+
+// Stereo hole filling against a pixel-by-pixel reference: each NaN pixel looks for the nearest
+// non-NaN pixel on either side; the run between them is filled with the nearer bound when it is
+// short enough, not at the border, bounded by positive depths and one of them measured.
+TEST(StereoHoles, FillMatchesAPixelByPixelReference) {
+  Random rng(41);
+  const float kTooNear = -kNoReturn;
+  const int width = 97;
+  std::vector<float> row(width), scratch(width);
+  int filled_pixels = 0, kept_holes = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const int max_run = rng.uniformInt(1, 12);
+    for (float& d : row) {
+      const double x = rng.uniform(0.0, 1.0);
+      d = x < 0.4 ? kNaN : x < 0.45 ? kNoReturn : x < 0.48 ? kTooNear : x < 0.5 ? 0.0f : static_cast<float>(rng.uniform(0.3, 9.0));
+    }
+    const float* out = fillStereoHoles(row.data(), scratch.data(), width, max_run);
+    for (int u = 0; u < width; ++u) {
+      float expected = row[u];
+      if (std::isnan(row[u])) {
+        int l = u, r = u;
+        while (l >= 0 && std::isnan(row[l])) --l;
+        while (r < width && std::isnan(row[r])) ++r;
+        if (l >= 0 && r < width && r - l - 1 <= max_run && row[l] > 0 && row[r] > 0) {
+          float nearest = kNoReturn;  // the smallest measured depth within max_run of the run
+          for (int j = 0; j < width; ++j)
+            if ((j < l + 1 && j >= l + 1 - max_run) || (j >= r && j < r + max_run))
+              if (row[j] > 0 && row[j] < nearest) nearest = row[j];
+          if (std::isfinite(nearest)) expected = nearest;
+        }
+      }
+      if (std::isnan(expected)) {
+        EXPECT_TRUE(std::isnan(out[u])) << "trial " << trial << " u " << u;
+        ++kept_holes;
+      } else {
+        EXPECT_EQ(out[u], expected) << "trial " << trial << " u " << u;
+        filled_pixels += std::isnan(row[u]);
+      }
+    }
+  }
+  EXPECT_GT(filled_pixels, 1000);  // both outcomes occur
+  EXPECT_GT(kept_holes, 1000);
+  // A far twig in a branch's shadow against open sky: NaN between two no-return pixels takes the
+  // branch's depth a few pixels away; with nothing measured within the limit it stays unknown.
+  std::vector<float> sky(width, kNoReturn);
+  sky[40] = sky[41] = kNaN;
+  for (int u = 46; u < 50; ++u) sky[u] = 2.0f;
+  const float* filled_sky = fillStereoHoles(sky.data(), scratch.data(), width, 8);
+  EXPECT_EQ(filled_sky[40], 2.0f);
+  EXPECT_EQ(filled_sky[41], 2.0f);
+  EXPECT_TRUE(std::isnan(fillStereoHoles(sky.data(), scratch.data(), width, 4)[40]));
+  // A row without NaN is returned as it is, not copied.
+  std::vector<float> clean(width, 2.0f);
+  EXPECT_EQ(fillStereoHoles(clean.data(), scratch.data(), width, 8), clean.data());
+}
+
+// The occlusion shadow a stereo camera leaves beside a post: filled, it is the post's depth, so
+// the space in front of the post's shadow is free but not the background behind it; unfilled (or
+// at the image border) it is a hole that blocks its rays.
+TEST(StereoHoles, ShadowBesideAPostTakesThePostsDepth) {
+  const PinholeIntrinsics k = makeCamera(64, 48);
+  std::vector<float> depth(k.width_px * k.height_px, 5.0f);
+  for (int v = 0; v < k.height_px; ++v)
+    for (int u = 36; u < 56; ++u) depth[v * k.width_px + u] = u < 44 ? kNaN : 2.0f;  // shadow, then the post
+  const Eigen::Vector3d in_front = backProject(k, 40, 24, 1.2), behind = backProject(k, 40, 24, 3.0);
+  DepthPyramidPlannerParams params;
+  DepthPyramidPlanner filling(params);
+  ASSERT_EQ(filling.prepareFrame(view(depth, k), k), "");
+  EXPECT_TRUE(filling.checkCollision(straightTo(in_front)));
+  EXPECT_FALSE(filling.checkCollision(straightTo(behind)));  // the background at 5 m is not assumed
+  params.stereo_hole_fill_max_px = 0;
+  DepthPyramidPlanner unfilled(params);
+  ASSERT_EQ(unfilled.prepareFrame(view(depth, k), k), "");
+  EXPECT_FALSE(unfilled.checkCollision(straightTo(in_front)));
+  // Longer than the limit: unknown.
+  params.stereo_hole_fill_max_px = 7;
+  DepthPyramidPlanner short_fill(params);
+  ASSERT_EQ(short_fill.prepareFrame(view(depth, k), k), "");
+  EXPECT_FALSE(short_fill.checkCollision(straightTo(in_front)));
+}
+
+// A band of NaN from the image's left border is stereo's unmatched band: outside the view. Its
+// unknowns no longer bound the near field (a way just past the right edge, inside the near field's
+// margin, is free, as with no band at all), while a way into the band beyond the margin is not.
+// Unfilled, the band's unknowns shrink the near field to nothing. (Global near field only.)
+TEST(StereoHoles, ABorderBandNarrowsTheViewInsteadOfBlockingIt) {
+  const PinholeIntrinsics k = makeCamera(64, 48);
+  std::vector<float> border(k.width_px * k.height_px, 5.0f);
+  for (int v = 0; v < k.height_px; ++v)
+    for (int u = 0; u < (v % 3 == 0 ? 8 : 5); ++u) border[v * k.width_px + u] = kNaN;  // widest run 8 px
+  const Eigen::Vector3d past_right = backProject(k, 63, 24, 1.0) + Eigen::Vector3d(0.1, 0, 0);
+  const Eigen::Vector3d into_band = backProject(k, 0, 24, 1.9) - Eigen::Vector3d(0.5, 0, 0);
+  DepthPyramidPlannerParams params;
+  params.local_near_field = false;
+  DepthPyramidPlanner filling(params);
+  ASSERT_EQ(filling.prepareFrame(view(border, k), k), "");
+  EXPECT_TRUE(filling.checkCollision(straightTo(past_right)));
+  EXPECT_FALSE(filling.checkCollision(straightTo(into_band)));
+  EXPECT_TRUE(filling.checkCollision(straightTo(backProject(k, 32, 24, 1.5))));
+  params.stereo_hole_fill_max_px = 0;
+  DepthPyramidPlanner unfilled(params);
+  ASSERT_EQ(unfilled.prepareFrame(view(border, k), k), "");
+  EXPECT_FALSE(unfilled.checkCollision(straightTo(past_right)));
 }
 
 // --- Closed loop through a cylinder forest --------------------------------------------------
@@ -490,6 +601,9 @@ TEST(DepthPyramidPlanner, InvalidParamsAreRejected) {
   p = DepthPyramidPlannerParams{};
   p.unknown_depth_radii = 0.5;  // would put a hole's obstacle inside the vehicle
   EXPECT_NE(p.validate().find("unknown_depth_radii"), std::string::npos);
+  p = DepthPyramidPlannerParams{};
+  p.stereo_hole_fill_max_px = -1;
+  EXPECT_NE(p.validate().find("stereo_hole_fill_max_px"), std::string::npos);
 }
 
 TEST(DepthPyramidPlanner, BudgetAndStopCallback) {
