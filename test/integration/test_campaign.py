@@ -231,7 +231,11 @@ def test_a_killed_campaign_resumes_with_nothing_run_twice_and_nothing_lost(fake_
         time.sleep(0.1)
     proc.kill()  # SIGKILL: no chance to clean up; the runs' parent-death signal ends them
     proc.wait()
-    time.sleep(1.0)
+    # Nothing kills them but the kernel (the signal, then the PID namespace's end): give a loaded
+    # machine a few seconds for that.
+    deadline = time.time() + 10.0
+    while processes_of(out) and time.time() < deadline:
+        time.sleep(0.2)
     assert processes_of(out) == []
     finished = {p.parent.name for p in (out / "runs").glob("*/run.json")}
     assert 2 <= len(finished) < 6

@@ -229,7 +229,11 @@ def run_one(campaign_dir, spec, run, env, isolation, stop, time_limit_s=None):
         cmd = launch
     if shutil.which("setpriv"):
         # The campaign killed outright (SIGKILL, OOM) kills the run with it: its PID namespace ends.
-        cmd = ["setpriv", "--pdeathsig", "KILL"] + cmd
+        # A campaign killed between the fork and setpriv's prctl would leave the run orphaned, with
+        # no parent-death signal to come: once the signal is armed, the run checks that its parent is
+        # still the campaign (else it has been re-parented) before it starts anything.
+        cmd = ["setpriv", "--pdeathsig", "KILL", "bash", "-c", 'if [ "$PPID" != "$0" ]; then exit 70; fi; exec "$@"',
+               str(os.getpid())] + cmd
     limit = time_limit_s or spec["time_limit_s"]
     started = time.time()
     write_json_atomic(run_dir / "running.json", {"started": started, "host": socket.gethostname(),
