@@ -241,9 +241,10 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   // them all; this is what lets a trajectory leave the pyramids' apex region.
   // (capped: the allowance to leave the field of view is for the first stretch only).
   near_field_depth_m_ = std::min(min_depth_m_ - params_.vehicle_radius_m, params_.near_field_max_depth_m);
-  const double fov_left_px = crop_left_cells_ > 0 ? std::min(crop_left_cells_ * stride_, k.width_px) - 0.5 : -0.5;
-  const double fov_right_px = crop_right_cells_ > 0 ? (grid_w_ - crop_right_cells_) * stride_ - 0.5 : k.width_px - 0.5;
-  faceNormals(k, fov_left_px, std::min(fov_right_px, k.width_px - 0.5), -0.5, k.height_px - 0.5, fov_normals_);
+  // The view's pixel edges: the border bands' whole grid cells are outside it.
+  const double fov_left_px = crop_left_cells_ * stride_ - 0.5;
+  const double fov_right_px = std::min((grid_w_ - crop_right_cells_) * stride_, k.width_px) - 0.5;
+  faceNormals(k, fov_left_px, fov_right_px, -0.5, k.height_px - 0.5, fov_normals_);
   fov_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, near_field_depth_m_);
   local_fov_planes_ = pyramidPlanes(fov_normals_, -params_.near_field_margin_m, params_.near_field_max_depth_m);
   // A sphere on the optical axis fits in the field of view from depth r / sin(half the narrower
