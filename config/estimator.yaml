@@ -44,6 +44,8 @@ gps:
   horizontal_stddev_m: 0.25               # used when a fix carries no covariance
   vertical_stddev_m: 0.25
   use_fix_stddev: true                    # trust NavSatFix position_covariance when it is known
+  excess_correlation_time_s: 10.0         # variance above the open-sky figures is multipath, correlated over
+                                          # this long: fused inflated so that it is not averaged away (0 = white)
   use_velocity: true                      # apply gps/velocity (TwistWithCovarianceStamped, ENU): halves
                                           # the position error (docs/estimator.md); the paper used position only
   velocity_stddev_mps: 0.1

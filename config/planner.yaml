@@ -19,10 +19,11 @@ planner:
   central_fraction: 0.8           # end pixels in the central 80 % of the image
   max_candidates: 20000           # budget per depth frame [candidates]
   max_pyramids: 64
-  no_return_depth_m: 10.0         # +inf pixels (REP 117: no return within range) are free up to this depth [m]
+  no_return_depth_m: 6.0          # +inf pixels (REP 117: no return within range) are free up to this depth: the D455's 6 m range limit [m]
   unknown_depth_is_free: false    # NaN / -inf / <= 0 pixels are unknown: an obstacle on their ray (true: free as +inf)
   unknown_depth_radii: 2.0        # ... at this many vehicle radii deep (nearer is assumed free, as round the vehicle)
   stereo_hole_fill_max_px: 64     # NaN runs along a row up to this long, bounded by depth both sides, take the nearer side (0 = off) [px]
+  stereo_baseline_m: 0.095        # the D455's; NaN runs between no-return pixels up to ceil(fx b / no_return_depth_m) + 2 px are beyond range (0 = not stereo) [m]
   fov_margin_px: 0
   pyramid_grid_stride_px: 0       # pyramids grown on stride x stride cells (block minima); 0 = auto (width / 160)
   near_field_margin_m: 0.3        # near the camera a section may leave the FOV by this much [m]

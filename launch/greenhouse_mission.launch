@@ -14,7 +14,7 @@
   <arg name="lidar" default="false" doc="a spinning LiDAR on lidar/points (docs/lidar.md)"/>
   <arg name="wind_speed_mps" default="" doc="mean wind at the canopy top [m/s] (docs/wind.md)"/>
   <arg name="wind_direction_deg" default="" doc="toward which it blows, counter-clockwise from world +x [deg]"/>
-  <arg name="depth_preset" default="" doc="navigation depth camera effects preset (d455; empty: as config/cameras.yaml)"/>
+  <arg name="depth_preset" default="d455" doc="navigation depth camera effects preset: d455 (the RealSense D455 model, the missions' default) or ground_truth; empty: as config/cameras.yaml says"/>
   <arg name="canopy_gps" default="" doc="true: GPS satellites hidden by the scene (docs/sensors.md)"/>
   <include file="$(find agri_fly)/launch/orchard_mission.launch">
     <arg name="scene" value="greenhouse"/>

@@ -27,7 +27,7 @@
   <arg name="airframe" default="large_quad"/>
   <arg name="cameras_config" default="$(find agri_fly)/config/cameras.yaml"/>
   <arg name="canopy_gps" default="" doc="true: GPS satellites hidden by the scene (sensors_config gps.canopy; docs/sensors.md); empty: as sensors_config says"/>
-  <arg name="depth_preset" default="" doc="sensor effects of the navigation depth camera from cameras_config's effects_presets (ground_truth, d455); empty: as cameras_config says"/>
+  <arg name="depth_preset" default="d455" doc="sensor effects of the navigation depth camera from cameras_config's effects_presets: d455 (the RealSense D455 model, the missions' default) or ground_truth; empty: as cameras_config says"/>
   <arg name="sim_config" default="$(find agri_fly)/config/sim.yaml"/>
   <arg name="sensors_config" default="$(find agri_fly)/config/sensors.yaml"/>
   <arg name="collect_data" default="true" doc="the side cameras write an annotated dataset into run_dir/dataset"/>

@@ -25,7 +25,7 @@ ConfigSchema estimatorSchema() {
       .number("initial_attitude_stddev_deg").number("static_velocity_stddev_mps");
   gps.number("horizontal_stddev_m").number("vertical_stddev_m").boolean("use_fix_stddev").boolean("use_velocity")
       .number("velocity_stddev_mps").number("gate_sigma").integer("max_consecutive_rejections").number("timeout_s")
-      .number("late_tolerance_s");
+      .number("late_tolerance_s").number("excess_correlation_time_s", ConfigRange::atLeast(0.0));
   health.number("diverged_position_stddev_m").integer("recovery_fix_count").number("nan_degraded_s");
   // Read by the state_estimator node (EstimatorNodeConfig); named here so the file is checked once.
   node.string("world_frame").string("body_frame").boolean("publish_tf")
@@ -107,6 +107,8 @@ ImuGpsEstimatorParams loadEstimatorParams(const YamlReader& r) {
   p.gps_horizontal_stddev_m = positive(r, "gps.horizontal_stddev_m", p.gps_horizontal_stddev_m);
   p.gps_vertical_stddev_m = positive(r, "gps.vertical_stddev_m", p.gps_vertical_stddev_m);
   p.use_fix_stddev = r.getBool("gps.use_fix_stddev", p.use_fix_stddev);
+  p.gps_excess_correlation_time_s =
+      positive(r, "gps.excess_correlation_time_s", p.gps_excess_correlation_time_s, true);
   p.use_gps_velocity = r.getBool("gps.use_velocity", p.use_gps_velocity);
   p.gps_velocity_stddev_mps = positive(r, "gps.velocity_stddev_mps", p.gps_velocity_stddev_mps);
   p.gate_sigma = positive(r, "gps.gate_sigma", p.gate_sigma);

@@ -59,6 +59,7 @@ std::string ImuGpsEstimatorParams::validate() const {
   for (const auto& [name, value] : positives)
     if (!positiveFinite(value)) return std::string(name) + " must be finite and > 0";
   if (!nonNegativeFinite(late_measurement_tolerance_s)) return "late_measurement_tolerance_s must be finite and >= 0";
+  if (!nonNegativeFinite(gps_excess_correlation_time_s)) return "gps_excess_correlation_time_s must be finite and >= 0";
   if (!nonNegativeFinite(nan_degraded_s)) return "nan_degraded_s must be finite and >= 0";
   if (max_consecutive_rejections < 1) return "max_consecutive_rejections must be >= 1";
   if (recovery_fix_count < 0) return "recovery_fix_count must be >= 0";
@@ -151,10 +152,24 @@ void ImuGpsEstimator::addGpsFix(const GpsFix& fix) {
   const bool fix_v_ok = params_.use_fix_stddev && positiveFinite(fix.vertical_stddev_m);
   const double h = fix_h_ok ? fix.horizontal_stddev_m : params_.gps_horizontal_stddev_m;
   const double v = fix_v_ok ? fix.vertical_stddev_m : params_.gps_vertical_stddev_m;
+  // The correlated part of the error (docs/estimator.md): what exceeds the open-sky figures.
+  const double tau = params_.gps_excess_correlation_time_s;
+  double inflation = 1.0;
+  if (tau > 0.0) {
+    const double dt = last_fix_stamp_s_ >= 0.0 && fix.stamp_s > last_fix_stamp_s_ ? fix.stamp_s - last_fix_stamp_s_ : tau;
+    const double phi = std::exp(-std::min(dt, tau) / tau);
+    inflation = (1.0 + phi) / (1.0 - phi);
+  }
+  last_fix_stamp_s_ = fix.stamp_s;
+  auto fused = [inflation](double stddev, double open_sky) {
+    const double excess = std::max(0.0, stddev * stddev - open_sky * open_sky);
+    return stddev * stddev + (inflation - 1.0) * excess;
+  };
+  const double h2 = fused(h, params_.gps_horizontal_stddev_m), v2 = fused(v, params_.gps_vertical_stddev_m);
   Pending m;
   m.stamp_s = fix.stamp_s;
   m.value = plane_.toEnu(g);
-  m.covariance = Eigen::Vector3d(h * h, h * h, v * v).asDiagonal();
+  m.covariance = Eigen::Vector3d(h2, h2, v2).asDiagonal();
   enqueue(m);
 }
 

@@ -48,7 +48,11 @@ void faceNormals(const PinholeIntrinsics& k, double u_left, double u_right, doub
 
 }  // namespace
 
-const float* fillStereoHoles(const float* row, float* scratch, int width, int max_run_px) {
+const float* fillStereoHoles(const DepthImageView& image, int v, float* scratch, int max_run_px,
+                             int beyond_range_run_px) {
+  const int width = image.width;
+  const int stride = image.row_stride > 0 ? image.row_stride : image.width;
+  const float* row = image.data + static_cast<std::size_t>(v) * stride;
   bool any_nan = false;
   for (int u = 0; u < width; ++u) any_nan |= row[u] != row[u];  // one vectorised pass
   if (!any_nan) return row;
@@ -70,9 +74,36 @@ const float* fillStereoHoles(const float* row, float* scratch, int width, int ma
       if (row[i] > 0.0f && row[i] < nearest) nearest = row[i];
     for (int i = u; i < std::min(width, u + max_run_px); ++i)
       if (row[i] > 0.0f && row[i] < nearest) nearest = row[i];
-    if (std::isfinite(nearest)) std::fill(scratch + begin, scratch + u, nearest);
+    if (!std::isfinite(nearest) && u - begin <= beyond_range_run_px && begin >= max_run_px) {
+      // Between two no-return pixels and short enough to be the hole of content beyond the range,
+      // unless the rows around show it is the dropped-out part of something in range: then that.
+      // (Nearer the left border it may be the unmatched band of something in range, f b / z wide
+      // in a left-reference pair: it stays unknown.)
+      const int reach = beyond_range_run_px;
+      for (int r = std::max(0, v - reach); r <= std::min(image.height - 1, v + reach); ++r) {
+        if (r == v) continue;  // its own row was searched above
+        const float* other = image.data + static_cast<std::size_t>(r) * stride;
+        for (int i = std::max(0, begin - reach); i < std::min(width, u + reach); ++i)
+          if (other[i] > 0.0f && other[i] < nearest) nearest = other[i];
+      }
+      if (!std::isfinite(nearest)) nearest = std::numeric_limits<float>::infinity();
+      std::fill(scratch + begin, scratch + u, nearest);
+    } else if (std::isfinite(nearest)) {
+      std::fill(scratch + begin, scratch + u, nearest);
+    }
   }
   return scratch;
+}
+
+const float* fillStereoHoles(const float* row, float* scratch, int width, int max_run_px, int beyond_range_run_px) {
+  return fillStereoHoles(DepthImageView{row, width, 1, 0}, 0, scratch, max_run_px, beyond_range_run_px);
+}
+
+int stereoBeyondRangeRunPx(double fx_px, double baseline_m, double range_m) {
+  // An occlusion shadow is as wide as its occluder's disparity step, under fx b / z_max when the
+  // occluder is beyond the range too; an edge dropout adds a pixel on either side.
+  if (!(baseline_m > 0.0) || !(range_m > 0.0)) return 0;
+  return static_cast<int>(std::ceil(fx_px * baseline_m / range_m)) + 2;
 }
 
 double ProgressRateCost::evaluate(const Eigen::Vector3d& start, const Eigen::Vector3d& end, double T) const {
@@ -93,6 +124,8 @@ std::string DepthPyramidPlannerParams::validate() const {
   positive("brake_deceleration_mps2", brake_deceleration_mps2);
   if (why.tellp() == 0 && !(unknown_depth_radii >= 1 && std::isfinite(unknown_depth_radii)))
     why << "unknown_depth_radii must be finite and >= 1 (got " << unknown_depth_radii << ")";
+  if (why.tellp() == 0 && !(stereo_baseline_m >= 0 && std::isfinite(stereo_baseline_m)))
+    why << "stereo_baseline_m must be finite and >= 0 (got " << stereo_baseline_m << ")";
   if (why.tellp() == 0 && stereo_hole_fill_max_px < 0)
     why << "stereo_hole_fill_max_px must be >= 0 (got " << stereo_hole_fill_max_px << ")";
   positive("min_brake_duration_s", min_brake_duration_s);
@@ -193,6 +226,7 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
   row_.resize(k.width_px);
   hole_row_.resize(k.width_px);
   const int hole_fill = params_.stereo_hole_fill_max_px;
+  const int beyond_range_run = stereoBeyondRangeRunPx(k.fx_px, params_.stereo_baseline_m, params_.no_return_depth_m);
   // A stereo camera's band at the image border (no match in the other imager) narrows the field of
   // view: the widest NaN run from either border over all rows, up to hole_fill, in whole grid cells.
   int band_left_px = 0, band_right_px = 0;
@@ -214,7 +248,7 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
     std::fill(acc, acc + k.width_px, far);
     for (int v = cv * stride_; v < std::min((cv + 1) * stride_, k.height_px); ++v) {
       const float* row = depth.data + static_cast<std::size_t>(v) * stride;
-      if (hole_fill > 0) row = fillStereoHoles(row, hole_row_.data(), k.width_px, hole_fill);
+      if (hole_fill > 0) row = fillStereoHoles(depth, v, hole_row_.data(), hole_fill, beyond_range_run);
       valid_pixels_ += foldRow(row, acc, k.width_px, far, unknown);
     }
     if (stride_ > 1)

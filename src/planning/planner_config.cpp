@@ -13,7 +13,7 @@ ConfigSchema plannerSchema() {
   ConfigSchema s;
   for (const char* key : {"min_thrust_mps2", "max_thrust_mps2", "max_body_rate_radps", "feasibility_min_section_s",
                           "vehicle_radius_m", "max_speed_per_axis_mps", "min_end_depth_m", "max_end_depth_m",
-                          "min_duration_s", "max_duration_s", "central_fraction", "no_return_depth_m",
+                          "min_duration_s", "max_duration_s", "central_fraction", "no_return_depth_m", "stereo_baseline_m",
                           "near_field_margin_m", "min_valid_pixel_fraction", "goal_reach_distance_m",
                           "goal_sample_fraction", "goal_sample_stddev_m", "brake_deceleration_mps2",
                           "min_brake_duration_s", "max_speed_mps", "min_speed_fraction", "max_speed_fraction",
@@ -82,6 +82,7 @@ DepthPyramidPlannerParams loadDepthPyramidPlannerParams(const YamlReader& r) {
   p.unknown_depth_is_free = r.getBool("unknown_depth_is_free", p.unknown_depth_is_free);
   p.unknown_depth_radii = r.getDouble("unknown_depth_radii", p.unknown_depth_radii);
   p.stereo_hole_fill_max_px = r.getInt("stereo_hole_fill_max_px", p.stereo_hole_fill_max_px);
+  p.stereo_baseline_m = r.getDouble("stereo_baseline_m", p.stereo_baseline_m);
   p.near_field_sphere_in_fov = r.getBool("near_field_sphere_in_fov", p.near_field_sphere_in_fov);
   p.min_valid_pixel_fraction = r.getDouble("min_valid_pixel_fraction", p.min_valid_pixel_fraction);
   p.goal_reach_distance_m = r.getDouble("goal_reach_distance_m", p.goal_reach_distance_m);

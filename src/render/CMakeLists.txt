@@ -20,6 +20,14 @@ agri_fly_add_gtest(test_render
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_capture_policy.cpp
   DEPS agri_fly_render)
 
+# The planner's reading of the D455 model's holes against the depth behind them.
+agri_fly_has_modules(AGRI_FLY_RENDER_HAS_PLANNING planning)
+if(AGRI_FLY_RENDER_HAS_PLANNING)
+  agri_fly_add_gtest(test_stereo_planning
+    SOURCES ${PROJECT_SOURCE_DIR}/test/unit/render/test_stereo_planning.cpp
+    DEPS agri_fly_render agri_fly_planning)
+endif()
+
 agri_fly_has_modules(AGRI_FLY_RENDER_HAS_SCENE scene)
 set(AGRI_FLY_RENDER_BENCH_DEPS agri_fly_render)
 set(AGRI_FLY_RENDER_BENCH_DEFS)

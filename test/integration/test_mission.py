@@ -8,6 +8,7 @@ import math
 import pathlib
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 
 import rosbag
 import yaml
@@ -37,6 +38,20 @@ def leftovers(tmp_path):
     """Processes of this test still running (their command lines carry its ROS_HOME)."""
     ps = subprocess.run(["pgrep", "-af", str(tmp_path)], capture_output=True, text=True)
     return [l for l in ps.stdout.splitlines() if "pgrep" not in l]
+
+
+MISSION_LAUNCHES = ("orchard_mission", "walnut_demo", "vineyard_mission", "greenhouse_mission",
+                    "vertical_farm_mission")
+
+
+def test_missions_fly_the_d455_depth_model_by_default():
+    # The missions' navigation depth is the RealSense D455 model (docs/sensors.md), a preset the
+    # shipped cameras config has; every flight in these tests flies it.
+    presets = yaml.safe_load((REPO / "config/cameras.yaml").read_text())["effects_presets"]
+    assert presets["d455"]["depth_stereo_baseline_m"] == 0.095
+    for name in MISSION_LAUNCHES:
+        args = {a.get("name"): a.get("default") for a in ET.parse(REPO / f"launch/{name}.launch").getroot().findall("arg")}
+        assert args["depth_preset"] == "d455", name
 
 
 def test_orchard_mission_completes_and_its_bag_analyses(ros_env, tmp_path):

@@ -49,6 +49,13 @@ struct ImuGpsEstimatorParams {
   double gps_horizontal_stddev_m = 0.25;  ///< used when a fix carries no usable standard deviation
   double gps_vertical_stddev_m = 0.25;
   bool use_fix_stddev = true;             ///< trust the receiver's reported standard deviations
+  /// A fix's variance above the open-sky figures (gps_horizontal/vertical_stddev_m) is taken for
+  /// multipath, an error correlated over this time (first-order Gauss-Markov) [s]: that part is
+  /// fused inflated by (1 + phi) / (1 - phi), phi = exp(-dt / tau) with dt the time since the
+  /// previous fix, the ratio of the variance of a long mean of such errors to that of white ones.
+  /// Fused as white, the filter averages a bias that does not average out and grows overconfident
+  /// (position NEES 129 down a walnut row under the canopy). 0 = every fix white.
+  double gps_excess_correlation_time_s = 10.0;
   bool use_gps_velocity = false;          ///< apply GPS velocity (the paper did not; config/estimator.yaml does)
   double gps_velocity_stddev_mps = 0.1;   ///< used when a velocity carries no usable stddev
   double gate_sigma = 6.0;                ///< reject when the Mahalanobis distance exceeds this
@@ -167,6 +174,7 @@ class ImuGpsEstimator {
   };
   std::deque<StampedPosition> init_fixes_;
   double first_imu_s_ = -1.0;
+  double last_fix_stamp_s_ = -1.0;  ///< stamp of the last finite fix received (-1: none yet)
   double last_nan_s_ = -1e9;
   int recovery_remaining_ = 0;
   NavState last_finite_state_;  ///< for a warm restart when the filter becomes non-finite

@@ -49,12 +49,27 @@ struct DepthImageView {
   int row_stride = 0;
 };
 
-/// One depth image row (`width` pixels [m], REP 117) with its stereo holes filled: each run of NaN
-/// pixels of at most `max_run_px`, not at the row's ends and with a positive depth (measured or
-/// +inf) on both sides, takes the nearest measured depth within `max_run_px` of it (its bounds
-/// included); a run with no measured depth that near stays NaN, as does every other pixel. Returns
-/// `row` itself when it holds no NaN, else `scratch` (`width` floats) holding the filled row.
-const float* fillStereoHoles(const float* row, float* scratch, int width, int max_run_px);
+/// Row v of `image` ([m], REP 117) with its stereo holes filled: each run of NaN pixels of at most
+/// `max_run_px`, not at the row's ends and with a positive depth (measured or +inf) on both sides,
+/// takes the nearest measured depth within `max_run_px` of it along the row (its bounds included).
+/// A run with no measured depth that near (so between two no-return pixels), at most
+/// `beyond_range_run_px` long and at least `max_run_px` from the left border (nearer, it may be
+/// the unmatched band of something in range in a left-reference stereo pair) is the hole of
+/// content beyond the range: it takes the nearest
+/// measured depth within `beyond_range_run_px` of it in the rows within `beyond_range_run_px`
+/// above and below (the dropped-out row of something in range), else +inf. Every other NaN stays
+/// NaN. Returns the row itself when it holds no NaN, else `scratch` (`width` floats) holding the
+/// filled row.
+const float* fillStereoHoles(const DepthImageView& image, int v, float* scratch, int max_run_px,
+                             int beyond_range_run_px = 0);
+/// The same for a lone row of `width` pixels (no rows around it).
+const float* fillStereoHoles(const float* row, float* scratch, int width, int max_run_px,
+                             int beyond_range_run_px = 0);
+
+/// The longest NaN run between two no-return pixels that content beyond a stereo camera's range
+/// can leave along a row: ceil(fx_px baseline_m / range_m) + 2 [px] (8 for the D455 front camera:
+/// fx 337 px, b 95 mm, 6 m); 0 when baseline_m is 0 (not stereo).
+int stereoBeyondRangeRunPx(double fx_px, double baseline_m, double range_m);
 
 /// A rectangular pyramid of free space: apex at the camera, lateral faces through the pixel edges
 /// of [u_min, u_max] x [v_min, v_max], base at base_depth_m. Inward unit normals; a point p is
@@ -118,7 +133,7 @@ struct DepthPyramidPlannerParams {
   int max_candidates = 20000;          ///< budget per plan [candidates]
   int max_pyramids = 64;               ///< pyramids per frame [count]
   /// Depth pixels follow REP 117: +inf = no return within the sensor's range (free up to here;
-  /// keep it at most the sensor's range) [m]; NaN, -inf (nearer than the sensor's minimum) and
+  /// keep it at most the sensor's range: 6 m for the D455 preset) [m]; NaN, -inf (nearer than the sensor's minimum) and
   /// <= 0 are unknown and count as an obstacle at depth unknown_depth_radii x vehicle_radius_m on
   /// their ray unless unknown_depth_is_free.
   double no_return_depth_m = 10.0;
@@ -145,6 +160,16 @@ struct DepthPyramidPlannerParams {
   /// stay unknown in the grid, but no longer bound the near field).
   /// 0 = off (every NaN unknown); ground-truth depth has no NaN, so it is unaffected [px].
   int stereo_hole_fill_max_px = 64;
+  /// Baseline of the stereo pair the depth comes from; 0 = not stereo [m]. A NaN run between two
+  /// no-return pixels with no measured depth within stereo_hole_fill_max_px, and at most
+  /// ceil(fx b / no_return_depth_m) + 2 px long (8 px for the D455 front camera), is the hole of
+  /// content beyond the range and counts as no return: an occlusion shadow is as wide as the
+  /// disparity step of its occluder, under fx b / z_max when the occluder is beyond range too (an
+  /// occluder in range would be measured beside its shadow), and an edge dropout adds a pixel on
+  /// either side. What it leaves out: an occluder in range that drops out entirely in that row
+  /// (every pixel of it a hole) while its shadow is shorter than the limit; its other rows in the
+  /// same grid cell still bound the cell (docs/planner.md).
+  double stereo_baseline_m = 0.0;
   int fov_margin_px = 0;               ///< pyramids stay this many pixels inside the image border
   /// Pyramids are grown on a grid of stride x stride pixel cells holding each block's nearest
   /// depth (conservative), which makes building them ~stride^2 cheaper. 0 = auto: width / 160.

@@ -71,6 +71,7 @@ void simulate(const SimulationSetup& setup, ImuGpsEstimator& estimator,
   const Figure8Truth truth(setup.trajectory);
   ImuModel imu(setup.imu, Random::deriveSeed(setup.seed, 1));
   GpsModel gps(setup.gps, Random::deriveSeed(setup.seed, 2));
+  if (setup.sky) gps.setSkyOcclusion(setup.sky);
   const double dt = 1.0 / setup.imu.rate_hz;
   const int gps_every = static_cast<int>(std::lround(setup.imu.rate_hz / setup.gps.rate_hz));
   const long ticks = std::lround(setup.duration_s / dt);

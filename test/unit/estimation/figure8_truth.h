@@ -48,6 +48,7 @@ struct SimulationSetup {
   Figure8Params trajectory;
   ImuParams imu;
   GpsParams gps;
+  SkyOcclusionQuery sky;  ///< the canopy the GPS model sees when gps.canopy.enabled (none: open sky)
   std::uint64_t seed = 1;
   double duration_s = 30.0;
 };

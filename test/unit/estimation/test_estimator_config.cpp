@@ -32,6 +32,7 @@ TEST(EstimatorConfig, ShippedFileLoadsAndMatchesTheDefaults) {
   EXPECT_NEAR(p.initial_yaw_stddev_rad, d.initial_yaw_stddev_rad, 1e-15);
   EXPECT_NEAR(p.initial_attitude_stddev_rad, d.initial_attitude_stddev_rad, 1e-15);
   EXPECT_DOUBLE_EQ(p.gate_sigma, 6.0);
+  EXPECT_DOUBLE_EQ(p.gps_excess_correlation_time_s, 10.0);  // the GPS model's multipath time (sensors.yaml)
   EXPECT_EQ(p.max_consecutive_rejections, 10);
   EXPECT_EQ(p.init_fix_count, d.init_fix_count);
   EXPECT_DOUBLE_EQ(p.static_duration_s, d.static_duration_s);
@@ -84,6 +85,8 @@ TEST(EstimatorConfig, BadInputNamesFileAndKey) {
   EXPECT_NE(errorOf(kOrigin + "gps: {gate_sigma: .nan}\n").find("gps.gate_sigma"), std::string::npos);
   EXPECT_NE(errorOf(kOrigin + "gps: {gate_sigma: six}\n").find("gps.gate_sigma"), std::string::npos);
   EXPECT_NE(errorOf(kOrigin + "gps: {gate_sigmaa: 6}\n").find("gps.gate_sigmaa: unknown key"), std::string::npos);
+  EXPECT_NE(errorOf(kOrigin + "gps: {excess_correlation_time_s: -1}\n").find("gps.excess_correlation_time_s"),
+            std::string::npos);
   EXPECT_NE(errorOf(kOrigin + "gsp: {}\n").find("gsp: unknown key"), std::string::npos);
   EXPECT_NE(errorOf(kOrigin + "gps: {max_consecutive_rejections: 0}\n").find("gps.max_consecutive_rejections"),
             std::string::npos);

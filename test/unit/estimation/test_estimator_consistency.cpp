@@ -288,5 +288,76 @@ TEST(EstimatorConsistency, TenSecondOutageDriftIsCoveredAndSmallWithTheDatasheet
   EXPECT_LT(mean(datasheet.drift_m), 0.5 * mean(degraded.drift_m));
 }
 
+// --- GPS under a canopy: multipath, an error correlated over 10 s --------------------------
+
+struct CanopyRun {
+  double nees_avg = 0.0;   ///< position NEES, averaged over runs and the samples from 20 s on
+  double rmse_m = 0.0;     ///< position RMSE over the same samples
+  double gps_rmse_m = 0.0; ///< the fixes' own error, for scale
+};
+
+/// `runs` figure-8 flights with GPS position + velocity (the shipped config) under a canopy that
+/// hides the western half of the sky: half of the 12 satellites gone, so the DOP-like growth is
+/// sqrt(2) and the multipath bias 0.75 m per axis (Gauss-Markov, 10 s), the fix's reported
+/// accuracy hypot(0.35, 0.75) = 0.83 m per axis.
+CanopyRun canopyRun(double excess_correlation_time_s, int runs) {
+  ImuGpsEstimatorParams params = datasheetImuParams();
+  params.use_gps_velocity = true;
+  params.gps_excess_correlation_time_s = excess_correlation_time_s;
+  CanopyRun r;
+  long samples = 0, fixes = 0;
+  for (int run = 0; run < runs; ++run) {
+    SimulationSetup setup;
+    setup.seed = 7000 + run;
+    setup.duration_s = 60.0;
+    setup.trajectory.laps = 6.0;  // the figure-8 lasts to 64.5 s
+    setup.gps.canopy.enabled = true;
+    setup.sky = [](const Eigen::Vector3d&, const Eigen::Vector3d& direction) { return direction.x() < 0.0; };
+    Random yaw_rng(Random::deriveSeed(setup.seed, 3));
+    setup.trajectory.yaw0_rad = params.initial_yaw_rad + yaw_rng.gaussian(params.initial_yaw_stddev_rad);
+    ImuGpsEstimator estimator(params);
+    const LocalTangentPlane plane(setup.gps.origin);
+    std::optional<GpsFix> last_fix;  // this tick's, for the fixes' own error
+    simulate(
+        setup, estimator,
+        [&](const TickView& v) {
+          if (last_fix && v.t_s >= 20.0) {
+            r.gps_rmse_m += (plane.toEnu(last_fix->position) - v.truth.position_m).squaredNorm();
+            ++fixes;
+          }
+          const double k = v.t_s;
+          if (k < 20.0 || std::abs(k - std::round(k)) > 1e-6) return;
+          const Eigen::Vector3d e = v.truth.position_m - v.estimate.state.position_m;
+          r.nees_avg += nees(e, v.estimate.covariance.block<3, 3>(kErrPos, kErrPos));
+          r.rmse_m += e.squaredNorm();
+          ++samples;
+        },
+        [&](double, ImuSample&, std::optional<GpsFix>& fix) { last_fix = fix; });
+  }
+  r.nees_avg /= std::max<long>(samples, 1);
+  r.rmse_m = std::sqrt(r.rmse_m / std::max<long>(samples, 1));
+  r.gps_rmse_m = std::sqrt(r.gps_rmse_m / std::max<long>(fixes, 1));
+  return r;
+}
+
+// Multipath fused as white noise is averaged as if it averaged out: the filter claims a fraction
+// of its error (NEES far above the interval). With the excess variance taken as correlated over
+// the multipath's 10 s the covariance covers the error (mean NEES below the interval's upper end)
+// without being uselessly pessimistic (above 1, a third of consistent), and the estimate is no
+// worse than the fixes themselves. Figures in docs/estimator.md.
+TEST(EstimatorConsistency, CanopyMultipathIsCoveredWhenTakenAsCorrelated) {
+  const int runs = 20;
+  const CanopyRun correlated = canopyRun(10.0, runs), white = canopyRun(0.0, runs);
+  std::printf("canopy, correlated: NEES %.2f RMSE %.3f m; white: NEES %.2f RMSE %.3f m; fixes' RMSE %.3f m\n",
+              correlated.nees_avg, correlated.rmse_m, white.nees_avg, white.rmse_m, correlated.gps_rmse_m);
+  // Samples 1 s apart over 40 s are correlated (by the 10 s multipath): the interval is taken for
+  // the runs alone, as independent 3-dof draws.
+  const double hi = test::chiSquareQuantile(0.975, runs * 3.0) / runs;
+  EXPECT_LT(correlated.nees_avg, hi);
+  EXPECT_GT(correlated.nees_avg, 1.0);
+  EXPECT_GT(white.nees_avg, 2.0 * hi);
+  EXPECT_LT(correlated.rmse_m, correlated.gps_rmse_m);
+}
+
 }  // namespace
 }  // namespace agri_fly

@@ -261,14 +261,14 @@ TEST(StereoHoles, FillMatchesAPixelByPixelReference) {
   const float kTooNear = -kNoReturn;
   const int width = 97;
   std::vector<float> row(width), scratch(width);
-  int filled_pixels = 0, kept_holes = 0;
+  int filled_pixels = 0, kept_holes = 0, beyond_range_pixels = 0;
   for (int trial = 0; trial < 2000; ++trial) {
-    const int max_run = rng.uniformInt(1, 12);
+    const int max_run = rng.uniformInt(1, 12), beyond_range_run = rng.uniformInt(0, 4);
     for (float& d : row) {
       const double x = rng.uniform(0.0, 1.0);
       d = x < 0.4 ? kNaN : x < 0.45 ? kNoReturn : x < 0.48 ? kTooNear : x < 0.5 ? 0.0f : static_cast<float>(rng.uniform(0.3, 9.0));
     }
-    const float* out = fillStereoHoles(row.data(), scratch.data(), width, max_run);
+    const float* out = fillStereoHoles(row.data(), scratch.data(), width, max_run, beyond_range_run);
     for (int u = 0; u < width; ++u) {
       float expected = row[u];
       if (std::isnan(row[u])) {
@@ -280,7 +280,10 @@ TEST(StereoHoles, FillMatchesAPixelByPixelReference) {
           for (int j = 0; j < width; ++j)
             if ((j < l + 1 && j >= l + 1 - max_run) || (j >= r && j < r + max_run))
               if (row[j] > 0 && row[j] < nearest) nearest = row[j];
-          if (std::isfinite(nearest)) expected = nearest;
+          if (std::isfinite(nearest))
+            expected = nearest;
+          else if (row[l] == kNoReturn && row[r] == kNoReturn && r - l - 1 <= beyond_range_run && l + 1 >= max_run)
+            expected = kNoReturn, ++beyond_range_pixels;
         }
       }
       if (std::isnan(expected)) {
@@ -292,8 +295,9 @@ TEST(StereoHoles, FillMatchesAPixelByPixelReference) {
       }
     }
   }
-  EXPECT_GT(filled_pixels, 1000);  // both outcomes occur
+  EXPECT_GT(filled_pixels, 1000);  // every outcome occurs
   EXPECT_GT(kept_holes, 1000);
+  EXPECT_GT(beyond_range_pixels, 10);
   // A far twig in a branch's shadow against open sky: NaN between two no-return pixels takes the
   // branch's depth a few pixels away; with nothing measured within the limit it stays unknown.
   std::vector<float> sky(width, kNoReturn);
@@ -303,6 +307,13 @@ TEST(StereoHoles, FillMatchesAPixelByPixelReference) {
   EXPECT_EQ(filled_sky[40], 2.0f);
   EXPECT_EQ(filled_sky[41], 2.0f);
   EXPECT_TRUE(std::isnan(fillStereoHoles(sky.data(), scratch.data(), width, 4)[40]));
+  // ... unless it is short enough to be the hole of content beyond a stereo camera's range.
+  EXPECT_EQ(fillStereoHoles(sky.data(), scratch.data(), width, 4, 2)[40], kNoReturn);
+  EXPECT_EQ(fillStereoHoles(sky.data(), scratch.data(), width, 4, 2)[41], kNoReturn);
+  EXPECT_TRUE(std::isnan(fillStereoHoles(sky.data(), scratch.data(), width, 4, 1)[40]));
+  // The D455 front camera (fx = 320 / tan 43.5 deg = 337.2 px, b = 95 mm, 6 m): 5.3 px -> 6 + 2.
+  EXPECT_EQ(stereoBeyondRangeRunPx(320.0 / std::tan(43.5 * M_PI / 180.0), 0.095, 6.0), 8);
+  EXPECT_EQ(stereoBeyondRangeRunPx(337.2, 0.0, 6.0), 0);
   // A row without NaN is returned as it is, not copied.
   std::vector<float> clean(width, 2.0f);
   EXPECT_EQ(fillStereoHoles(clean.data(), scratch.data(), width, 8), clean.data());
@@ -604,6 +615,11 @@ TEST(DepthPyramidPlanner, InvalidParamsAreRejected) {
   p = DepthPyramidPlannerParams{};
   p.stereo_hole_fill_max_px = -1;
   EXPECT_NE(p.validate().find("stereo_hole_fill_max_px"), std::string::npos);
+  p = DepthPyramidPlannerParams{};
+  p.stereo_baseline_m = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(p.validate().find("stereo_baseline_m"), std::string::npos);
+  p.stereo_baseline_m = -0.1;
+  EXPECT_NE(p.validate().find("stereo_baseline_m"), std::string::npos);
 }
 
 TEST(DepthPyramidPlanner, BudgetAndStopCallback) {
