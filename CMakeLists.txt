@@ -4,15 +4,20 @@ project(agri_fly LANGUAGES CXX C)
 # One catkin package. The ROS-free core (src/<module>) can also be built on its own with
 # -DAGRI_FLY_CORE_ONLY=ON, which needs neither catkin nor a ROS install.
 option(AGRI_FLY_CORE_ONLY "Build only the ROS-free core libraries and their gtests" OFF)
-set(AGRI_FLY_ALL_MODULES common dynamics sensors wind simulation control estimation planning plants scene render mission lidar)
+set(AGRI_FLY_ALL_MODULES common dynamics sensors wind sway simulation control estimation planning plants scene render mission lidar)
 set(AGRI_FLY_MODULES "${AGRI_FLY_ALL_MODULES}" CACHE STRING
     "Core modules to build (a subset speeds up work on one module; nodes needing a missing module are skipped)")
-# A build folder configured before the lidar and wind modules existed holds a then-complete list:
-# it meant "everything", so it gets the new modules too (a chosen subset is left alone).
-if(AGRI_FLY_MODULES STREQUAL "common;dynamics;sensors;simulation;control;estimation;planning;plants;scene;render;mission" OR
-   AGRI_FLY_MODULES STREQUAL "common;dynamics;sensors;simulation;control;estimation;planning;plants;scene;render;mission;lidar")
-  set(AGRI_FLY_MODULES "${AGRI_FLY_ALL_MODULES}" CACHE STRING "" FORCE)
-endif()
+# A build folder whose list was the complete list of its day meant "everything", so it gets the
+# modules added since (a chosen subset is left alone). The complete lists before this record existed:
+set(agri_fly_complete_1 "common;dynamics;sensors;simulation;control;estimation;planning;plants;scene;render;mission")
+set(agri_fly_complete_2 "${agri_fly_complete_1};lidar")
+set(agri_fly_complete_3 "common;dynamics;sensors;wind;simulation;control;estimation;planning;plants;scene;render;mission;lidar")
+foreach(former AGRI_FLY_COMPLETE_MODULES_CONFIGURED agri_fly_complete_1 agri_fly_complete_2 agri_fly_complete_3)
+  if(DEFINED ${former} AND "${AGRI_FLY_MODULES}" STREQUAL "${${former}}")
+    set(AGRI_FLY_MODULES "${AGRI_FLY_ALL_MODULES}" CACHE STRING "" FORCE)
+  endif()
+endforeach()
+set(AGRI_FLY_COMPLETE_MODULES_CONFIGURED "${AGRI_FLY_ALL_MODULES}" CACHE INTERNAL "the complete module list this folder was configured with")
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
