@@ -391,20 +391,32 @@ Eigen::Vector3d CanopySway::ownRotationAt(PartId id, double t_s) const {
   return Eigen::Vector3d::Zero();
 }
 
+Eigen::Isometry3f CanopySway::ownMotion(std::size_t index, double t_s) const {
+  const PartMotion& m = motion_[index];
+  if (m.mode >= 0) return rotationAbout(modes_[m.mode].joint_m, modeAngles(m.mode, t_s).cast<float>());
+  if (m.leaf) {
+    const double angle = m.flutter_rad * std::sin(m.flutter_omega * t_s + m.flutter_phase);
+    return rotationAbout(m.base_m, static_cast<float>(angle) * m.flutter_axis);
+  }
+  return Eigen::Isometry3f::Identity();
+}
+
 void CanopySway::transformsAt(double t_s, std::vector<Eigen::Isometry3f>* out) const {
   out->assign(motion_.size(), Eigen::Isometry3f::Identity());
   if (!moving_) return;
   for (const std::uint32_t i : order_) {
-    const PartMotion& m = motion_[i];
-    Eigen::Isometry3f own = Eigen::Isometry3f::Identity();
-    if (m.mode >= 0) {
-      own = rotationAbout(modes_[m.mode].joint_m, modeAngles(m.mode, t_s).cast<float>());
-    } else if (m.leaf) {
-      const double angle = m.flutter_rad * std::sin(m.flutter_omega * t_s + m.flutter_phase);
-      own = rotationAbout(m.base_m, static_cast<float>(angle) * m.flutter_axis);
-    }
-    (*out)[i] = m.parent != kNoPart ? (*out)[m.parent - 1] * own : own;
+    const Eigen::Isometry3f own = ownMotion(i, t_s);
+    const PartId parent = motion_[i].parent;
+    (*out)[i] = parent != kNoPart ? (*out)[parent - 1] * own : own;
   }
+}
+
+Eigen::Isometry3f CanopySway::transformOf(PartId id, double t_s) const {
+  Eigen::Isometry3f motion = Eigen::Isometry3f::Identity();
+  if (!moving_ || id == kNoPart || id > motion_.size()) return motion;
+  // Innermost first: motion = own(root) * ... * own(parent) * own(id), built from the part outward.
+  for (PartId p = id; p != kNoPart; p = motion_[p - 1].parent) motion = ownMotion(p - 1, t_s) * motion;
+  return motion;
 }
 
 float CanopySway::maxDisplacementM(PartId id) const {

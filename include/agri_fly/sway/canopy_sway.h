@@ -106,6 +106,9 @@ class CanopySway {
   /// part id - 1 (out is resized to the part count). A part that does not move gets its parent's
   /// motion (a trunk's children their own, a leaf its branch's times its flutter).
   void transformsAt(double t_s, std::vector<Eigen::Isometry3f>* out) const;
+  /// The motion of one part at t (transformsAt's entry for it), from its chain of ancestors only:
+  /// what a collision query needs for the few parts near the vehicle.
+  Eigen::Isometry3f transformOf(PartId id, double t_s) const;
   /// The bending angles (about the joint, world axes, rad) of one part's own oscillator at t; zero
   /// for a part without one.
   Eigen::Vector3d ownRotationAt(PartId id, double t_s) const;
@@ -139,6 +142,7 @@ class CanopySway {
     std::size_t first = 0;  ///< into gain_ / lag_
   };
   Eigen::Vector3d modeAngles(int mode, double t_s) const;
+  Eigen::Isometry3f ownMotion(std::size_t index, double t_s) const;
   double maxStaticAngle(const SwayMode& mode) const;
   Eigen::Vector3d dynamicGain(const SwayMode& mode, const Eigen::Vector3d& direction) const;
   double canopyTopSpeed() const;

@@ -224,6 +224,8 @@ TEST(CanopySway, ChildrenRideOnTheirParents) {
       }
       EXPECT_TRUE((motion[1] * own).isApprox(motion[i], 1e-5f)) << "leaf " << i << " t " << t;
     }
+    // One part's chain gives the same motion as the whole scene's pass.
+    for (const Part& p : parts) EXPECT_TRUE(sway.transformOf(p.id, t).isApprox(motion[p.id - 1], 1e-6f)) << p.id;
   }
 }
 
