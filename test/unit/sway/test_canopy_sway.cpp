@@ -197,8 +197,11 @@ TEST(CanopySway, BranchSwingMatchesAnIntegrationWithTheFullDrag) {
                       });
   ASSERT_GT(swing, 0.0);
   EXPECT_LT(worst, 0.1 * swing) << "worst " << worst << " swing " << swing;
-  EXPECT_NEAR(sway.ownRotationAt(2, 12.3).x(), 0.0, 1e-12);  // no bending about the branch's own axis or sideways
-  EXPECT_NEAR(sway.ownRotationAt(2, 12.3).y(), 0.0, 1e-12);
+  // No bending about the branch's own axis or sideways: the cross-wind component acts along the
+  // branch (what is left is rounding, against the bend the mean wind gives).
+  const double mean_bend = mode.drag_moment_coefficient * u_mean * u_mean / mode.stiffness_nm_per_rad;
+  EXPECT_NEAR(sway.ownRotationAt(2, 12.3).x(), 0.0, 1e-6 * mean_bend);
+  EXPECT_NEAR(sway.ownRotationAt(2, 12.3).y(), 0.0, 1e-6 * mean_bend);
 }
 
 // A moving part carries its children: a leaf's motion is its branch's times its own flutter, the
