@@ -45,3 +45,9 @@ if(AGRI_FLY_SCENE_TESTS)
   # agri_fly_sensors: the canopy GPS against the prebuilt walnut rows.
   agri_fly_add_gtest(test_scene SOURCES ${AGRI_FLY_SCENE_TESTS} DEPS agri_fly_scene agri_fly_sensors)
 endif()
+# The living canopy in the scene's queries (docs/sway.md).
+agri_fly_has_modules(AGRI_FLY_SCENE_HAS_SWAY sway)
+if(AGRI_FLY_SCENE_HAS_SWAY)
+  agri_fly_add_gtest(test_sway_scene SOURCES ${PROJECT_SOURCE_DIR}/test/unit/sway/test_sway_scene.cpp
+                     DEPS agri_fly_scene agri_fly_sway)
+endif()

@@ -415,22 +415,50 @@ std::size_t Scene::triangleCount(int lod) const {
 }
 
 float Scene::distanceToWoody(const Eigen::Vector3f& p, PartId* nearest) const {
+  return woodyDistance(p, nearest, nullptr);
+}
+
+float Scene::distanceToWoody(const Eigen::Vector3f& p, PartId* nearest, const ScenePartMotion& motion) const {
+  return woodyDistance(p, nearest, &motion);
+}
+
+std::optional<SceneContact> Scene::sphereCollision(const Eigen::Vector3f& center, float radius,
+                                                   bool include_soft) const {
+  return sphereContact(center, radius, include_soft, nullptr);
+}
+
+std::optional<SceneContact> Scene::sphereCollision(const Eigen::Vector3f& center, float radius, bool include_soft,
+                                                   const ScenePartMotion& motion) const {
+  return sphereContact(center, radius, include_soft, &motion);
+}
+
+float Scene::woodyDistance(const Eigen::Vector3f& p, PartId* nearest, const ScenePartMotion* motion) const {
+  // With motion, a capsule is at most `slack` nearer than at rest: the rest-pose index prunes a
+  // node only when even that much nearer it could not beat the best found.
+  const float slack = motion ? motion->max_displacement_m : 0.0f;
   float best = kInf;
   PartId best_id = kNoPart;
-  impl_->capsule_bvh.traverseNearest(p, best, [&](std::uint32_t i, float& b) {
+  impl_->capsule_bvh.traverseNearest(p, best, [&](std::uint32_t i, float& bound) {
     const Capsule& c = impl_->capsules[i];
-    const float d = (p - scene_detail::closestPointOnSegment(p, c.a_m, c.b_m)).norm() - c.radius_m;
-    if (d < b) {
-      b = d;
+    Eigen::Vector3f a = c.a_m, b = c.b_m;
+    if (motion) {
+      const Eigen::Isometry3f m = motion->transform(c.part_id);
+      a = m * a;
+      b = m * b;
+    }
+    const float d = (p - scene_detail::closestPointOnSegment(p, a, b)).norm() - c.radius_m;
+    if (d < best) {
+      best = d;
       best_id = c.part_id;
+      bound = best + slack;
     }
   });
   if (nearest) *nearest = best_id;
   return best;
 }
 
-std::optional<SceneContact> Scene::sphereCollision(const Eigen::Vector3f& center, float radius,
-                                                   bool include_soft) const {
+std::optional<SceneContact> Scene::sphereContact(const Eigen::Vector3f& center, float radius, bool include_soft,
+                                                 const ScenePartMotion* motion) const {
   const Impl& s = *impl_;
   std::optional<SceneContact> best;
   auto offer = [&](PartId id, float penetration, const Eigen::Vector3f& point) {
@@ -447,9 +475,18 @@ std::optional<SceneContact> Scene::sphereCollision(const Eigen::Vector3f& center
   if (s.ground_id != kNoPart && s.ground_extent.contains(center.head<2>()))
     offer(s.ground_id, radius - center.z(), Eigen::Vector3f(center.x(), center.y(), 0.0f));
   const Eigen::AlignedBox3f query(center.array() - radius, center.array() + radius);
-  s.capsule_bvh.visitOverlapping(query, [&](std::uint32_t slot) {
+  // Parts that move are looked for in the rest-pose indices that much wider.
+  const float slack = motion ? motion->max_displacement_m : 0.0f;
+  const Eigen::AlignedBox3f reach_query(query.min().array() - slack, query.max().array() + slack);
+  s.capsule_bvh.visitOverlapping(reach_query, [&](std::uint32_t slot) {
     const Capsule& c = s.capsules_in_bvh_order[slot];
-    const Eigen::Vector3f q = scene_detail::closestPointOnSegment(center, c.a_m, c.b_m);
+    Eigen::Vector3f a = c.a_m, b = c.b_m;
+    if (motion) {
+      const Eigen::Isometry3f m = motion->transform(c.part_id);
+      a = m * a;
+      b = m * b;
+    }
+    const Eigen::Vector3f q = scene_detail::closestPointOnSegment(center, a, b);
     const Eigen::Vector3f d = center - q;
     const float reach = radius + c.radius_m;
     const float dist2 = d.squaredNorm();
@@ -463,20 +500,27 @@ std::optional<SceneContact> Scene::sphereCollision(const Eigen::Vector3f& center
     const SceneChunk& chunk = s.chunks[ci];
     if (chunk.kind == PartType::kGround) return;
     const TriangleMesh& m = chunk.lods[0];
-    s.chunkBvh(ci).visitOverlapping(query, [&](std::uint32_t t) {
+    s.chunkBvh(ci).visitOverlapping(reach_query, [&](std::uint32_t t) {
       const PartId id = m.triangle_part_ids[t];
       const PartType type = s.parts[id - 1].type;
-      if (type != PartType::kStructure && !(include_soft && s.soft(id))) return;
+      const bool rigid = type == PartType::kStructure;
+      if (!rigid && !(include_soft && s.soft(id))) return;
       const Eigen::Vector3i& tri = m.triangles[t];
-      const Eigen::Vector3f q = scene_detail::closestPointOnTriangle(center, m.vertices_m[tri[0]],
-                                                                     m.vertices_m[tri[1]], m.vertices_m[tri[2]]);
+      Eigen::Vector3f v0 = m.vertices_m[tri[0]], v1 = m.vertices_m[tri[1]], v2 = m.vertices_m[tri[2]];
+      if (motion && !rigid) {
+        const Eigen::Isometry3f moved = motion->transform(id);
+        v0 = moved * v0;
+        v1 = moved * v1;
+        v2 = moved * v2;
+      }
+      const Eigen::Vector3f q = scene_detail::closestPointOnTriangle(center, v0, v1, v2);
       offer(id, radius - (center - q).norm(), q);
     });
   };
   if (include_soft) {
-    s.top_bvh.visitOverlapping(query, testChunk);
+    s.top_bvh.visitOverlapping(reach_query, testChunk);
   } else {
-    s.structure_top_bvh.visitOverlapping(query, [&](std::uint32_t k) { testChunk(s.structure_chunks[k]); });
+    s.structure_top_bvh.visitOverlapping(reach_query, [&](std::uint32_t k) { testChunk(s.structure_chunks[k]); });
   }
   return best;
 }

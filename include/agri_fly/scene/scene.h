@@ -56,6 +56,15 @@ struct RayHit {
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();  ///< unit, facing the ray origin
 };
 
+/// Where the parts are at one instant when the canopy moves (docs/sway.md): `transform(id)` maps a
+/// part's rest pose (world) to its pose now; `max_displacement_m` bounds how far any point of any
+/// part has moved from rest [m], so that the rest-pose indices searched that much wider find every
+/// part that can be within reach. A part that does not move maps to the identity.
+struct ScenePartMotion {
+  std::function<Eigen::Isometry3f(PartId)> transform;
+  float max_displacement_m = 0.0f;
+};
+
 /// Called while a scene is built, from the builder's threads (one call at a time): objects
 /// (plants, structures, imports) whose geometry is built so far, of `total`.
 using SceneBuildProgress = std::function<void(std::size_t built, std::size_t total)>;
@@ -92,11 +101,17 @@ class Scene {
   /// Distance from a point to the nearest woody surface (capsules) [m], negative inside one;
   /// +inf when the scene has no woody parts. `nearest` receives that capsule's part id.
   float distanceToWoody(const Eigen::Vector3f& point_m, PartId* nearest = nullptr) const;
+  /// The same with every capsule moved by `motion` (the canopy at one instant).
+  float distanceToWoody(const Eigen::Vector3f& point_m, PartId* nearest, const ScenePartMotion& motion) const;
 
   /// The deepest contact of a sphere with the woody geometry and the ground (z = 0 plane inside
   /// the ground's extent); with `include_soft` also leaves, fruit and flowers (their triangles).
   std::optional<SceneContact> sphereCollision(const Eigen::Vector3f& center_m, float radius_m,
                                               bool include_soft = false) const;
+  /// The same with every part moved by `motion` (the canopy at one instant): capsules and soft
+  /// triangles are taken where `motion` puts them; the ground and structures do not move.
+  std::optional<SceneContact> sphereCollision(const Eigen::Vector3f& center_m, float radius_m, bool include_soft,
+                                              const ScenePartMotion& motion) const;
 
   /// The first full-detail triangle a ray hits within (0, max_range_m]; `direction` need not be unit.
   std::optional<RayHit> raycast(const Eigen::Vector3f& origin_m, const Eigen::Vector3f& direction,
@@ -115,6 +130,9 @@ class Scene {
   struct Impl;
   friend class SceneCacheAccess;  // scene_cache.cpp: writes and reads a built scene
   explicit Scene(std::unique_ptr<Impl> impl);
+  float woodyDistance(const Eigen::Vector3f& point_m, PartId* nearest, const ScenePartMotion* motion) const;
+  std::optional<SceneContact> sphereContact(const Eigen::Vector3f& center_m, float radius_m, bool include_soft,
+                                            const ScenePartMotion* motion) const;
   std::unique_ptr<Impl> impl_;
 };
 
