@@ -436,9 +436,9 @@ float Scene::woodyDistance(const Eigen::Vector3f& p, PartId* nearest, const Scen
   // With motion, a capsule is at most `slack` nearer than at rest: the rest-pose index prunes a
   // node only when even that much nearer it could not beat the best found.
   const float slack = motion ? motion->max_displacement_m : 0.0f;
-  float best = kInf;
+  float best = kInf, prune = kInf;  // prune: best + slack, what the index may still beat
   PartId best_id = kNoPart;
-  impl_->capsule_bvh.traverseNearest(p, best, [&](std::uint32_t i, float& bound) {
+  impl_->capsule_bvh.traverseNearest(p, prune, [&](std::uint32_t i, float& bound) {
     const Capsule& c = impl_->capsules[i];
     Eigen::Vector3f a = c.a_m, b = c.b_m;
     if (motion) {
