@@ -77,6 +77,7 @@ void ImuGpsEstimator::initialize(double stamp_s, const NavState& state, const Er
   init_fixes_.clear();
   diagnostics_.last_accepted_fix_s = stamp_s;
   diagnostics_.consecutive_rejections = 0;
+  diagnostics_.consecutive_velocity_rejections = 0;
   recovery_remaining_ = 0;
   updateHealth();
 }
@@ -253,8 +254,16 @@ void ImuGpsEstimator::applyVelocity(const Pending& m) {
   if (!check.finite) return;
   if (check.nis > params_.gate_sigma * params_.gate_sigma) {
     ++diagnostics_.velocity_rejected_count;
-    return;
+    ++diagnostics_.consecutive_velocity_rejections;
+    if (diagnostics_.consecutive_velocity_rejections < params_.max_consecutive_rejections) return;
+    // As for positions: the GPS velocity has disagreed for long enough that the estimate is more
+    // likely wrong (a knock, or an IMU glitch, that the position fixes alone would take long to
+    // reveal when they are weak, as under the canopy). Give up the velocity's confidence and take
+    // this measurement.
+    filter_.resetVelocityCovariance(params_.initial_velocity_stddev_mps);
+    ++diagnostics_.velocity_reset_count;
   }
+  diagnostics_.consecutive_velocity_rejections = 0;
   filter_.updateVelocity(m.value, m.covariance);
   ++diagnostics_.velocity_accepted_count;
 }
@@ -444,6 +453,10 @@ void ImuGpsEstimator::updateHealth() {
     } else if (d.consecutive_rejections > 0) {
       health = EstimatorHealth::kDegraded;
       std::snprintf(reason, sizeof(reason), "%d consecutive GPS fixes rejected by the gate", d.consecutive_rejections);
+    } else if (d.consecutive_velocity_rejections > 0) {
+      health = EstimatorHealth::kDegraded;
+      std::snprintf(reason, sizeof(reason), "%d consecutive GPS velocities rejected by the gate",
+                    d.consecutive_velocity_rejections);
     } else if (time_s_ - last_nan_s_ < params_.nan_degraded_s) {
       health = EstimatorHealth::kDegraded;
       std::snprintf(reason, sizeof(reason), "non-finite IMU samples (%llu so far)",
@@ -468,6 +481,7 @@ void ImuGpsEstimator::warmRestart() {
   for (int b = 0; b < 5; ++b) p0.block<3, 3>(3 * b, 3 * b) = Eigen::Matrix3d::Identity() * diag[b];
   filter_.reset(last_finite_state_, p0);
   diagnostics_.consecutive_rejections = 0;
+  diagnostics_.consecutive_velocity_rejections = 0;
   recovery_remaining_ = std::max(params_.recovery_fix_count, 1);
 }
 

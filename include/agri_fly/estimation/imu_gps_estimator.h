@@ -59,7 +59,7 @@ struct ImuGpsEstimatorParams {
   bool use_gps_velocity = false;          ///< apply GPS velocity (the paper did not; config/estimator.yaml does)
   double gps_velocity_stddev_mps = 0.1;   ///< used when a velocity carries no usable stddev
   double gate_sigma = 6.0;                ///< reject when the Mahalanobis distance exceeds this
-  int max_consecutive_rejections = 10;    ///< then trust the GPS again: reset position to the fix
+  int max_consecutive_rejections = 10;    ///< then trust the GPS again: reset position to the fix (velocity: its covariance)
   double gps_timeout_s = 0.5;             ///< no accepted fix for this long: degraded (coasting)
   double late_measurement_tolerance_s = 0.1;  ///< later than this behind the filter: dropped
 
@@ -88,8 +88,10 @@ struct EstimatorDiagnostics {
   std::uint64_t velocity_rejected_count = 0;
   std::uint64_t velocity_nan_count = 0;
   std::uint64_t reset_count = 0;             ///< position resets after repeated rejections
+  std::uint64_t velocity_reset_count = 0;    ///< velocity covariance resets after repeated velocity rejections
   std::uint64_t divergence_count = 0;        ///< times the filter became non-finite or too uncertain
   int consecutive_rejections = 0;
+  int consecutive_velocity_rejections = 0;
   Eigen::Vector3d last_position_innovation_m = Eigen::Vector3d::Zero();
   double last_position_nis = 0.0;
   Eigen::Vector3d last_velocity_innovation_mps = Eigen::Vector3d::Zero();

@@ -359,5 +359,43 @@ TEST(EstimatorConsistency, CanopyMultipathIsCoveredWhenTakenAsCorrelated) {
   EXPECT_LT(correlated.rmse_m, correlated.gps_rmse_m);
 }
 
+// A knock under the canopy: one IMU sample 1,300 m/s^2 off (2.6 m/s of velocity in 2 ms). The
+// fixes are weak there (multipath fused as correlated), so position alone would take long to
+// reveal it, and the GPS velocities now disagree with the estimate beyond the gate every time:
+// after max_consecutive_rejections of them the estimator gives up its velocity's confidence and
+// takes them again, reporting degraded meanwhile. (Before that rule it coasted 2.6 m/s off for
+// good while reporting ok.)
+TEST(EstimatorConsistency, AKnockUnderTheCanopyIsRecoveredFromTheGpsVelocity) {
+  ImuGpsEstimatorParams params = datasheetImuParams();
+  params.use_gps_velocity = true;
+  SimulationSetup setup;
+  setup.seed = 7100;
+  setup.duration_s = 40.0;
+  setup.gps.canopy.enabled = true;
+  setup.sky = [](const Eigen::Vector3d&, const Eigen::Vector3d& direction) { return direction.x() < 0.0; };
+  ImuGpsEstimator estimator(params);
+  double error_after_knock = 0.0, error_later = -1.0;
+  bool degraded_seen = false;
+  simulate(
+      setup, estimator,
+      [&](const TickView& v) {
+        const double e = (v.truth.velocity_mps - v.estimate.state.velocity_mps).norm();
+        if (std::abs(v.t_s - 30.05) < 1e-6) error_after_knock = e;
+        if (v.t_s > 30.0 && v.t_s < 35.0) degraded_seen |= v.estimate.health == EstimatorHealth::kDegraded;
+        if (std::abs(v.t_s - 35.0) < 1e-6) error_later = e;
+      },
+      [&](double t, ImuSample& sample, std::optional<GpsFix>&) {
+        if (std::abs(t - 30.0) < 1e-6) sample.specific_force_mps2.x() += 1300.0;
+      });
+  std::printf("velocity error: %.2f m/s after the knock, %.3f m/s 5 s later; %lu velocity resets\n",
+              error_after_knock, error_later,
+              static_cast<unsigned long>(estimator.diagnostics().velocity_reset_count));
+  EXPECT_GT(error_after_knock, 2.0);
+  EXPECT_LT(error_later, 0.2);
+  EXPECT_GE(estimator.diagnostics().velocity_reset_count, 1u);
+  EXPECT_TRUE(degraded_seen);
+  EXPECT_EQ(estimator.diagnostics().health, EstimatorHealth::kOk);
+}
+
 }  // namespace
 }  // namespace agri_fly
