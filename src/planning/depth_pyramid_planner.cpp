@@ -86,8 +86,7 @@ const float* fillStereoHoles(const DepthImageView& image, int v, float* scratch,
         for (int i = std::max(0, begin - reach); i < std::min(width, u + reach); ++i)
           if (other[i] > 0.0f && other[i] < nearest) nearest = other[i];
       }
-      if (!std::isfinite(nearest)) nearest = std::numeric_limits<float>::infinity();
-      std::fill(scratch + begin, scratch + u, nearest);
+      std::fill(scratch + begin, scratch + u, nearest);  // +inf when nothing in range is near
     } else if (std::isfinite(nearest)) {
       std::fill(scratch + begin, scratch + u, nearest);
     }
