@@ -221,7 +221,11 @@ MissionCommand MissionManager::tick(const MissionInputs& in) {
         c.status = landing_after_abort_ ? "aborting: landing" : "landing";
         break;
       }
-      const bool low = in.estimate.position_m.z() < params_.ground_height_m + params_.landing_gear_height_m + 0.1;
+      // Near the ground as far as the estimate can tell: a vehicle at rest on the ground whose
+      // height estimate is off (multipath under a canopy) has landed all the same.
+      const double height_tolerance_m = 0.1 + 3.0 * std::max(0.0, in.height_stddev_m);
+      const bool low =
+          in.estimate.position_m.z() < params_.ground_height_m + params_.landing_gear_height_m + height_tolerance_m;
       if (in.stamp_s > landing_end_s_ - 0.5 && low && in.estimate.velocity_mps.norm() < params_.landed_speed_mps) {
         phase_ = landing_after_abort_ ? MissionPhase::kAborted : MissionPhase::kLanded;
         c.status = landing_after_abort_ ? "aborted: " + abort_reason_ + " (landed safely)" : "landed";

@@ -287,6 +287,7 @@ class MissionManagerNode {
       MissionInputs in;
       in.stamp_s = t;
       in.estimate = ros_conversions::fromOdometry(*msg);
+      in.height_stddev_m = std::sqrt(std::max(0.0, msg->pose.covariance[14]));  // z variance (REP 103 order)
       in.health = estimatorHealth(*msg);
       in.collisions = collisions_;
       in.last_collision = last_collision_;

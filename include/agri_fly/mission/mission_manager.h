@@ -42,7 +42,9 @@ struct MissionManagerParams {
   double plan_latency_s = 0.02;        ///< trajectories start this long after the tick that made them
   double ground_height_m = 0.0;
   double landing_gear_height_m = 0.0;  ///< base_link height above the ground at rest
-  double landed_speed_mps = 0.15;      ///< slower than this near the ground after the landing = landed
+  /// Slower than this after the landing, with the estimate within 0.1 m plus 3 of its vertical
+  /// standard deviations of the ground (gear included) = landed [m/s].
+  double landed_speed_mps = 0.15;
   int max_consecutive_fallbacks = 60;  ///< planner frames in a row without a plan before aborting (2 s at 30 Hz)
   double yaw_tolerance_rad = 0.26;     ///< a waypoint with a yaw is reached within this of it too (15 deg)
   /// A landing not finished this long after its trajectory's end [s] ends the mission (aborted,
@@ -56,6 +58,9 @@ struct MissionManagerParams {
 struct MissionInputs {
   double stamp_s = 0.0;
   RigidBodyState estimate;
+  /// The estimate's vertical standard deviation [m] (0: exact): under a canopy GPS the height can
+  /// be off by tens of centimetres, and a vehicle resting on the ground must still count as landed.
+  double height_stddev_m = 0.0;
   EstimatorHealth health = EstimatorHealth::kInitialising;
   int collisions = 0;                 ///< total collisions reported so far
   std::string last_collision;         ///< what was hit, for the abort reason

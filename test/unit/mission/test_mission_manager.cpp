@@ -229,6 +229,25 @@ TEST(MissionManager, ALandingThatCannotFinishEndsTheMission) {
   EXPECT_NE(aborted.abortReason().find("; landing not finished 15 s"), std::string::npos) << aborted.abortReason();
 }
 
+// Under a canopy the height estimate can be off by tens of centimetres (GPS multipath): a vehicle
+// at rest on the ground whose estimate reads 0.35 m above it has landed when the estimate says it
+// may be that far off (3 sigma), and has not when it claims to be exact.
+TEST(MissionManager, ALandingCountsTheHeightEstimatesUncertainty) {
+  const auto biased = [](double stddev_m) {
+    return [stddev_m](MissionInputs& in) {
+      in.estimate.position_m.z() += 0.35;  // the truth rests on the ground; the estimate is above it
+      in.height_stddev_m = stddev_m;
+    };
+  };
+  MissionManager uncertain(rowMission(), params());
+  fly(uncertain, biased(0.15));
+  EXPECT_TRUE(uncertain.succeeded()) << uncertain.abortReason();
+  MissionManager overconfident(rowMission(), params());
+  fly(overconfident, biased(0.0));
+  ASSERT_TRUE(overconfident.finished());
+  EXPECT_EQ(overconfident.endCode(), MissionEndCode::kLandingTimeout);
+}
+
 // A waypoint with a yaw is reached only once the heading is within the tolerance too.
 TEST(MissionManager, WaypointYawMustBeReached) {
   MissionSpec m = rowMission();
