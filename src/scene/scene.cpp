@@ -7,6 +7,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include "agri_fly/common/config_error.h"
 #include "agri_fly/common/random.h"
@@ -191,6 +192,13 @@ PlantGeometry buildStructure(const StructureParams& s) {
   if (s.type == "vertical_farm_rack") return generateVerticalFarmRack(s.vertical_farm_rack, detail);
   if (s.type == "trellis") return generateTrellis(s.trellis, detail);
   throw std::invalid_argument("unknown structure type " + s.type);  // validate() rules this out
+}
+
+// A capsule's ends where `motion` puts them (at rest without one).
+std::pair<Eigen::Vector3f, Eigen::Vector3f> capsuleEnds(const Capsule& c, const ScenePartMotion* motion) {
+  if (!motion) return {c.a_m, c.b_m};
+  const Eigen::Isometry3f m = motion->transform(c.part_id);
+  return {m * c.a_m, m * c.b_m};
 }
 
 }  // namespace
@@ -440,12 +448,7 @@ float Scene::woodyDistance(const Eigen::Vector3f& p, PartId* nearest, const Scen
   PartId best_id = kNoPart;
   impl_->capsule_bvh.traverseNearest(p, prune, [&](std::uint32_t i, float& bound) {
     const Capsule& c = impl_->capsules[i];
-    Eigen::Vector3f a = c.a_m, b = c.b_m;
-    if (motion) {
-      const Eigen::Isometry3f m = motion->transform(c.part_id);
-      a = m * a;
-      b = m * b;
-    }
+    const auto [a, b] = capsuleEnds(c, motion);
     const float d = (p - scene_detail::closestPointOnSegment(p, a, b)).norm() - c.radius_m;
     if (d < best) {
       best = d;
@@ -480,12 +483,7 @@ std::optional<SceneContact> Scene::sphereContact(const Eigen::Vector3f& center, 
   const Eigen::AlignedBox3f reach_query(query.min().array() - slack, query.max().array() + slack);
   s.capsule_bvh.visitOverlapping(reach_query, [&](std::uint32_t slot) {
     const Capsule& c = s.capsules_in_bvh_order[slot];
-    Eigen::Vector3f a = c.a_m, b = c.b_m;
-    if (motion) {
-      const Eigen::Isometry3f m = motion->transform(c.part_id);
-      a = m * a;
-      b = m * b;
-    }
+    const auto [a, b] = capsuleEnds(c, motion);
     const Eigen::Vector3f q = scene_detail::closestPointOnSegment(center, a, b);
     const Eigen::Vector3f d = center - q;
     const float reach = radius + c.radius_m;
