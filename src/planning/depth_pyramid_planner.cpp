@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -46,6 +47,23 @@ void faceNormals(const PinholeIntrinsics& k, double u_left, double u_right, doub
   out[3] = Eigen::Vector3d(0, -1, (v_bottom - k.cy_px) / k.fy_px).normalized();
 }
 
+// The nearest measured depth (> 0, +inf included) in [begin, end) of a row; +inf if none. Positive
+// floats order as their bit patterns do, so this is an integer minimum, which vectorises (a float
+// one does not, for NaN's sake).
+float nearestMeasured(const float* row, int begin, int end) {
+  constexpr std::int32_t kInfBits = 0x7f800000;
+  std::int32_t nearest = kInfBits;
+  for (int i = begin; i < end; ++i) {
+    std::int32_t bits;
+    std::memcpy(&bits, row + i, sizeof(bits));
+    const std::int32_t x = row[i] > 0.0f ? bits : kInfBits;
+    nearest = x < nearest ? x : nearest;
+  }
+  float out;
+  std::memcpy(&out, &nearest, sizeof(out));
+  return out;
+}
+
 }  // namespace
 
 const float* fillStereoHoles(const DepthImageView& image, int v, float* scratch, int max_run_px,
@@ -53,9 +71,14 @@ const float* fillStereoHoles(const DepthImageView& image, int v, float* scratch,
   const int width = image.width;
   const int stride = image.row_stride > 0 ? image.row_stride : image.width;
   const float* row = image.data + static_cast<std::size_t>(v) * stride;
-  bool any_nan = false;
-  for (int u = 0; u < width; ++u) any_nan |= row[u] != row[u];  // one vectorised pass
-  if (!any_nan) return row;
+  // Any NaN: one vectorised pass over the bits (a float comparison with itself does not vectorise).
+  std::int32_t nans = 0;
+  for (int u = 0; u < width; ++u) {
+    std::int32_t bits;
+    std::memcpy(&bits, row + u, sizeof(bits));
+    nans |= (bits & 0x7fffffff) > 0x7f800000;
+  }
+  if (!nans) return row;
   std::copy(row, row + width, scratch);
   for (int u = 0; u < width;) {
     if (!std::isnan(row[u])) {
@@ -69,11 +92,8 @@ const float* fillStereoHoles(const DepthImageView& image, int v, float* scratch,
     if (!(row[begin - 1] > 0.0f) || !(row[u] > 0.0f)) continue;
     // The nearest measured depth within max_run_px of the run (its bounds included): between two
     // no-return pixels this finds the nearer object whose occlusion shadow or edge the run is.
-    float nearest = std::numeric_limits<float>::infinity();
-    for (int i = std::max(0, begin - max_run_px); i < begin; ++i)
-      if (row[i] > 0.0f && row[i] < nearest) nearest = row[i];
-    for (int i = u; i < std::min(width, u + max_run_px); ++i)
-      if (row[i] > 0.0f && row[i] < nearest) nearest = row[i];
+    float nearest = std::min(nearestMeasured(row, std::max(0, begin - max_run_px), begin),
+                             nearestMeasured(row, u, std::min(width, u + max_run_px)));
     if (!std::isfinite(nearest) && u - begin <= beyond_range_run_px && begin >= max_run_px) {
       // Between two no-return pixels and short enough to be the hole of content beyond the range,
       // unless the rows around show it is the dropped-out part of something in range: then that.
@@ -83,8 +103,7 @@ const float* fillStereoHoles(const DepthImageView& image, int v, float* scratch,
       for (int r = std::max(0, v - reach); r <= std::min(image.height - 1, v + reach); ++r) {
         if (r == v) continue;  // its own row was searched above
         const float* other = image.data + static_cast<std::size_t>(r) * stride;
-        for (int i = std::max(0, begin - reach); i < std::min(width, u + reach); ++i)
-          if (other[i] > 0.0f && other[i] < nearest) nearest = other[i];
+        nearest = std::min(nearest, nearestMeasured(other, std::max(0, begin - reach), std::min(width, u + reach)));
       }
       std::fill(scratch + begin, scratch + u, nearest);  // +inf when nothing in range is near
     } else if (std::isfinite(nearest)) {

@@ -10,6 +10,9 @@ agri_fly_add_module(render
           frame_schedule.cpp capture_policy.cpp
   DEPS agri_fly_common PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_include_directories(agri_fly_render PRIVATE ${OpenCV_INCLUDE_DIRS})
+# The sensor model's per-pixel passes are branch-free selects, which GCC vectorises only when it
+# need not keep floating-point exception flags exact (nothing in agri_fly reads them).
+set_source_files_properties(sensor_effects.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 
 agri_fly_add_gtest(test_render
   SOURCES ${PROJECT_SOURCE_DIR}/test/unit/render/test_renderer.cpp

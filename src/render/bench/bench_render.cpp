@@ -6,10 +6,13 @@
 //        [--front-only]        (only the front camera with culling + LOD)
 //        [--dataset-only]      (only the side camera's dataset frames: render + visibility + writer)
 //        [--census]            (triangles per scene LOD and part type)
+//        [--effects PRESET]    (only the front camera's depth, then PRESET's sensor effects on each frame;
+//                               with --dump-depth, the frames are written after the effects)
 // Per camera it prints the mean wall time of the renderer's phases (RenderStats) and the process
 // CPU time per frame, which other load on the machine inflates less than frames/s.
 // The last line is "bench_render: <fps> fps" (front camera, depth + RGB + instance, culling + LOD on).
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -25,6 +28,7 @@
 #include "agri_fly/render/dataset_writer.h"
 #include "agri_fly/render/visibility.h"
 #include "agri_fly/render/osmesa_renderer.h"
+#include "agri_fly/render/sensor_effects.h"
 #ifdef AGRI_FLY_RENDER_WITH_SCENE
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/render/scene_adapter.h"
@@ -179,11 +183,40 @@ double datasetFrames(OsmesaRenderer* r, const CameraConfig& cam, int frames, dou
   return 1e3 * total_s / frames;
 }
 
+// Thread CPU time [ms per frame] of applySensorEffects on the front camera's depth frames along the
+// corridor (rendered once, outside the timing), and the fraction of pixels it leaves as NaN.
+double effectsMsPerFrame(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isometry3d& base_T_optical,
+                         const SensorEffectsParams& effects, int frames, double corridor_y, double x0, double x1,
+                         double* nan_fraction) {
+  RenderRequest request;
+  request.rgb = false;
+  request.instance = false;
+  std::vector<RenderedFrame> rendered;
+  for (int i = 0; i < frames; ++i) {
+    Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
+    world_T_base.translation() = Eigen::Vector3d(x0 + (x1 - x0) * i / std::max(1, frames - 1), corridor_y, 2.0);
+    rendered.push_back(r->render(cam, world_T_base * base_T_optical, request));
+  }
+  std::size_t nans = 0, pixels = 0;
+  double cpu_s = 0.0;
+  for (int i = 0; i < frames; ++i) {
+    RenderedFrame frame = rendered[i];
+    const double start = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
+    applySensorEffects(effects, cam, static_cast<std::uint64_t>(i + 1), &frame);
+    cpu_s += cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - start;
+    for (float z : frame.depth_m) nans += std::isnan(z) ? 1 : 0;
+    pixels += frame.depth_m.size();
+  }
+  *nan_fraction = pixels ? static_cast<double>(nans) / pixels : 0.0;
+  return 1e3 * cpu_s / frames;
+}
+
 // Writes the front camera's depth along the corridor for the planner benchmark: "AFDEPTH1", then
 // int32 width, height, count, float64 fx, fy, cx, cy, then count frames of width*height float32
 // metres (NaN = no return), row-major.
 bool dumpDepthFrames(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isometry3d& base_T_optical,
-                     int frames, double corridor_y, double x0, double x1, const std::string& path) {
+                     int frames, double corridor_y, double x0, double x1, const SensorEffectsParams* effects,
+                     const std::string& path) {
   std::FILE* f = std::fopen((path + ".tmp").c_str(), "wb");
   if (!f) return false;
   const std::int32_t header[3] = {cam.width_px, cam.height_px, frames};
@@ -196,7 +229,8 @@ bool dumpDepthFrames(OsmesaRenderer* r, const PinholeCameraParams& cam, const Ei
   for (int i = 0; i < frames && ok; ++i) {
     Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
     world_T_base.translation() = Eigen::Vector3d(x0 + (x1 - x0) * i / std::max(1, frames - 1), corridor_y, 2.0);
-    const RenderedFrame frame = r->render(cam, world_T_base * base_T_optical, request);
+    RenderedFrame frame = r->render(cam, world_T_base * base_T_optical, request);
+    if (effects) applySensorEffects(*effects, cam, static_cast<std::uint64_t>(i + 1), &frame);
     ok = std::fwrite(frame.depth_m.data(), sizeof(float), frame.depth_m.size(), f) == frame.depth_m.size();
   }
   ok = std::fclose(f) == 0 && ok;
@@ -215,6 +249,7 @@ int main(int argc, char** argv) {
   bool dataset_only = false;  // --dataset-only: only the side dataset-frame figure (profiling the writer)
   std::string config_path = std::string(AGRI_FLY_SOURCE_DIR) + "/config/cameras.yaml";
   std::string dump_depth;  // --dump-depth: write front depth frames for scripts/bench_planner and exit
+  std::string effects_preset;  // --effects: time this preset's sensor effects on the front depth and exit
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--scene") && i + 1 < argc) {
       scene_name = argv[++i];
@@ -234,8 +269,11 @@ int main(int argc, char** argv) {
       config_path = argv[++i];
     } else if (!std::strcmp(argv[i], "--dump-depth") && i + 1 < argc) {
       dump_depth = argv[++i];
+    } else if (!std::strcmp(argv[i], "--effects") && i + 1 < argc) {
+      effects_preset = argv[++i];
+      front_only = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE] [--front-only] [--dataset-only] [--census]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE] [--front-only] [--dataset-only] [--census] [--effects PRESET]\n", argv[0]);
       return 2;
     }
   }
@@ -314,13 +352,31 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "config/cameras.yaml needs cameras 'front' and 'left'\n");
     return 1;
   }
+  const SensorEffectsParams* effects = nullptr;
+  if (!effects_preset.empty()) {
+    const auto preset = cfg.effects_presets.find(effects_preset);
+    if (preset == cfg.effects_presets.end()) {
+      std::fprintf(stderr, "bench_render: %s has no effects preset '%s'\n", config_path.c_str(), effects_preset.c_str());
+      return 1;
+    }
+    effects = &preset->second;
+  }
   if (!dump_depth.empty()) {
-    // Only the depth frames for scripts/bench_planner: no timing.
-    if (!dumpDepthFrames(fast.get(), front->intrinsics, front->baseToOptical(), frames, corridor_y, x0, x1, dump_depth)) {
+    // Only the depth frames for scripts/bench_planner (after the effects, if named): no timing.
+    if (!dumpDepthFrames(fast.get(), front->intrinsics, front->baseToOptical(), frames, corridor_y, x0, x1, effects,
+                         dump_depth)) {
       std::fprintf(stderr, "bench_render: cannot write %s\n", dump_depth.c_str());
       return 1;
     }
     std::printf("bench_render: %d front depth frames of %s written to %s\n", frames, what.c_str(), dump_depth.c_str());
+    return 0;
+  }
+  if (effects) {
+    double nan_fraction = 0.0;
+    const double ms = effectsMsPerFrame(fast.get(), front->intrinsics, front->baseToOptical(), *effects, frames,
+                                        corridor_y, x0, x1, &nan_fraction);
+    std::printf("bench_render: front %dx%d %s effects %.2f ms/frame (thread CPU), %.1f %% NaN pixels\n",
+                front->intrinsics.width_px, front->intrinsics.height_px, effects_preset.c_str(), ms, 100.0 * nan_fraction);
     return 0;
   }
   // Warm-up: shader JIT and framebuffer allocation happen on the first frames.

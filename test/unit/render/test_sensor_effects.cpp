@@ -53,6 +53,15 @@ TEST(SensorEffects, DepthNoiseStdGrowsWithDistanceSquaredAsConfigured) {
     // 120k samples: the std of the sample std is ~0.2 %, of the mean ~0.3 % of sigma.
     EXPECT_NEAR(sd, expected, 0.01 * expected) << "z " << z;
     EXPECT_NEAR(mean, 0.0, 0.02 * expected) << "z " << z;
+    // Gaussian in shape, not only in variance: the two-sided tail fractions of a normal law
+    // (4.550 % beyond 2 sigma, 0.270 % beyond 3 sigma; binomial std 0.06 % and 0.015 %).
+    std::size_t beyond2 = 0, beyond3 = 0;
+    for (double e : err) {
+      beyond2 += std::fabs(e) > 2.0 * expected;
+      beyond3 += std::fabs(e) > 3.0 * expected;
+    }
+    EXPECT_NEAR(static_cast<double>(beyond2) / err.size(), 0.04550, 0.0025) << "z " << z;
+    EXPECT_NEAR(static_cast<double>(beyond3) / err.size(), 0.00270, 0.0006) << "z " << z;
   }
 }
 
