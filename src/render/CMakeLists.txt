@@ -21,6 +21,7 @@ agri_fly_add_gtest(test_render
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_dataset_writer.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_camera_config.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_capture_policy.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/render/test_moving_parts.cpp
   DEPS agri_fly_render)
 
 # The planner's reading of the D455 model's holes against the depth behind them.
@@ -38,6 +39,19 @@ if(AGRI_FLY_RENDER_HAS_SCENE)
   agri_fly_add_module(render_scene SOURCES scene_adapter.cpp DEPS agri_fly_render agri_fly_scene)
   list(APPEND AGRI_FLY_RENDER_BENCH_DEPS agri_fly_render_scene)
   list(APPEND AGRI_FLY_RENDER_BENCH_DEFS AGRI_FLY_RENDER_WITH_SCENE=1)
+endif()
+
+# The canopy in the wind as the vertex shader draws it (docs/renderer.md, "Moving parts").
+agri_fly_has_modules(AGRI_FLY_RENDER_HAS_SWAY sway)
+if(AGRI_FLY_RENDER_HAS_SWAY)
+  agri_fly_add_module(render_sway SOURCES sway_rig.cpp DEPS agri_fly_render agri_fly_sway)
+  if(AGRI_FLY_RENDER_HAS_SCENE)
+    list(APPEND AGRI_FLY_RENDER_BENCH_DEPS agri_fly_render_sway)
+    list(APPEND AGRI_FLY_RENDER_BENCH_DEFS AGRI_FLY_RENDER_WITH_SWAY=1)
+    agri_fly_add_gtest(test_sway_render
+      SOURCES ${PROJECT_SOURCE_DIR}/test/unit/render/test_sway_render.cpp
+      DEPS agri_fly_render_sway agri_fly_render_scene)
+  endif()
 endif()
 
 # Benchmark: frames per second of the configured cameras, per-phase profile (scripts/bench_render).

@@ -14,7 +14,11 @@ namespace {
 // small leaf triangles, and every varying costs triangle setup. Depth needs none: it comes from the
 // reversed-Z float depth buffer (see projectionMatrix). The side of a face the camera sees is lit
 // (leaves are seen from both sides).
-const char* kVertexShader = R"(#version 330 core
+// Moving parts (OsmesaRenderer::setPartRig / setPartMotion): a vertex first turns with its part's
+// flutter (a rotation by |axis * amplitude| sin(omega t + phase) about the axis through the base),
+// then takes its slot's rigid motion. Only the MOVING program has that code, so a static scene's
+// vertex work is what it was without moving parts.
+const char* kVertexShaderBody = R"(
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
 layout(location = 2) in vec4 a_color;
@@ -25,12 +29,47 @@ uniform vec3 u_sun_w;
 uniform vec3 u_camera_w;
 uniform float u_ambient;
 uniform float u_diffuse;
+#ifdef MOVING
+uniform int u_rig_count;
+uniform int u_has_flutter;
+uniform float u_time_s;
+uniform usamplerBuffer u_part_slot;
+uniform samplerBuffer u_slot_rows;
+uniform samplerBuffer u_part_flutter;
+vec3 rotated(vec3 v, vec3 k, float c, float s) { return v * c + cross(k, v) * s + k * (dot(k, v) * (1.0 - c)); }
+#endif
 out vec3 v_color;
 flat out uint v_part;
 void main() {
-  vec4 p = u_world_to_optical * vec4(a_position, 1.0);
+  vec3 position = a_position;
   vec3 n = a_normal;
-  if (dot(n, u_camera_w - a_position) < 0.0) n = -n;
+#ifdef MOVING
+  int id = int(a_part);
+  if (id < u_rig_count) {
+    if (u_has_flutter != 0) {
+      vec4 f0 = texelFetch(u_part_flutter, 2 * id);
+      float amplitude = length(f0.xyz);
+      if (amplitude > 0.0) {
+        vec4 f1 = texelFetch(u_part_flutter, 2 * id + 1);
+        vec3 k = f0.xyz / amplitude;
+        float angle = amplitude * sin(f0.w * u_time_s + f1.w);
+        float c = cos(angle), s = sin(angle);
+        position = f1.xyz + rotated(position - f1.xyz, k, c, s);
+        n = rotated(n, k, c, s);
+      }
+    }
+    int slot = int(texelFetch(u_part_slot, id).r);
+    if (slot > 0) {
+      vec4 r0 = texelFetch(u_slot_rows, 3 * slot - 3);
+      vec4 r1 = texelFetch(u_slot_rows, 3 * slot - 2);
+      vec4 r2 = texelFetch(u_slot_rows, 3 * slot - 1);
+      position = vec3(dot(r0.xyz, position) + r0.w, dot(r1.xyz, position) + r1.w, dot(r2.xyz, position) + r2.w);
+      n = vec3(dot(r0.xyz, n), dot(r1.xyz, n), dot(r2.xyz, n));
+    }
+  }
+#endif
+  vec4 p = u_world_to_optical * vec4(position, 1.0);
+  if (dot(n, u_camera_w - position) < 0.0) n = -n;
   float light = u_ambient + u_diffuse * max(dot(n, u_sun_w), 0.0);
   v_color = min(a_color.rgb * light, vec3(1.0));
   v_part = a_part;
@@ -79,8 +118,9 @@ GLuint compileShader(GLenum type, const std::string& source) {
 
 }  // namespace
 
-GLuint linkProgram(bool masked) {
-  GLuint vs = compileShader(GL_VERTEX_SHADER, kVertexShader);
+GLuint linkProgram(bool masked, bool moving) {
+  GLuint vs = compileShader(GL_VERTEX_SHADER, std::string("#version 330 core\n") + (moving ? "#define MOVING 1\n" : "") +
+                                                  kVertexShaderBody);
   GLuint fs = compileShader(GL_FRAGMENT_SHADER, std::string("#version 330 core\n") +
                                                     (masked ? "#define MASKED 1\n" : "") + kFragmentShaderBody);
   GLuint program = glCreateProgram();
@@ -97,6 +137,15 @@ GLuint linkProgram(bool masked) {
     glDeleteProgram(program);
     throw RenderError(std::string("render: shader link failed: ") + log);
   }
+  // Each sampler on its own texture unit, fixed for the program's life: samplers of different
+  // types on one unit (all default to 0) make every draw an error, moving parts or not.
+  glUseProgram(program);
+  if (moving) {
+    const char* samplers[] = {"u_part_slot", "u_slot_rows", "u_part_flutter"};
+    for (int k = 0; k < 3; ++k) glUniform1i(glGetUniformLocation(program, samplers[k]), kFirstRigTextureUnit + k);
+  }
+  if (masked) glUniform1i(glGetUniformLocation(program, "u_part_types"), 0);
+  glUseProgram(0);
   return program;
 }
 

@@ -24,9 +24,14 @@ struct GpuVertex {
 };
 static_assert(sizeof(GpuVertex) == 32, "packed vertex");
 
+/// Texture units: 0 the part types (masked program), these and the next two the moving parts'
+/// slot table, slot rows and flutter table (OsmesaRenderer::setPartRig).
+constexpr int kFirstRigTextureUnit = 1;
+
 /// Compiles and links the renderer's program; `masked` adds the part-type discard (u_part_types,
-/// u_type_mask, u_part_type_count). Throws RenderError with the GL log on failure.
-GLuint linkProgram(bool masked);
+/// u_type_mask, u_part_type_count), `moving` the moving parts' rig in the vertex shader (u_rig_count,
+/// u_has_flutter, u_time_s and the three rig samplers). Throws RenderError with the GL log on failure.
+GLuint linkProgram(bool masked, bool moving);
 
 // The projection that maps the optical frame to clip space so that GL's window coordinates equal
 // image coordinates + 0.5 (fragment centres sit on ROS pixel centres) with row 0 at the top.

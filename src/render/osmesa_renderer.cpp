@@ -42,6 +42,8 @@ struct IndexRange {
 // only their triangles instead of shading everything and discarding fragments.
 struct GpuCell : IndexRange {
   Eigen::AlignedBox3f bounds;     // of its triangles
+  std::vector<PartId> parts;      // its parts, each once (for the moving parts' culling bound)
+  float grow_m = 0.0f;            // how far its parts can move (PartRigTable): culling grows its box by it
   Eigen::AlignedBox3f grid_box;   // its cube of the cull_cell_size_m grid (same at every LOD); empty: no grid
   std::array<IndexRange, kPartTypeCount> by_type;
 };
@@ -56,6 +58,7 @@ struct GpuMesh {
 
 struct GpuChunk {
   Eigen::AlignedBox3f bounds;
+  float grow_m = 0.0f;  // the largest of its cells' grow_m
   std::vector<GpuMesh> lods;
   std::vector<float> lod_max_distance_m;
   std::vector<GpuMesh> thinned;  // one per RendererParams::thinned_lods entry (may be empty meshes)
@@ -111,9 +114,40 @@ struct OsmesaRenderer::Impl {
   RendererParams params;
   OSMesaContext context = nullptr;
   std::vector<std::uint8_t> dummy_buffer = std::vector<std::uint8_t>(4 * 4 * 4);
-  GLuint program = 0, masked_program = 0;
+  // [masked][moving]: the part-type discard, and the moving parts' rig.
+  GLuint programs[2][2] = {{0, 0}, {0, 0}};
   GLuint part_type_buffer = 0, part_type_texture = 0;
   GLsizei part_type_count = 0;
+  // The moving parts' rig (setPartRig) and state (setPartMotion), each a texture buffer the
+  // vertex shader reads: slot per part id (R32UI), 3 RGBA32F rows per slot, 2 RGBA32F texels of
+  // flutter per part id.
+  enum { kSlotTable, kSlotRows, kFlutterTable, kRigBuffers };
+  GLuint rig_buffers[kRigBuffers] = {0, 0, 0}, rig_textures[kRigBuffers] = {0, 0, 0};
+  bool moving = false;
+  GLint rig_count = 0;
+  bool has_flutter = false;
+  std::uint32_t slot_count = 0;
+  float max_displacement_m = 0.0f;
+  std::vector<float> part_bounds_m;  // per part id, or empty: max_displacement_m for all
+  float time_s = 0.0f;
+
+  // Each cell's culling bound: the largest of its parts' (ids beyond the table do not move).
+  void setGrowth(GpuChunk* chunk) const {
+    chunk->grow_m = 0.0f;
+    for (auto* list : {&chunk->lods, &chunk->thinned}) {
+      for (GpuMesh& mesh : *list) {
+        for (GpuCell& cell : mesh.cells) {
+          cell.grow_m = max_displacement_m;
+          if (!part_bounds_m.empty()) {
+            cell.grow_m = 0.0f;
+            for (const PartId id : cell.parts)
+              if (id < part_bounds_m.size()) cell.grow_m = std::max(cell.grow_m, part_bounds_m[id]);
+          }
+          chunk->grow_m = std::max(chunk->grow_m, cell.grow_m);
+        }
+      }
+    }
+  }
   std::vector<GpuChunk> chunks;
   std::map<std::pair<int, int>, Framebuffer> framebuffers;
   std::vector<std::uint8_t> rgba_scratch;
@@ -273,6 +307,10 @@ struct OsmesaRenderer::Impl {
       }
       c.index_count = static_cast<GLsizei>(indices.size()) - c.first_index;
       c.last_vertex = static_cast<GLuint>(vertices.size()) - 1;
+      for (std::size_t t : kv.second) c.parts.push_back(mesh.triangle_part_ids[t]);
+      std::sort(c.parts.begin(), c.parts.end());
+      c.parts.erase(std::unique(c.parts.begin(), c.parts.end()), c.parts.end());
+      c.parts.shrink_to_fit();
       g.cells.push_back(c);
     }
     g.index_count = static_cast<GLsizei>(indices.size());
@@ -318,10 +356,13 @@ struct OsmesaRenderer::Impl {
       glDeleteRenderbuffers(3, rbs);
       glDeleteFramebuffers(1, &fb.fbo);
     }
+    glDeleteTextures(kRigBuffers, rig_textures);
+    glDeleteBuffers(kRigBuffers, rig_buffers);
     if (part_type_texture) glDeleteTextures(1, &part_type_texture);
     if (part_type_buffer) glDeleteBuffers(1, &part_type_buffer);
-    if (program) glDeleteProgram(program);
-    if (masked_program) glDeleteProgram(masked_program);
+    for (auto& pair : programs)
+      for (GLuint p : pair)
+        if (p) glDeleteProgram(p);
     OSMesaDestroyContext(context);
   }
 };
@@ -355,10 +396,12 @@ OsmesaRenderer::OsmesaRenderer(const RendererParams& params) : impl_(new Impl) {
     throw RenderError("render: the OpenGL context lacks glClipControl (GL 4.5 / ARB_clip_control, Mesa >= 17), "
                       "needed for the reversed-Z depth buffer");
   }
-  impl_->program = linkProgram(false);
-  impl_->masked_program = linkProgram(true);
+  for (int masked = 0; masked < 2; ++masked)
+    for (int moving = 0; moving < 2; ++moving) impl_->programs[masked][moving] = linkProgram(masked, moving);
   glGenBuffers(1, &impl_->part_type_buffer);
   glGenTextures(1, &impl_->part_type_texture);
+  glGenBuffers(Impl::kRigBuffers, impl_->rig_buffers);
+  glGenTextures(Impl::kRigBuffers, impl_->rig_textures);
   setPartTypes({});
   checkGl("context setup");
 }
@@ -405,6 +448,7 @@ std::size_t OsmesaRenderer::addChunk(const Eigen::AlignedBox3f& bounds, const st
       chunk.thinned.push_back(impl_->upload(thin));
     }
   }
+  impl_->setGrowth(&chunk);
   impl_->chunks.push_back(std::move(chunk));
   return impl_->chunks.size() - 1;
 }
@@ -429,6 +473,98 @@ void OsmesaRenderer::setPartTypes(const std::vector<PartType>& type_by_part_id) 
 }
 
 std::size_t OsmesaRenderer::chunkCount() const { return impl_->chunks.size(); }
+
+std::uint32_t PartRigTable::slotCount() const {
+  std::uint32_t count = 0;
+  for (const std::uint32_t slot : slot_by_part_id) count = std::max(count, slot);
+  return count;
+}
+
+std::string PartRigTable::validate() const {
+  std::ostringstream why;
+  if (!flutter_by_part_id.empty() && flutter_by_part_id.size() != slot_by_part_id.size()) {
+    why << "flutter_by_part_id has " << flutter_by_part_id.size() << " entries for " << slot_by_part_id.size()
+        << " part ids (empty or one per id)";
+  } else if (!(std::isfinite(max_displacement_m) && max_displacement_m >= 0.0f)) {
+    why << "max_displacement_m must be finite and >= 0";
+  } else if (!max_displacement_by_part_id_m.empty() && max_displacement_by_part_id_m.size() != slot_by_part_id.size()) {
+    why << "max_displacement_by_part_id_m has " << max_displacement_by_part_id_m.size() << " entries for "
+        << slot_by_part_id.size() << " part ids (empty or one per id)";
+  }
+  for (std::size_t i = 0; i < max_displacement_by_part_id_m.size() && why.tellp() == 0; ++i) {
+    if (!(std::isfinite(max_displacement_by_part_id_m[i]) && max_displacement_by_part_id_m[i] >= 0.0f))
+      why << "max_displacement_by_part_id_m[" << i << "] must be finite and >= 0";
+  }
+  for (std::size_t i = 0; i < flutter_by_part_id.size() && why.tellp() == 0; ++i) {
+    const Flutter& f = flutter_by_part_id[i];
+    if (!(f.base_m.allFinite() && f.axis.allFinite() && std::isfinite(f.amplitude_rad) && std::isfinite(f.omega_radps) &&
+          std::isfinite(f.phase_rad) && f.amplitude_rad >= 0.0f)) {
+      why << "flutter_by_part_id[" << i << "] is not finite (or a negative amplitude)";
+    } else if (f.amplitude_rad > 0.0f && std::abs(f.axis.norm() - 1.0f) > 1e-3f) {
+      why << "flutter_by_part_id[" << i << "].axis is not a unit vector";
+    }
+  }
+  return why.str();
+}
+
+void OsmesaRenderer::setPartRig(const PartRigTable& rig) {
+  const std::string why = rig.validate();
+  if (!why.empty()) throw RenderError("render: setPartRig: " + why);
+  Impl& d = *impl_;
+  d.makeCurrent();
+  auto upload = [&d](int which, GLenum format, const void* data, std::size_t bytes) {
+    glBindBuffer(GL_TEXTURE_BUFFER, d.rig_buffers[which]);
+    glBufferData(GL_TEXTURE_BUFFER, std::max<std::size_t>(bytes, 16), bytes ? data : nullptr, GL_DYNAMIC_DRAW);
+    glBindTexture(GL_TEXTURE_BUFFER, d.rig_textures[which]);
+    glTexBuffer(GL_TEXTURE_BUFFER, format, d.rig_buffers[which]);
+  };
+  d.slot_count = rig.slotCount();
+  d.moving = d.slot_count > 0 || !rig.flutter_by_part_id.empty();
+  d.rig_count = d.moving ? static_cast<GLint>(rig.slot_by_part_id.size()) : 0;
+  d.max_displacement_m = d.moving ? rig.max_displacement_m : 0.0f;
+  d.time_s = 0.0f;
+  d.part_bounds_m = d.moving ? rig.max_displacement_by_part_id_m : std::vector<float>();
+  for (GpuChunk& chunk : d.chunks) d.setGrowth(&chunk);
+  upload(Impl::kSlotTable, GL_R32UI, rig.slot_by_part_id.data(), rig.slot_by_part_id.size() * sizeof(std::uint32_t));
+  std::vector<float> flutter;
+  flutter.reserve(8 * rig.flutter_by_part_id.size());
+  d.has_flutter = false;
+  for (const PartRigTable::Flutter& f : rig.flutter_by_part_id) {
+    const Eigen::Vector3f scaled = f.axis * f.amplitude_rad;  // the shader takes the amplitude as its length
+    flutter.insert(flutter.end(), {scaled.x(), scaled.y(), scaled.z(), f.omega_radps, f.base_m.x(), f.base_m.y(),
+                                   f.base_m.z(), f.phase_rad});
+    d.has_flutter = d.has_flutter || f.amplitude_rad > 0.0f;
+  }
+  upload(Impl::kFlutterTable, GL_RGBA32F, flutter.data(), flutter.size() * sizeof(float));
+  // Every slot at rest until the first setPartMotion.
+  std::vector<Eigen::Isometry3f> rest(d.slot_count, Eigen::Isometry3f::Identity());
+  setPartMotion(rest, 0.0);
+  checkGl("part rig upload");
+}
+
+void OsmesaRenderer::setPartMotion(const std::vector<Eigen::Isometry3f>& slot_transforms, double time_s) {
+  Impl& d = *impl_;
+  if (slot_transforms.size() < d.slot_count) {
+    throw RenderError("render: setPartMotion: " + std::to_string(slot_transforms.size()) +
+                      " transforms for a rig of " + std::to_string(d.slot_count) + " slots");
+  }
+  if (!std::isfinite(time_s)) throw RenderError("render: setPartMotion: time is not finite");
+  std::vector<float> rows;
+  rows.reserve(12 * static_cast<std::size_t>(d.slot_count));
+  for (std::uint32_t k = 0; k < d.slot_count; ++k) {
+    const Eigen::Matrix<float, 3, 4> m = slot_transforms[k].matrix().topRows<3>();
+    if (!m.allFinite()) throw RenderError("render: setPartMotion: slot " + std::to_string(k + 1) + " is not finite");
+    for (int r = 0; r < 3; ++r) rows.insert(rows.end(), {m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+  }
+  d.makeCurrent();
+  glBindBuffer(GL_TEXTURE_BUFFER, d.rig_buffers[Impl::kSlotRows]);
+  glBufferData(GL_TEXTURE_BUFFER, std::max<std::size_t>(rows.size() * sizeof(float), 16), rows.empty() ? nullptr : rows.data(),
+               GL_STREAM_DRAW);
+  glBindTexture(GL_TEXTURE_BUFFER, d.rig_textures[Impl::kSlotRows]);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, d.rig_buffers[Impl::kSlotRows]);
+  d.time_s = static_cast<float>(time_s);
+  checkGl("part motion upload");
+}
 
 std::string OsmesaRenderer::glDescription() const {
   impl_->makeCurrent();
@@ -477,7 +613,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   // Masked passes draw only the masked types' triangle groups; the discarding program is needed
   // only when the groups are stale.
   const bool draw_groups = masked && d.type_groups_valid;
-  const GLuint program = (masked && !draw_groups) ? d.masked_program : d.program;
+  const GLuint program = d.programs[masked && !draw_groups][d.moving];
   glUseProgram(program);
   const Eigen::Isometry3d optical_T_world = world_T_optical.inverse();
   const Eigen::Matrix4f view = optical_T_world.matrix().cast<float>();
@@ -490,10 +626,18 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   glUniform3fv(glGetUniformLocation(program, "u_camera_w"), 1, camera_w.data());
   glUniform1f(glGetUniformLocation(program, "u_ambient"), d.params.ambient);
   glUniform1f(glGetUniformLocation(program, "u_diffuse"), d.params.diffuse);
+  if (d.moving) {
+    glUniform1i(glGetUniformLocation(program, "u_rig_count"), d.rig_count);
+    glUniform1i(glGetUniformLocation(program, "u_has_flutter"), d.has_flutter ? 1 : 0);
+    glUniform1f(glGetUniformLocation(program, "u_time_s"), d.time_s);
+    for (int k = 0; k < Impl::kRigBuffers; ++k) {  // the program's sampler units (render_gl::linkProgram)
+      glActiveTexture(GL_TEXTURE0 + render_gl::kFirstRigTextureUnit + k);
+      glBindTexture(GL_TEXTURE_BUFFER, d.rig_textures[k]);
+    }
+  }
   if (masked && !draw_groups) {
     glActiveTexture(GL_TEXTURE0);
     glBindTexture(GL_TEXTURE_BUFFER, d.part_type_texture);
-    glUniform1i(glGetUniformLocation(program, "u_part_types"), 0);
     glUniform1ui(glGetUniformLocation(program, "u_type_mask"), request.part_type_mask);
     glUniform1i(glGetUniformLocation(program, "u_part_type_count"), d.part_type_count);
   }
@@ -512,14 +656,20 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
     const Eigen::Vector3d c = camera_w.cast<double>();
     return (c.cwiseMax(box.min().cast<double>()).cwiseMin(box.max().cast<double>()) - c).norm();
   };
+  // Moving parts may leave their rest boxes by up to their displacement bound (setPartRig).
+  auto outside = [&](const Eigen::AlignedBox3f& box, float grow_m) {
+    if (!(grow_m > 0.0f)) return boxOutside(planes, box);
+    const Eigen::Vector3f grow = Eigen::Vector3f::Constant(grow_m);
+    return boxOutside(planes, Eigen::AlignedBox3f(box.min() - grow, box.max() + grow));
+  };
   for (const GpuChunk& chunk : d.chunks) {
-    if (d.params.frustum_culling && boxOutside(planes, chunk.bounds)) continue;
+    if (d.params.frustum_culling && outside(chunk.bounds, chunk.grow_m)) continue;
     const double distance = distanceTo(chunk.bounds);
     bool drawn = false;
     auto addCells = [&](const GpuMesh& mesh, std::size_t level) {
       for (const GpuCell& cell : mesh.cells) {
         if (lod_per_cell && d.levelAt(chunk, distanceTo(cell.grid_box)) != level) continue;
-        if (boxOutside(planes, cell.bounds)) continue;
+        if (outside(cell.bounds, cell.grow_m)) continue;
         draws.push_back({distanceTo(cell.bounds), &mesh, &cell});
         drawn = true;
       }

@@ -148,6 +148,7 @@ CanopySway::CanopySway(const std::vector<Part>& parts, const SwayParams& params,
   down_wind_ = horizontal(wind.direction_deg);
   cross_wind_ = Eigen::Vector3d(-down_wind_.y(), down_wind_.x(), 0.0);
   const double canopy_top_mps = canopyTopSpeed();
+  canopy_top_mps_ = canopy_top_mps;
   const double length_scale = wind.length_scale_m > 0 ? wind.length_scale_m
                                                       : (wind.canopy_height_m > 0 ? wind.canopy_height_m : 3.0);
   // Unit-variance series; each part scales them by its local turbulence sigma.
@@ -276,12 +277,15 @@ CanopySway::CanopySway(const std::vector<Part>& parts, const SwayParams& params,
   terms_.resize(modes_.size());
   gain_.resize(modes_.size() * k_count);
   lag_.resize(modes_.size() * k_count);
+  response_cos_.resize(modes_.size() * k_count);
+  response_sin_.resize(modes_.size() * k_count);
   for (std::size_t j = 0; j < modes_.size(); ++j) {
     const SwayMode& mode = modes_[j];
     ModeTerms& t = terms_[j];
     t.along_gain = dynamicGain(mode, down_wind_);
     t.cross_gain = dynamicGain(mode, cross_wind_);
-    t.sigma_mps = wind.turbulence_intensity * wind_.meanSpeedAt(mode.joint_m.z());
+    t.mean_mps = wind_.meanSpeedAt(mode.joint_m.z());
+    t.sigma_mps = wind.turbulence_intensity * t.mean_mps;
     t.delay_s = mode.joint_m.cast<double>().dot(down_wind_) / advection_mps_;
     t.first = j * k_count;
     for (std::size_t k = 0; k < k_count; ++k) {
@@ -289,8 +293,23 @@ CanopySway::CanopySway(const std::vector<Part>& parts, const SwayParams& params,
                                                       params.damping_ratio, along_.omega_radps[k]);
       gain_[t.first + k] = r.gain_rad_per_nm;
       lag_[t.first + k] = r.lag_rad;
+      const double beta = along_.omega_radps[k] * t.delay_s + r.lag_rad;
+      response_cos_[t.first + k] = r.gain_rad_per_nm * std::cos(beta);
+      response_sin_[t.first + k] = r.gain_rad_per_nm * std::sin(beta);
     }
   }
+  // The modes' tree: each mode's nearest moving ancestor, and the modes in the parts' order.
+  mode_parent_.assign(modes_.size(), -1);
+  for (std::size_t j = 0; j < modes_.size(); ++j) {
+    for (PartId a = motion_[modes_[j].part_id - 1].parent; a != kNoPart; a = motion_[a - 1].parent) {
+      if (motion_[a - 1].mode >= 0) {
+        mode_parent_[j] = motion_[a - 1].mode;
+        break;
+      }
+    }
+  }
+  for (const std::uint32_t i : order_)
+    if (motion_[i].mode >= 0) mode_order_.push_back(motion_[i].mode);
 
   // Displacement bounds, parents first: a part's points lie within `reach` of its joint; a
   // rotation by at most theta about a joint d away moves them by at most theta (d + what the inner
@@ -353,27 +372,46 @@ Eigen::Vector3d CanopySway::dynamicGain(const SwayMode& mode, const Eigen::Vecto
   return mode.drag_moment_coefficient * (w0n * a.cross(d) + (w0.dot(d) / w0n) * a.cross(w0));
 }
 
+void CanopySway::phasesAt(double t_s, Phases* out) const {
+  const std::size_t k_count = along_.omega_radps.size();
+  for (auto* v : {&out->cos_along, &out->sin_along, &out->cos_cross, &out->sin_cross}) v->resize(k_count);
+  for (std::size_t k = 0; k < k_count; ++k) {
+    const double w_t = along_.omega_radps[k] * t_s;
+    out->cos_along[k] = std::cos(w_t + along_.phase_rad[k]);
+    out->sin_along[k] = std::sin(w_t + along_.phase_rad[k]);
+    out->cos_cross[k] = std::cos(w_t + cross_.phase_rad[k]);
+    out->sin_cross[k] = std::sin(w_t + cross_.phase_rad[k]);
+  }
+  out->gust = wind_.gustAt(t_s);
+}
+
 Eigen::Vector3d CanopySway::modeAngles(int index, double t_s) const {
+  Phases phases;
+  phasesAt(t_s, &phases);
+  return modeAngles(index, t_s, phases);
+}
+
+Eigen::Vector3d CanopySway::modeAngles(int index, double t_s, const Phases& phases) const {
   const SwayMode& mode = modes_[index];
   const ModeTerms& terms = terms_[index];
   const Eigen::Vector3d a = mode.axis.cast<double>();
-  const double top = canopyTopSpeed();
-  const double u = wind_.meanSpeedAt(mode.joint_m.z());
+  const double top = canopy_top_mps_;
+  const double u = terms.mean_mps;
   // Quasi-static part: the mean wind and the gusts (slow against the modes: a gust lasts seconds,
   // a branch swings in a fraction of one), scaled down into the canopy like the mean.
-  const Eigen::Vector3d gust = top > 0 ? Eigen::Vector3d((u / top) * wind_.gustAt(t_s)) : Eigen::Vector3d(Eigen::Vector3d::Zero());
+  const Eigen::Vector3d gust = top > 0 ? Eigen::Vector3d((u / top) * phases.gust) : Eigen::Vector3d(Eigen::Vector3d::Zero());
   Eigen::Vector3d w = u * down_wind_ + Eigen::Vector3d(gust.x(), gust.y(), 0.0);
   w -= w.dot(a) * a;
   Eigen::Vector3d theta = (mode.drag_moment_coefficient * w.norm() / mode.stiffness_nm_per_rad) * a.cross(w);
   // Dynamic part: each sinusoid of the turbulence through the oscillator, advected with the mean
-  // wind (a point s metres downwind sees the same gusts s / U later).
+  // wind (a point s metres downwind sees the same gusts s / U later): the response to sinusoid k
+  // is g a_k cos(w_k (t - delay) + phi_k - lag), expanded about the series' phase at t.
   if (terms.sigma_mps > 0.0) {
-    const double tau = t_s - terms.delay_s;
     double su = 0.0, sv = 0.0;
     for (std::size_t k = 0; k < along_.omega_radps.size(); ++k) {
-      const double w_k = along_.omega_radps[k], g = gain_[terms.first + k], lag = lag_[terms.first + k];
-      su += g * along_.amplitude_mps[k] * std::cos(w_k * tau + along_.phase_rad[k] - lag);
-      sv += g * cross_.amplitude_mps[k] * std::cos(w_k * tau + cross_.phase_rad[k] - lag);
+      const double p = response_cos_[terms.first + k], q = response_sin_[terms.first + k];
+      su += along_.amplitude_mps[k] * (phases.cos_along[k] * p + phases.sin_along[k] * q);
+      sv += cross_.amplitude_mps[k] * (phases.cos_cross[k] * p + phases.sin_cross[k] * q);
     }
     theta += terms.sigma_mps * (su * terms.along_gain + sv * terms.cross_gain);
   }
@@ -391,9 +429,9 @@ Eigen::Vector3d CanopySway::ownRotationAt(PartId id, double t_s) const {
   return Eigen::Vector3d::Zero();
 }
 
-Eigen::Isometry3f CanopySway::ownMotion(std::size_t index, double t_s) const {
+Eigen::Isometry3f CanopySway::ownMotion(std::size_t index, double t_s, const Phases& phases) const {
   const PartMotion& m = motion_[index];
-  if (m.mode >= 0) return rotationAbout(modes_[m.mode].joint_m, modeAngles(m.mode, t_s).cast<float>());
+  if (m.mode >= 0) return rotationAbout(modes_[m.mode].joint_m, modeAngles(m.mode, t_s, phases).cast<float>());
   if (m.leaf) {
     const double angle = m.flutter_rad * std::sin(m.flutter_omega * t_s + m.flutter_phase);
     return rotationAbout(m.base_m, static_cast<float>(angle) * m.flutter_axis);
@@ -404,8 +442,10 @@ Eigen::Isometry3f CanopySway::ownMotion(std::size_t index, double t_s) const {
 void CanopySway::transformsAt(double t_s, std::vector<Eigen::Isometry3f>* out) const {
   out->assign(motion_.size(), Eigen::Isometry3f::Identity());
   if (!moving_) return;
+  Phases phases;
+  phasesAt(t_s, &phases);
   for (const std::uint32_t i : order_) {
-    const Eigen::Isometry3f own = ownMotion(i, t_s);
+    const Eigen::Isometry3f own = ownMotion(i, t_s, phases);
     const PartId parent = motion_[i].parent;
     (*out)[i] = parent != kNoPart ? (*out)[parent - 1] * own : own;
   }
@@ -415,13 +455,55 @@ Eigen::Isometry3f CanopySway::transformOf(PartId id, double t_s) const {
   Eigen::Isometry3f motion = Eigen::Isometry3f::Identity();
   if (!moving_ || id == kNoPart || id > motion_.size()) return motion;
   // Innermost first: motion = own(root) * ... * own(parent) * own(id), built from the part outward.
-  for (PartId p = id; p != kNoPart; p = motion_[p - 1].parent) motion = ownMotion(p - 1, t_s) * motion;
+  Phases phases;
+  phasesAt(t_s, &phases);
+  for (PartId p = id; p != kNoPart; p = motion_[p - 1].parent) motion = ownMotion(p - 1, t_s, phases) * motion;
   return motion;
 }
 
 float CanopySway::maxDisplacementM(PartId id) const {
   if (!moving_ || id == kNoPart || id > max_displacement_m_.size()) return 0.0f;
   return max_displacement_m_[id - 1];
+}
+
+void CanopySway::modeTransformsAt(double t_s, std::vector<Eigen::Isometry3f>* out) const {
+  out->assign(modes_.size(), Eigen::Isometry3f::Identity());
+  if (!moving_) return;
+  Phases phases;
+  phasesAt(t_s, &phases);
+  for (const int j : mode_order_) {
+    const Eigen::Isometry3f own = rotationAbout(modes_[j].joint_m, modeAngles(j, t_s, phases).cast<float>());
+    (*out)[j] = mode_parent_[j] >= 0 ? (*out)[mode_parent_[j]] * own : own;
+  }
+}
+
+CanopySway::PartRig CanopySway::rigOf(PartId id) const {
+  if (id == kNoPart || id > motion_.size()) throw std::invalid_argument("CanopySway::rigOf: unknown part " + std::to_string(id));
+  PartRig rig;
+  const PartMotion& m = motion_[id - 1];
+  if (m.mode >= 0) {
+    rig.carrier_mode = m.mode;
+    return rig;
+  }
+  if (m.leaf) {
+    rig.flutters = true;
+    rig.flutter_base_m = m.base_m;
+    rig.flutter_axis = m.flutter_axis;
+    rig.flutter_amplitude_rad = static_cast<float>(m.flutter_rad);
+    rig.flutter_omega_radps = static_cast<float>(m.flutter_omega);
+    rig.flutter_phase_rad = static_cast<float>(m.flutter_phase);
+  }
+  for (PartId a = m.parent; a != kNoPart; a = motion_[a - 1].parent) {
+    const PartMotion& ma = motion_[a - 1];
+    if (ma.leaf)
+      throw std::invalid_argument("CanopySway::rigOf: part " + std::to_string(id) + " rides on fluttering part " +
+                                  std::to_string(a));
+    if (ma.mode >= 0) {
+      rig.carrier_mode = ma.mode;
+      break;
+    }
+  }
+  return rig;
 }
 
 const SwayMode* CanopySway::mode(PartId id) const {

@@ -100,6 +100,35 @@ TriangleMesh thinLeaves(const TriangleMesh& mesh, const std::vector<PartType>& t
 /// parts are untouched.
 TriangleMesh octahedralFruit(const TriangleMesh& mesh, const std::vector<PartType>& type_by_part_id);
 
+/// How parts move, for a canopy in the wind (docs/renderer.md, "Moving parts"). The vertex shader
+/// moves each vertex of part id i by its rig: first the part's flutter, a rotation by
+/// amplitude sin(omega t + phase) about `axis` through `base_m`, then the rigid motion of its slot
+/// (slot 0: the rest pose). The meshes stay as uploaded; a frame uploads only the slots' motions.
+struct PartRigTable {
+  struct Flutter {
+    Eigen::Vector3f base_m = Eigen::Vector3f::Zero();
+    Eigen::Vector3f axis = Eigen::Vector3f::UnitX();  ///< unit
+    float amplitude_rad = 0.0f;                        ///< 0: no flutter
+    float omega_radps = 0.0f;
+    float phase_rad = 0.0f;
+  };
+  /// Index = part id; 0 = the rest pose, k = setPartMotion's slot_transforms[k - 1]. Ids beyond
+  /// the table do not move.
+  std::vector<std::uint32_t> slot_by_part_id;
+  /// Empty (nothing flutters), or one per entry of slot_by_part_id.
+  std::vector<Flutter> flutter_by_part_id;
+  /// How far any vertex can move from its rest position [m]: culling grows every box by it...
+  float max_displacement_m = 0.0f;
+  /// ... or, when not empty (one per entry of slot_by_part_id), by the largest bound of the parts
+  /// in the box: a canopy's few long branches then do not widen every leaf's cell.
+  std::vector<float> max_displacement_by_part_id_m;
+
+  /// The largest slot referenced (setPartMotion needs that many transforms).
+  std::uint32_t slotCount() const;
+  /// "" if usable, else the reason (sizes, non-finite or non-unit flutter, negative displacement).
+  std::string validate() const;
+};
+
 /// Images of one frame, row-major from the top-left pixel. Empty vectors for images not requested.
 struct RenderedFrame {
   int width_px = 0;
@@ -133,6 +162,15 @@ class OsmesaRenderer {
   /// Call before addChunk so that thinned LODs can find the leaves.
   void setPartTypes(const std::vector<PartType>& type_by_part_id);
   std::size_t chunkCount() const;
+
+  /// Installs how parts move (replacing any rig before). An empty table (no slots) removes it: the
+  /// rest pose, bit for bit as without one. Until setPartMotion, every slot is at rest (identity)
+  /// and t = 0. Throws RenderError naming the problem for an invalid table.
+  void setPartRig(const PartRigTable& rig);
+  /// The moving parts' state for the following renders: each slot's rigid motion (world rest pose
+  /// -> world pose now; slot k is slot_transforms[k - 1]) and the time t [s] the flutter is evaluated
+  /// at. Throws RenderError if fewer transforms than the rig's slots are given or one is not finite.
+  void setPartMotion(const std::vector<Eigen::Isometry3f>& slot_transforms, double time_s);
 
   /// Renders `camera` at `world_T_optical` (the optical frame in world). Throws RenderError if the
   /// camera is invalid or GL fails.

@@ -101,6 +101,8 @@ class CanopySway {
   /// False when the wind is off: every transform is the identity, and nothing needs evaluating.
   bool moving() const { return moving_; }
   const SwayParams& params() const { return params_; }
+  /// The number of parts it was built from (ids 1..partCount()).
+  std::size_t partCount() const { return motion_.size(); }
 
   /// The rigid motion of every part at time t [s]: world rest pose -> world pose at t, indexed by
   /// part id - 1 (out is resized to the part count). A part that does not move gets its parent's
@@ -117,6 +119,28 @@ class CanopySway {
   float maxDisplacementM(PartId id) const;
   /// The mode of a part that has one (nullptr otherwise).
   const SwayMode* mode(PartId id) const;
+
+  /// A part's motion as a renderer's vertex shader rebuilds it (docs/renderer.md, "Moving parts"):
+  /// the mode whose composed motion carries the part (its own, else its nearest moving ancestor's;
+  /// -1: none) and, for a leaf, its flutter, a rotation by amplitude sin(omega t + phase) about
+  /// `flutter_axis` through `flutter_base_m` applied first. transformOf(id, t) = carrier's motion(t)
+  /// * flutter(t), to float rounding.
+  struct PartRig {
+    int carrier_mode = -1;
+    bool flutters = false;
+    Eigen::Vector3f flutter_base_m = Eigen::Vector3f::Zero();
+    Eigen::Vector3f flutter_axis = Eigen::Vector3f::UnitX();  ///< unit
+    float flutter_amplitude_rad = 0.0f;
+    float flutter_omega_radps = 0.0f;
+    float flutter_phase_rad = 0.0f;
+  };
+  /// Throws std::invalid_argument for an unknown id, or a part whose motion is not one carrier and
+  /// one flutter (a leaf carried by a fluttering part).
+  PartRig rigOf(PartId id) const;
+  /// The composed motion (world rest pose -> pose at t) of every mode's part, indexed like modes():
+  /// one pass over the modes with the turbulence's phases computed once, for a renderer's frame
+  /// (tens of thousands of modes, where transformsAt would evaluate every leaf too).
+  void modeTransformsAt(double t_s, std::vector<Eigen::Isometry3f>* out) const;
   /// Every mode, in part-id order.
   const std::vector<SwayMode>& modes() const { return modes_; }
   /// The turbulence series (along-wind, cross-wind) every part samples.
@@ -138,11 +162,20 @@ class CanopySway {
   struct ModeTerms {
     Eigen::Vector3d along_gain = Eigen::Vector3d::Zero(), cross_gain = Eigen::Vector3d::Zero();
     double sigma_mps = 0.0;
+    double mean_mps = 0.0;  ///< the canopy profile's mean speed at the joint
     double delay_s = 0.0;
     std::size_t first = 0;  ///< into gain_ / lag_
   };
+  /// What every mode shares at t: cos and sin of w_k t + phi_k of each sinusoid of the two
+  /// turbulence series, and the gust at the canopy top.
+  struct Phases {
+    std::vector<double> cos_along, sin_along, cos_cross, sin_cross;
+    Eigen::Vector3d gust = Eigen::Vector3d::Zero();
+  };
+  void phasesAt(double t_s, Phases* out) const;
   Eigen::Vector3d modeAngles(int mode, double t_s) const;
-  Eigen::Isometry3f ownMotion(std::size_t index, double t_s) const;
+  Eigen::Vector3d modeAngles(int mode, double t_s, const Phases& phases) const;
+  Eigen::Isometry3f ownMotion(std::size_t index, double t_s, const Phases& phases) const;
   double maxStaticAngle(const SwayMode& mode) const;
   Eigen::Vector3d dynamicGain(const SwayMode& mode, const Eigen::Vector3d& direction) const;
   double canopyTopSpeed() const;
@@ -153,9 +186,16 @@ class CanopySway {
   Eigen::Vector3d down_wind_ = Eigen::Vector3d::UnitX(), cross_wind_ = Eigen::Vector3d::UnitY();
   TurbulenceSeries along_, cross_;
   double advection_mps_ = kMinAdvectionSpeedMps;
+  double canopy_top_mps_ = 0.0;        ///< the mean speed at the canopy top
   std::vector<SwayMode> modes_;
   std::vector<ModeTerms> terms_;       ///< parallel to modes_
   std::vector<double> gain_, lag_;     ///< per mode and sinusoid [rad / (N m)], [rad]
+  /// gain cos(beta), gain sin(beta) per mode and sinusoid, beta = w_k delay + lag: the response to
+  /// sinusoid k is a_k (cos(w_k t + phi_k) P + sin(w_k t + phi_k) Q), so a frame needs the series'
+  /// phases once, not a cosine per mode and sinusoid.
+  std::vector<double> response_cos_, response_sin_;
+  std::vector<int> mode_parent_;       ///< per mode: the nearest moving ancestor's mode (-1: none)
+  std::vector<int> mode_order_;        ///< modes, parents before children
   std::vector<PartMotion> motion_;     ///< per part (id - 1)
   std::vector<float> max_displacement_m_;
   std::vector<std::uint32_t> order_;   ///< part indices, parents before children

@@ -6,16 +6,20 @@
 //        [--front-only]        (only the front camera with culling + LOD)
 //        [--dataset-only]      (only the side camera's dataset frames: render + visibility + writer)
 //        [--census]            (triangles per scene LOD and part type)
+//        [--wind SPEED]        (the canopy sways in a wind of SPEED m/s at the canopy top, across
+//                               the rows, 30 % turbulence: the vertex shader's rig, per-frame motion)
 //        [--effects PRESET]    (only the front camera's depth, then PRESET's sensor effects on each frame;
 //                               with --dump-depth, the frames are written after the effects)
 // Per camera it prints the mean wall time of the renderer's phases (RenderStats) and the process
 // CPU time per frame, which other load on the machine inflates less than frames/s.
 // The last line is "bench_render: <fps> fps" (front camera, depth + RGB + instance, culling + LOD on).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <ctime>
 #include <filesystem>
 #include <unistd.h>
@@ -33,6 +37,9 @@
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/render/scene_adapter.h"
 #include "agri_fly/scene/scene.h"
+#endif
+#ifdef AGRI_FLY_RENDER_WITH_SWAY
+#include "agri_fly/render/sway_rig.h"
 #endif
 
 namespace {
@@ -91,6 +98,7 @@ struct Figures {
   double chunks_per_frame = 0.0;
   double cpu_ms_per_frame = 0.0;   // process CPU time (all threads) per frame
   double main_cpu_ms_per_frame = 0.0;  // of the calling thread; the rest is llvmpipe's rasteriser threads
+  double motion_cpu_ms_per_frame = 0.0;  // of the calling thread in the moving parts' update (--wind)
   RenderStats phases;             // mean per frame of the timed phases [s]
 };
 
@@ -117,8 +125,12 @@ std::string cpuText(const Figures& f) {
   return text;
 }
 
+// Called before each frame i with the renderer: the moving parts' update (or nothing).
+using FrameHook = std::function<void(OsmesaRenderer*, int)>;
+
 Figures fly(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isometry3d& base_T_optical,
-            const RenderRequest& request, int frames, double corridor_y, double x0, double x1) {
+            const RenderRequest& request, int frames, double corridor_y, double x0, double x1,
+            const FrameHook& before_frame = nullptr) {
   Figures f;
   std::size_t triangles = 0, chunks = 0;
   const double cpu_start = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID), main_cpu_start = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
@@ -126,6 +138,11 @@ Figures fly(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isom
   for (int i = 0; i < frames; ++i) {
     Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
     world_T_base.translation() = Eigen::Vector3d(x0 + (x1 - x0) * i / std::max(1, frames - 1), corridor_y, 2.0);
+    if (before_frame) {
+      const double motion_start = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
+      before_frame(r, i);
+      f.motion_cpu_ms_per_frame += 1e3 * (cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - motion_start) / frames;
+    }
     const RenderedFrame frame = r->render(cam, world_T_base * base_T_optical, request);
     triangles += frame.stats.triangles_drawn;
     chunks += frame.stats.chunks_drawn;
@@ -250,6 +267,7 @@ int main(int argc, char** argv) {
   std::string config_path = std::string(AGRI_FLY_SOURCE_DIR) + "/config/cameras.yaml";
   std::string dump_depth;  // --dump-depth: write front depth frames for scripts/bench_planner and exit
   std::string effects_preset;  // --effects: time this preset's sensor effects on the front depth and exit
+  double wind_speed_mps = 0.0;  // --wind: the canopy sways (front camera figure)
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--scene") && i + 1 < argc) {
       scene_name = argv[++i];
@@ -269,11 +287,13 @@ int main(int argc, char** argv) {
       config_path = argv[++i];
     } else if (!std::strcmp(argv[i], "--dump-depth") && i + 1 < argc) {
       dump_depth = argv[++i];
+    } else if (!std::strcmp(argv[i], "--wind") && i + 1 < argc) {
+      wind_speed_mps = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--effects") && i + 1 < argc) {
       effects_preset = argv[++i];
       front_only = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE] [--front-only] [--dataset-only] [--census] [--effects PRESET]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE] [--front-only] [--dataset-only] [--census] [--wind SPEED] [--effects PRESET]\n", argv[0]);
       return 2;
     }
   }
@@ -292,6 +312,11 @@ int main(int argc, char** argv) {
     return std::make_unique<OsmesaRenderer>(p);
   };
   std::unique_ptr<OsmesaRenderer> fast = make(true), slow = make(false);
+#ifdef AGRI_FLY_RENDER_WITH_SWAY
+  std::unique_ptr<CanopySway> sway;
+  std::vector<Eigen::Isometry3f> sway_scratch;
+#endif
+  FrameHook before_front_frame = nullptr;
   std::string what = "synthetic orchard (5 rows x 10 trees, 20k leaf quads each)";
   double corridor_y = 6.7 / 2, x0 = -2.0, x1 = 50.0;
 #ifdef AGRI_FLY_RENDER_WITH_SCENE
@@ -319,6 +344,26 @@ int main(int argc, char** argv) {
           std::printf("\n");
         }
       }
+#ifdef AGRI_FLY_RENDER_WITH_SWAY
+      if (wind_speed_mps > 0.0) {
+        WindParams wind;
+        wind.speed_mps = wind_speed_mps;
+        wind.direction_deg = 90.0;  // across the rows (they run along x)
+        wind.turbulence_intensity = 0.3;
+        wind.canopy_height_m = 4.0;
+        const double start = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
+        sway = std::make_unique<CanopySway>(scene.parts(), SwayParams(), wind, 1);
+        const PartRigTable rig = swayRig(*sway);
+        fast->setPartRig(rig);
+        std::vector<float> bounds;
+        for (PartId id = 1; id <= sway->partCount(); ++id) bounds.push_back(sway->maxDisplacementM(id));
+        std::sort(bounds.begin(), bounds.end());
+        std::printf("wind %.1f m/s: %zu moving modes, rig built in %.1f s; displacement bound median %.3f m, "
+                    "99th percentile %.3f m, largest %.3f m\n",
+                    wind_speed_mps, sway->modes().size(), cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - start,
+                    bounds[bounds.size() / 2], bounds[bounds.size() * 99 / 100], bounds.back());
+      }
+#endif
       what = "scene " + scene_name + " (" + std::to_string(scene.plants().size()) + " plants, " +
              std::to_string(tris) + " full-detail triangles, " + std::to_string(scene.chunks().size()) + " chunks)";
     } catch (const std::exception& e) {
@@ -361,6 +406,17 @@ int main(int argc, char** argv) {
     }
     effects = &preset->second;
   }
+#ifdef AGRI_FLY_RENDER_WITH_SWAY
+  if (sway) {
+    before_front_frame = [&sway, &sway_scratch](OsmesaRenderer* r, int i) {
+      setSwayMotion(*sway, i / 30.0, r, &sway_scratch);  // the front camera's 30 Hz
+    };
+  }
+#endif
+  if (wind_speed_mps > 0.0 && !before_front_frame) {
+    std::fprintf(stderr, "bench_render: --wind needs the scene and sway modules (and a scene, not --synthetic)\n");
+    return 1;
+  }
   if (!dump_depth.empty()) {
     // Only the depth frames for scripts/bench_planner (after the effects, if named): no timing.
     if (!dumpDepthFrames(fast.get(), front->intrinsics, front->baseToOptical(), frames, corridor_y, x0, x1, effects,
@@ -390,11 +446,14 @@ int main(int argc, char** argv) {
     std::printf("side dataset frame: render thread %.0f ms, %.0f ms including the writer's drain\n", ms, total);
     return 0;
   }
-  const Figures f = fly(fast.get(), front->intrinsics, front->baseToOptical(), front_request, frames, corridor_y, x0, x1);
+  const Figures f = fly(fast.get(), front->intrinsics, front->baseToOptical(), front_request, frames, corridor_y, x0, x1,
+                        before_front_frame);
   std::printf("front %dx%d depth+rgb%s, culling+LOD: %.1f fps, %.0f triangles/frame, %.1f chunks/frame\n",
               front->intrinsics.width_px, front->intrinsics.height_px, instance ? "+instance" : "", f.fps,
               f.triangles_per_frame, f.chunks_per_frame);
   std::printf("  front phases: %s\n  front CPU/frame: %s\n", phaseText(f.phases).c_str(), cpuText(f).c_str());
+  if (before_front_frame)
+    std::printf("  front moving parts' update (mode motions + upload): %.2f ms CPU/frame\n", f.motion_cpu_ms_per_frame);
   if (!front_only) {
     const Figures f_slow = fly(slow.get(), front->intrinsics, front->baseToOptical(), front_request,
                                std::max(5, frames / 10), corridor_y, x0, x1);

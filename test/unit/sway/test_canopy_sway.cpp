@@ -232,10 +232,10 @@ TEST(CanopySway, ChildrenRideOnTheirParents) {
   }
 }
 
-// No point of any part moves farther than its bound, over many instants of a gusty, turbulent wind.
-TEST(CanopySway, DisplacementsStayWithinTheirBounds) {
-  std::vector<Part> parts = oneBranch(2.0, 0.03, 10);
-  // A second-level branch on the first, with a fruit on it.
+// oneBranch with a second-level branch (a twig) on it, optionally a leaf on the twig, and a fruit
+// on the twig last.
+std::vector<Part> branchWithTwigAndFruit(int leaves, bool leaf_on_twig) {
+  std::vector<Part> parts = oneBranch(2.0, 0.03, leaves);
   Part twig;
   twig.id = static_cast<PartId>(parts.size() + 1);
   twig.type = PartType::kBranch;
@@ -245,6 +245,13 @@ TEST(CanopySway, DisplacementsStayWithinTheirBounds) {
   twig.orientation = Eigen::Quaternionf(Eigen::AngleAxisf(-0.25f * static_cast<float>(kPi), Eigen::Vector3f::UnitX()));
   twig.size_m = Eigen::Vector3f(0.01f, 0.01f, 0.6f);
   parts.push_back(twig);
+  if (leaf_on_twig) {
+    Part leaf = parts[2];
+    leaf.id = static_cast<PartId>(parts.size() + 1);
+    leaf.parent_id = twig.id;
+    leaf.position_m = Eigen::Vector3f(0, 1.6f, 1.7f);
+    parts.push_back(leaf);
+  }
   Part fruit;
   fruit.id = static_cast<PartId>(parts.size() + 1);
   fruit.type = PartType::kFruit;
@@ -252,9 +259,21 @@ TEST(CanopySway, DisplacementsStayWithinTheirBounds) {
   fruit.position_m = Eigen::Vector3f(0, 1.7f, 1.6f);
   fruit.size_m = Eigen::Vector3f(0.04f, 0.04f, 0.05f);
   parts.push_back(fruit);
+  return parts;
+}
+
+WindParams gustyWind() {
   WindParams wind = windAcrossY(7.0, 0.4);
   wind.gusts.push_back(WindGust{5.0, 2.0, 6.0, 0.0, true});
-  const CanopySway sway(parts, SwayParams(), wind, 4);
+  return wind;
+}
+
+// No point of any part moves farther than its bound, over many instants of a gusty, turbulent wind.
+TEST(CanopySway, DisplacementsStayWithinTheirBounds) {
+  const std::vector<Part> parts = branchWithTwigAndFruit(10, false);
+  const Part& twig = parts[parts.size() - 2];
+  const Part& fruit = parts.back();
+  const CanopySway sway(parts, SwayParams(), gustyWind(), 4);
   ASSERT_NE(sway.mode(fruit.id), nullptr);
   EXPECT_TRUE(sway.mode(fruit.id)->pendulum);
   // Points of each part: its position and the far end along its axis (stems), or its box corners.
@@ -279,6 +298,44 @@ TEST(CanopySway, DisplacementsStayWithinTheirBounds) {
   }
   // The bound is not vacuous: within a factor of ten of what moves.
   EXPECT_LT(sway.maxDisplacementM(twig.id), 10.0f * largest[twig.id - 1]);
+}
+
+// What a renderer rebuilds on the GPU: each mode's composed motion from the one-pass
+// modeTransformsAt, and each part as its carrier's motion times its flutter (rigOf), equal to
+// the whole scene's pass part by part.
+TEST(CanopySway, ARigOfCarriersAndFluttersRebuildsEveryPartsMotion) {
+  const std::vector<Part> parts = branchWithTwigAndFruit(6, true);
+  const Part& twig = parts[parts.size() - 3];
+  const Part& leaf = parts[parts.size() - 2];
+  const CanopySway sway(parts, SwayParams(), gustyWind(), 4);
+  EXPECT_EQ(sway.rigOf(1).carrier_mode, -1);  // the trunk
+  EXPECT_FALSE(sway.rigOf(1).flutters);
+  EXPECT_EQ(sway.rigOf(leaf.id).carrier_mode, sway.rigOf(twig.id).carrier_mode);
+  EXPECT_TRUE(sway.rigOf(leaf.id).flutters);
+  std::vector<Eigen::Isometry3f> motion, by_mode;
+  for (const double t : {0.0, 3.1, 5.9, 47.25}) {
+    sway.transformsAt(t, &motion);
+    sway.modeTransformsAt(t, &by_mode);
+    ASSERT_EQ(by_mode.size(), sway.modes().size());
+    for (std::size_t j = 0; j < by_mode.size(); ++j)
+      EXPECT_TRUE(by_mode[j].isApprox(motion[sway.modes()[j].part_id - 1], 1e-6f)) << "mode " << j << " t " << t;
+    for (const Part& p : parts) {
+      const CanopySway::PartRig rig = sway.rigOf(p.id);
+      Eigen::Isometry3f rebuilt = rig.carrier_mode >= 0 ? by_mode[rig.carrier_mode] : Eigen::Isometry3f::Identity();
+      if (rig.flutters) {
+        const float angle = rig.flutter_amplitude_rad * std::sin(rig.flutter_omega_radps * static_cast<float>(t) +
+                                                                 rig.flutter_phase_rad);
+        Eigen::Isometry3f flutter = Eigen::Isometry3f::Identity();
+        flutter.linear() = Eigen::AngleAxisf(angle, rig.flutter_axis).toRotationMatrix();
+        flutter.translation() = rig.flutter_base_m - flutter.linear() * rig.flutter_base_m;
+        rebuilt = rebuilt * flutter;
+      }
+      // Points a part's size away from its position agree to 10 um: float phases at t < 50 s.
+      const Eigen::Vector3f q = p.position_m + p.orientation * (0.5f * p.size_m);
+      EXPECT_LT((rebuilt * q - motion[p.id - 1] * q).norm(), 1e-5f) << "part " << p.id << " t " << t;
+    }
+  }
+  EXPECT_THROW(sway.rigOf(static_cast<PartId>(parts.size() + 1)), std::invalid_argument);
 }
 
 TEST(CanopySway, OneSeedOneMotionAndStillAirIsStill) {

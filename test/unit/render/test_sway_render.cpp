@@ -1,0 +1,90 @@
+// A swaying almond tree as the renderer draws it: at several instants of a gust, the instance id
+// under each fruit's moved centre (the pose the scene's ground truth gives, CanopySway::transformOf)
+// is that fruit, and most fruit have left their rest pixels.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "agri_fly/plants/plant_factory.h"
+#include "agri_fly/render/scene_adapter.h"
+#include "agri_fly/render/sway_rig.h"
+#include "agri_fly/scene/scene.h"
+#include "agri_fly/sway/canopy_sway.h"
+#include "analytic_meshes.h"
+
+namespace agri_fly {
+namespace {
+
+TEST(SwayRender, FruitIdsFollowTheirMovedPosesThroughAGust) {
+  PlantFactory factory(std::string(AGRI_FLY_SOURCE_DIR) + "/models");
+  SceneParams params;
+  params.name = "one_almond";
+  PlantBlockParams block;
+  block.species = {{"almond", 1.0}};
+  params.blocks = {block};
+  params.ground.size_m = {12, 12};
+  const Scene scene(params, factory);
+
+  WindParams wind;
+  wind.speed_mps = 6.0;
+  wind.direction_deg = 90.0;  // across the camera's view: the fruit swing sideways in the image
+  wind.canopy_height_m = 4.0;
+  wind.turbulence_intensity = 0.3;
+  wind.gusts.push_back(WindGust{2.0, 4.0, 5.0, 0.0, true});
+  const CanopySway sway(scene.parts(), SwayParams(), wind, 7);
+  ASSERT_TRUE(sway.moving());
+
+  OsmesaRenderer renderer;
+  uploadScene(scene, &renderer);
+  renderer.setPartRig(swayRig(sway));
+  PinholeCameraParams camera;
+  camera.name = "test";
+  camera.width_px = 640;
+  camera.height_px = 480;
+  ASSERT_TRUE(camera.setHorizontalFov(87.0));
+  // 2.5 m from the trunk at crown height, looking at it.
+  const Eigen::Isometry3d pose = test::lookAt({-2.5, 0.0, 2.2}, {0.0, 0.0, 2.3});
+  RenderRequest fruit_only;
+  fruit_only.part_type_mask = RenderRequest::maskOf(PartType::kFruit);
+  fruit_only.full_detail = true;
+  const Eigen::Isometry3d optical_T_world = pose.inverse();
+  std::vector<Eigen::Isometry3f> scratch;
+  int checked_total = 0;
+  for (const double t : {3.0, 4.1, 5.3}) {
+    setSwayMotion(sway, t, &renderer, &scratch);
+    const RenderedFrame frame = renderer.render(camera, pose, fruit_only);
+    int in_view = 0, matched = 0, left_rest_pixel = 0, matched_after_leaving = 0;
+    for (const Part& p : scene.parts()) {
+      if (p.type != PartType::kFruit) continue;
+      const Eigen::Vector3f moved = sway.transformOf(p.id, t) * p.position_m;
+      const Eigen::Vector3d c = optical_T_world * moved.cast<double>(), r = optical_T_world * p.position_m.cast<double>();
+      if (c.z() < 0.5) continue;
+      const int u = static_cast<int>(std::lround(camera.fx_px * c.x() / c.z() + camera.cx_px));
+      const int v = static_cast<int>(std::lround(camera.fy_px * c.y() / c.z() + camera.cy_px));
+      const int ur = static_cast<int>(std::lround(camera.fx_px * r.x() / r.z() + camera.cx_px));
+      const int vr = static_cast<int>(std::lround(camera.fy_px * r.y() / r.z() + camera.cy_px));
+      if (u < 0 || v < 0 || u >= camera.width_px || v >= camera.height_px) continue;
+      ++in_view;
+      const bool here = frame.instance[frame.index(u, v)] == p.id;
+      matched += here;
+      // Moved farther than a fruit's image radius (~3 px): only a moved render puts it here.
+      if (std::hypot(u - ur, v - vr) > 4.0) {
+        ++left_rest_pixel;
+        matched_after_leaving += here;
+      }
+    }
+    checked_total += in_view;
+    ASSERT_GT(in_view, 20) << "t " << t;
+    // A fruit nearer the camera can cover another's centre: nearly all, not all.
+    EXPECT_GT(matched, 0.9 * in_view) << "t " << t << ": " << matched << " of " << in_view;
+    std::printf("t %.1f s: %d fruit in view, %d under their moved centres, %d moved > 4 px\n", t, in_view, matched,
+                left_rest_pixel);
+    EXPECT_GT(left_rest_pixel, in_view / 10) << "t " << t << ": the gust moves the fruit";
+    EXPECT_GT(matched_after_leaving, 0.9 * left_rest_pixel) << "t " << t;
+  }
+  EXPECT_GT(checked_total, 60);
+}
+
+}  // namespace
+}  // namespace agri_fly
