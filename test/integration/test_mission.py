@@ -1,7 +1,6 @@
 """The orchard mission end to end: it completes without collision, its bag is closed and
 analyses; one seed gives one flight; another planner can be swapped in; a GPS dropout ends well;
 bad input stops everything with the file and key named."""
-import concurrent.futures
 import hashlib
 import json
 import re
@@ -14,7 +13,7 @@ import xml.etree.ElementTree as ET
 import rosbag
 import yaml
 
-from conftest import REPO, private_ros_env, roslaunch
+from conftest import REPO, roslaunch
 
 sys.path.insert(0, str(REPO / "scripts"))
 import agri_fly_analysis as fa  # noqa: E402
@@ -106,27 +105,18 @@ def scene_loads(output, scene):
 def test_same_seed_same_mission_other_seed_differs(ros_env, tmp_path):
     # A fresh scene cache: the first launch's four scene users (simulator, renderer, scene manager,
     # mission manager) build the scene once and share it; every later launch reads it. Flight "b"
-    # (scene read from the cache) must be flight "a" (scene built) bit for bit. b, c and d fly at
-    # the same time, each with its own master: lockstep flights do not depend on the machine's load.
-    cache = str(tmp_path / "scene_cache")
+    # (scene read from the cache) must be flight "a" (scene built) bit for bit.
+    env = dict(ros_env, AGRI_FLY_SCENE_CACHE=str(tmp_path / "scene_cache"))
     scene = json.loads(SHORT.read_text())["scene"]
+    digests = []
     # The vehicle as one nodelet (the default) and as separate processes fly the same flight.
-    flights = (("a", 3, "true"), ("b", 3, "true"), ("c", 4, "true"), ("d", 3, "false"))
-
-    def fly(flight):
-        name, seed, nodelets = flight
-        (tmp_path / name).mkdir(exist_ok=True)
-        env = dict(ros_env if name == "a" else private_ros_env(tmp_path / name), AGRI_FLY_SCENE_CACHE=cache)
+    for name, seed, nodelets in (("a", 3, "true"), ("b", 3, "true"), ("c", 4, "true"), ("d", 3, "false")):
         result, report = mission(env, tmp_path / name, *NAV, f"mission:={SHORT}", f"seed:={seed}",
                                  f"nodelets:={nodelets}")
-        assert report and report["success"], (name, result.stdout[-4000:])
+        assert report and report["success"], result.stdout[-4000:]
+        digests.append(digest(tmp_path / name / "ground_truth.csv"))
         built, read = scene_loads(result.stdout + result.stderr, scene)
         assert (built, read) == ((1, 3) if name == "a" else (0, 4)), (name, built, read, result.stdout[-3000:])
-        return digest(tmp_path / name / "ground_truth.csv")
-
-    digests = [fly(flights[0])]
-    with concurrent.futures.ThreadPoolExecutor(max_workers=3) as pool:
-        digests += list(pool.map(fly, flights[1:]))
     assert digests[0] == digests[1]
     assert digests[0] != digests[2]
     assert digests[0] == digests[3]
