@@ -130,6 +130,15 @@ struct OsmesaRenderer::Impl {
   float max_displacement_m = 0.0f;
   std::vector<float> part_bounds_m;  // per part id, or empty: max_displacement_m for all
   float time_s = 0.0f;
+  std::vector<float> slot_rows;      // setPartMotion's upload, reused from frame to frame
+
+  // (Re)fills rig texture buffer `which` with `bytes` of `format` texels (at least one texel).
+  void uploadRigBuffer(int which, GLenum format, const void* data, std::size_t bytes, GLenum usage) {
+    glBindBuffer(GL_TEXTURE_BUFFER, rig_buffers[which]);
+    glBufferData(GL_TEXTURE_BUFFER, std::max<std::size_t>(bytes, 16), bytes ? data : nullptr, usage);
+    glBindTexture(GL_TEXTURE_BUFFER, rig_textures[which]);
+    glTexBuffer(GL_TEXTURE_BUFFER, format, rig_buffers[which]);
+  }
 
   // Each cell's culling bound: the largest of its parts' (ids beyond the table do not move).
   void setGrowth(GpuChunk* chunk) const {
@@ -512,12 +521,6 @@ void OsmesaRenderer::setPartRig(const PartRigTable& rig) {
   if (!why.empty()) throw RenderError("render: setPartRig: " + why);
   Impl& d = *impl_;
   d.makeCurrent();
-  auto upload = [&d](int which, GLenum format, const void* data, std::size_t bytes) {
-    glBindBuffer(GL_TEXTURE_BUFFER, d.rig_buffers[which]);
-    glBufferData(GL_TEXTURE_BUFFER, std::max<std::size_t>(bytes, 16), bytes ? data : nullptr, GL_DYNAMIC_DRAW);
-    glBindTexture(GL_TEXTURE_BUFFER, d.rig_textures[which]);
-    glTexBuffer(GL_TEXTURE_BUFFER, format, d.rig_buffers[which]);
-  };
   d.slot_count = rig.slotCount();
   d.moving = d.slot_count > 0 || !rig.flutter_by_part_id.empty();
   d.rig_count = d.moving ? static_cast<GLint>(rig.slot_by_part_id.size()) : 0;
@@ -525,7 +528,8 @@ void OsmesaRenderer::setPartRig(const PartRigTable& rig) {
   d.time_s = 0.0f;
   d.part_bounds_m = d.moving ? rig.max_displacement_by_part_id_m : std::vector<float>();
   for (GpuChunk& chunk : d.chunks) d.setGrowth(&chunk);
-  upload(Impl::kSlotTable, GL_R32UI, rig.slot_by_part_id.data(), rig.slot_by_part_id.size() * sizeof(std::uint32_t));
+  d.uploadRigBuffer(Impl::kSlotTable, GL_R32UI, rig.slot_by_part_id.data(),
+                    rig.slot_by_part_id.size() * sizeof(std::uint32_t), GL_DYNAMIC_DRAW);
   std::vector<float> flutter;
   flutter.reserve(8 * rig.flutter_by_part_id.size());
   d.has_flutter = false;
@@ -535,7 +539,7 @@ void OsmesaRenderer::setPartRig(const PartRigTable& rig) {
                                    f.base_m.z(), f.phase_rad});
     d.has_flutter = d.has_flutter || f.amplitude_rad > 0.0f;
   }
-  upload(Impl::kFlutterTable, GL_RGBA32F, flutter.data(), flutter.size() * sizeof(float));
+  d.uploadRigBuffer(Impl::kFlutterTable, GL_RGBA32F, flutter.data(), flutter.size() * sizeof(float), GL_DYNAMIC_DRAW);
   // Every slot at rest until the first setPartMotion.
   std::vector<Eigen::Isometry3f> rest(d.slot_count, Eigen::Isometry3f::Identity());
   setPartMotion(rest, 0.0);
@@ -549,19 +553,15 @@ void OsmesaRenderer::setPartMotion(const std::vector<Eigen::Isometry3f>& slot_tr
                       " transforms for a rig of " + std::to_string(d.slot_count) + " slots");
   }
   if (!std::isfinite(time_s)) throw RenderError("render: setPartMotion: time is not finite");
-  std::vector<float> rows;
-  rows.reserve(12 * static_cast<std::size_t>(d.slot_count));
+  std::vector<float>& rows = d.slot_rows;
+  rows.clear();
   for (std::uint32_t k = 0; k < d.slot_count; ++k) {
     const Eigen::Matrix<float, 3, 4> m = slot_transforms[k].matrix().topRows<3>();
     if (!m.allFinite()) throw RenderError("render: setPartMotion: slot " + std::to_string(k + 1) + " is not finite");
     for (int r = 0; r < 3; ++r) rows.insert(rows.end(), {m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
   }
   d.makeCurrent();
-  glBindBuffer(GL_TEXTURE_BUFFER, d.rig_buffers[Impl::kSlotRows]);
-  glBufferData(GL_TEXTURE_BUFFER, std::max<std::size_t>(rows.size() * sizeof(float), 16), rows.empty() ? nullptr : rows.data(),
-               GL_STREAM_DRAW);
-  glBindTexture(GL_TEXTURE_BUFFER, d.rig_textures[Impl::kSlotRows]);
-  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, d.rig_buffers[Impl::kSlotRows]);
+  d.uploadRigBuffer(Impl::kSlotRows, GL_RGBA32F, rows.data(), rows.size() * sizeof(float), GL_STREAM_DRAW);
   d.time_s = static_cast<float>(time_s);
   checkGl("part motion upload");
 }
