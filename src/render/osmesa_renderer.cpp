@@ -42,8 +42,16 @@ struct IndexRange {
 // only their triangles instead of shading everything and discarding fragments.
 struct GpuCell : IndexRange {
   Eigen::AlignedBox3f bounds;     // of its triangles
-  std::vector<PartId> parts;      // its parts, each once (for the moving parts' culling bound)
-  float grow_m = 0.0f;            // how far its parts can move (PartRigTable): culling grows its box by it
+  // Its parts, each once, with a sphere round its triangles in the cell (for the moving parts'
+  // culling bound).
+  struct PartSphere {
+    PartId id;
+    Eigen::Vector3f centre_m;
+    float radius_m;
+  };
+  std::vector<PartSphere> parts;
+  float grow_m = 0.0f;            // how far its parts can move now: culling grows its box by it
+  int growth_group = -1;          // its index in Impl::growth_groups (-1: nothing in it moves)
   Eigen::AlignedBox3f grid_box;   // its cube of the cull_cell_size_m grid (same at every LOD); empty: no grid
   std::array<IndexRange, kPartTypeCount> by_type;
 };
@@ -127,10 +135,31 @@ struct OsmesaRenderer::Impl {
   GLint rig_count = 0;
   bool has_flutter = false;
   std::uint32_t slot_count = 0;
-  float max_displacement_m = 0.0f;
-  std::vector<float> part_bounds_m;  // per part id, or empty: max_displacement_m for all
   float time_s = 0.0f;
   std::vector<float> slot_rows;      // setPartMotion's upload, reused from frame to frame
+  // The rig last set, kept to bound chunks added after it.
+  std::vector<std::uint32_t> slot_by_part_id;
+  std::vector<PartRigTable::Flutter> flutter_by_part_id;
+
+  // The moving parts' culling bound, anew for every setPartMotion. A slot's motion M = (R, t)
+  // moves a point p by |M p - p| <= |M c - c| + |R - I| |p - c| for any point c, and the spectral
+  // norm |R - I| = 2 sin(angle / 2) = sqrt(3 - trace R). So each slot keeps one reference point c,
+  // and each group of cells (one grid cube at every level of detail) the farthest its points lie
+  // from the reference of each slot it holds: per frame, one multiply-add per (group, slot). A
+  // leaf's flutter by at most `a` about its base moves it by at most a |p - base| first.
+  struct GrowthTerm {
+    std::uint32_t slot;  // 1-based
+    float reach_m;       // the group's points (after their flutter) from the slot's reference [m]
+  };
+  struct GrowthGroup {
+    std::uint32_t first_term = 0, term_count = 0;
+    float flutter_m = 0.0f;  // how far flutter moves its points, at most [m]
+    float grow_m = 0.0f;     // this state's bound [m]
+  };
+  std::vector<GrowthGroup> growth_groups;
+  std::vector<GrowthTerm> growth_terms;
+  std::vector<Eigen::Vector3f> slot_reference_m;  // per slot - 1
+  std::vector<float> slot_shift_m, slot_turn;     // per slot - 1, this state: |M c - c|, |R - I|
 
   // (Re)fills rig texture buffer `which` with `bytes` of `format` texels (at least one texel).
   void uploadRigBuffer(int which, GLenum format, const void* data, std::size_t bytes, GLenum usage) {
@@ -140,21 +169,113 @@ struct OsmesaRenderer::Impl {
     glTexBuffer(GL_TEXTURE_BUFFER, format, rig_buffers[which]);
   }
 
-  // Each cell's culling bound: the largest of its parts' (ids beyond the table do not move).
-  void setGrowth(GpuChunk* chunk) const {
-    chunk->grow_m = 0.0f;
-    for (auto* list : {&chunk->lods, &chunk->thinned}) {
-      for (GpuMesh& mesh : *list) {
-        for (GpuCell& cell : mesh.cells) {
-          cell.grow_m = max_displacement_m;
-          if (!part_bounds_m.empty()) {
-            cell.grow_m = 0.0f;
-            for (const PartId id : cell.parts)
-              if (id < part_bounds_m.size()) cell.grow_m = std::max(cell.grow_m, part_bounds_m[id]);
+  std::uint32_t slotOf(PartId id) const { return id < slot_by_part_id.size() ? slot_by_part_id[id] : 0; }
+  const PartRigTable::Flutter* flutterOf(PartId id) const {
+    if (id >= flutter_by_part_id.size() || !(flutter_by_part_id[id].amplitude_rad > 0.0f)) return nullptr;
+    return &flutter_by_part_id[id];
+  }
+
+  // Groups the cells and fixes each group's terms for the installed rig. `new_references`
+  // (setPartRig): each slot's reference becomes the rig's pivot, or else the mean centre of its
+  // parts; otherwise (a chunk added later) the references stay, for the shifts of the motion
+  // already set: the bound holds for any reference.
+  void buildGrowthGroups(bool new_references, const std::vector<Eigen::Vector3f>& pivots) {
+    growth_groups.clear();
+    growth_terms.clear();
+    std::vector<std::vector<const GpuCell::PartSphere*>> members;  // per group
+    for (GpuChunk& chunk : chunks) {
+      std::map<std::array<float, 3>, int> by_cube;
+      for (auto* list : {&chunk.lods, &chunk.thinned})
+        for (GpuMesh& mesh : *list)
+          for (GpuCell& cell : mesh.cells) {
+            cell.growth_group = -1;
+            if (!moving) continue;
+            int g = static_cast<int>(members.size());
+            if (!cell.grid_box.isEmpty()) {
+              const std::array<float, 3> key{cell.grid_box.min().x(), cell.grid_box.min().y(), cell.grid_box.min().z()};
+              g = by_cube.emplace(key, g).first->second;
+            }
+            if (g == static_cast<int>(members.size())) members.emplace_back();
+            cell.growth_group = g;
+            for (const GpuCell::PartSphere& p : cell.parts)
+              if (slotOf(p.id) > 0 || flutterOf(p.id)) members[g].push_back(&p);
           }
-          chunk->grow_m = std::max(chunk->grow_m, cell.grow_m);
-        }
+    }
+    if (!moving) return;
+    if (new_references) {
+      slot_reference_m.assign(slot_count, Eigen::Vector3f::Zero());
+      if (!pivots.empty()) {
+        slot_reference_m = pivots;
+      } else {
+        std::vector<int> count(slot_count, 0);
+        for (const auto& group : members)
+          for (const GpuCell::PartSphere* p : group)
+            if (const std::uint32_t k = slotOf(p->id); k > 0) {
+              slot_reference_m[k - 1] += p->centre_m;
+              ++count[k - 1];
+            }
+        for (std::uint32_t k = 0; k < slot_count; ++k)
+          if (count[k] > 0) slot_reference_m[k] /= static_cast<float>(count[k]);
       }
+    }
+    growth_groups.resize(members.size());
+    std::vector<GrowthTerm> terms;
+    for (std::size_t g = 0; g < members.size(); ++g) {
+      GrowthGroup& group = growth_groups[g];
+      terms.clear();
+      for (const GpuCell::PartSphere* p : members[g]) {
+        float flutter = 0.0f;
+        if (const PartRigTable::Flutter* f = flutterOf(p->id)) {
+          const float reach = f->reach_m >= 0.0f ? f->reach_m : (f->base_m - p->centre_m).norm() + p->radius_m;
+          flutter = f->amplitude_rad * reach;
+          group.flutter_m = std::max(group.flutter_m, flutter);
+        }
+        if (const std::uint32_t k = slotOf(p->id); k > 0)
+          terms.push_back({k, (p->centre_m - slot_reference_m[k - 1]).norm() + p->radius_m + flutter});
+      }
+      // One term per slot: the farthest of its parts.
+      std::sort(terms.begin(), terms.end(), [](const GrowthTerm& a, const GrowthTerm& b) {
+        return a.slot < b.slot || (a.slot == b.slot && a.reach_m > b.reach_m);
+      });
+      group.first_term = static_cast<std::uint32_t>(growth_terms.size());
+      for (std::size_t i = 0; i < terms.size(); ++i)
+        if (i == 0 || terms[i].slot != terms[i - 1].slot) growth_terms.push_back(terms[i]);
+      group.term_count = static_cast<std::uint32_t>(growth_terms.size()) - group.first_term;
+    }
+  }
+
+  // Each slot's shift and turn in the state `slot_transforms` (setPartMotion).
+  void setSlotBounds(const std::vector<Eigen::Isometry3f>& slot_transforms) {
+    slot_shift_m.resize(slot_count);
+    slot_turn.resize(slot_count);
+    for (std::uint32_t k = 0; k < slot_count; ++k) {
+      const Eigen::Isometry3f& m = slot_transforms[k];
+      const Eigen::Vector3f& c = slot_reference_m[k];
+      slot_shift_m[k] = (m * c - c).norm();
+      slot_turn[k] = std::sqrt(std::max(0.0f, 3.0f - m.linear().trace()));
+    }
+  }
+
+  // The state's bound of every group, cell and chunk (after setSlotBounds or a new chunk).
+  void updateGrowth() {
+    for (GrowthGroup& group : growth_groups) {
+      float carried = 0.0f;
+      for (std::uint32_t i = group.first_term; i < group.first_term + group.term_count; ++i) {
+        const GrowthTerm& term = growth_terms[i];
+        carried = std::max(carried, slot_shift_m[term.slot - 1] + slot_turn[term.slot - 1] * term.reach_m);
+      }
+      // A hair more for the float rounding of the shader's motion and of this bound.
+      const float bound = group.flutter_m + carried;
+      group.grow_m = bound > 0.0f ? 1e-4f + 1.0001f * bound : 0.0f;
+    }
+    for (GpuChunk& chunk : chunks) {
+      chunk.grow_m = 0.0f;
+      for (auto* list : {&chunk.lods, &chunk.thinned})
+        for (GpuMesh& mesh : *list)
+          for (GpuCell& cell : mesh.cells) {
+            cell.grow_m = cell.growth_group >= 0 ? growth_groups[cell.growth_group].grow_m : 0.0f;
+            chunk.grow_m = std::max(chunk.grow_m, cell.grow_m);
+          }
     }
   }
   std::vector<GpuChunk> chunks;
@@ -316,10 +437,13 @@ struct OsmesaRenderer::Impl {
       }
       c.index_count = static_cast<GLsizei>(indices.size()) - c.first_index;
       c.last_vertex = static_cast<GLuint>(vertices.size()) - 1;
-      for (std::size_t t : kv.second) c.parts.push_back(mesh.triangle_part_ids[t]);
-      std::sort(c.parts.begin(), c.parts.end());
-      c.parts.erase(std::unique(c.parts.begin(), c.parts.end()), c.parts.end());
-      c.parts.shrink_to_fit();
+      std::map<PartId, Eigen::AlignedBox3f> part_boxes;
+      for (std::size_t t : kv.second) {
+        Eigen::AlignedBox3f& box = part_boxes[mesh.triangle_part_ids[t]];
+        for (int k = 0; k < 3; ++k) box.extend(mesh.vertices_m[mesh.triangles[t][k]]);
+      }
+      c.parts.reserve(part_boxes.size());
+      for (const auto& [id, box] : part_boxes) c.parts.push_back({id, box.center(), 0.5f * box.diagonal().norm()});
       g.cells.push_back(c);
     }
     g.index_count = static_cast<GLsizei>(indices.size());
@@ -457,8 +581,11 @@ std::size_t OsmesaRenderer::addChunk(const Eigen::AlignedBox3f& bounds, const st
       chunk.thinned.push_back(impl_->upload(thin));
     }
   }
-  impl_->setGrowth(&chunk);
   impl_->chunks.push_back(std::move(chunk));
+  if (impl_->moving) {  // a chunk added under a rig: bound its cells too
+    impl_->buildGrowthGroups(false, {});
+    impl_->updateGrowth();
+  }
   return impl_->chunks.size() - 1;
 }
 
@@ -494,20 +621,15 @@ std::string PartRigTable::validate() const {
   if (!flutter_by_part_id.empty() && flutter_by_part_id.size() != slot_by_part_id.size()) {
     why << "flutter_by_part_id has " << flutter_by_part_id.size() << " entries for " << slot_by_part_id.size()
         << " part ids (empty or one per id)";
-  } else if (!(std::isfinite(max_displacement_m) && max_displacement_m >= 0.0f)) {
-    why << "max_displacement_m must be finite and >= 0";
-  } else if (!max_displacement_by_part_id_m.empty() && max_displacement_by_part_id_m.size() != slot_by_part_id.size()) {
-    why << "max_displacement_by_part_id_m has " << max_displacement_by_part_id_m.size() << " entries for "
-        << slot_by_part_id.size() << " part ids (empty or one per id)";
+  } else if (!slot_pivots_m.empty() && slot_pivots_m.size() != slotCount()) {
+    why << "slot_pivots_m has " << slot_pivots_m.size() << " entries for " << slotCount() << " slots (empty or one per slot)";
   }
-  for (std::size_t i = 0; i < max_displacement_by_part_id_m.size() && why.tellp() == 0; ++i) {
-    if (!(std::isfinite(max_displacement_by_part_id_m[i]) && max_displacement_by_part_id_m[i] >= 0.0f))
-      why << "max_displacement_by_part_id_m[" << i << "] must be finite and >= 0";
-  }
+  for (std::size_t k = 0; k < slot_pivots_m.size() && why.tellp() == 0; ++k)
+    if (!slot_pivots_m[k].allFinite()) why << "slot_pivots_m[" << k << "] is not finite";
   for (std::size_t i = 0; i < flutter_by_part_id.size() && why.tellp() == 0; ++i) {
     const Flutter& f = flutter_by_part_id[i];
     if (!(f.base_m.allFinite() && f.axis.allFinite() && std::isfinite(f.amplitude_rad) && std::isfinite(f.omega_radps) &&
-          std::isfinite(f.phase_rad) && f.amplitude_rad >= 0.0f)) {
+          std::isfinite(f.phase_rad) && f.amplitude_rad >= 0.0f && !std::isnan(f.reach_m) && f.reach_m < std::numeric_limits<float>::infinity())) {
       why << "flutter_by_part_id[" << i << "] is not finite (or a negative amplitude)";
     } else if (f.amplitude_rad > 0.0f && std::abs(f.axis.norm() - 1.0f) > 1e-3f) {
       why << "flutter_by_part_id[" << i << "].axis is not a unit vector";
@@ -524,10 +646,10 @@ void OsmesaRenderer::setPartRig(const PartRigTable& rig) {
   d.slot_count = rig.slotCount();
   d.moving = d.slot_count > 0 || !rig.flutter_by_part_id.empty();
   d.rig_count = d.moving ? static_cast<GLint>(rig.slot_by_part_id.size()) : 0;
-  d.max_displacement_m = d.moving ? rig.max_displacement_m : 0.0f;
   d.time_s = 0.0f;
-  d.part_bounds_m = d.moving ? rig.max_displacement_by_part_id_m : std::vector<float>();
-  for (GpuChunk& chunk : d.chunks) d.setGrowth(&chunk);
+  d.slot_by_part_id = d.moving ? rig.slot_by_part_id : std::vector<std::uint32_t>();
+  d.flutter_by_part_id = d.moving ? rig.flutter_by_part_id : std::vector<PartRigTable::Flutter>();
+  d.buildGrowthGroups(true, rig.slot_pivots_m);
   d.uploadRigBuffer(Impl::kSlotTable, GL_R32UI, rig.slot_by_part_id.data(),
                     rig.slot_by_part_id.size() * sizeof(std::uint32_t), GL_DYNAMIC_DRAW);
   std::vector<float> flutter;
@@ -563,6 +685,8 @@ void OsmesaRenderer::setPartMotion(const std::vector<Eigen::Isometry3f>& slot_tr
   d.makeCurrent();
   d.uploadRigBuffer(Impl::kSlotRows, GL_RGBA32F, rows.data(), rows.size() * sizeof(float), GL_STREAM_DRAW);
   d.time_s = static_cast<float>(time_s);
+  d.setSlotBounds(slot_transforms);
+  d.updateGrowth();
   checkGl("part motion upload");
 }
 

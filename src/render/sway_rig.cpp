@@ -10,7 +10,6 @@ PartRigTable swayRig(const CanopySway& sway) {
   const std::size_t n = sway.partCount();
   rig.slot_by_part_id.assign(n + 1, 0);  // index 0 is kNoPart
   rig.flutter_by_part_id.resize(n + 1);
-  rig.max_displacement_by_part_id_m.assign(n + 1, 0.0f);
   for (PartId id = 1; id <= n; ++id) {
     const CanopySway::PartRig part = sway.rigOf(id);
     rig.slot_by_part_id[id] = static_cast<std::uint32_t>(part.carrier_mode + 1);
@@ -21,10 +20,11 @@ PartRigTable swayRig(const CanopySway& sway) {
       f.amplitude_rad = part.flutter_amplitude_rad;
       f.omega_radps = part.flutter_omega_radps;
       f.phase_rad = part.flutter_phase_rad;
+      f.reach_m = part.flutter_reach_m;
     }
-    rig.max_displacement_by_part_id_m[id] = sway.maxDisplacementM(id);
-    rig.max_displacement_m = std::max(rig.max_displacement_m, rig.max_displacement_by_part_id_m[id]);
   }
+  rig.slot_pivots_m.reserve(sway.modes().size());
+  for (const SwayMode& mode : sway.modes()) rig.slot_pivots_m.push_back(mode.joint_m);
   return rig;
 }
 

@@ -269,6 +269,7 @@ CanopySway::CanopySway(const std::vector<Part>& parts, const SwayParams& params,
       m.flutter_rad = amp_deg * kDeg;
       m.flutter_omega = 2.0 * kPi * params.leaf_flutter_frequency_hz * (0.8 + 0.4 * unitHash(seed, p.id, 3));
       m.flutter_phase = 2.0 * kPi * unitHash(seed, p.id, 4);
+      m.flutter_reach_m = 0.5f * p.size_m.norm() + p.size_m.y();  // as the displacement bound below
     }
   }
 
@@ -297,6 +298,7 @@ CanopySway::CanopySway(const std::vector<Part>& parts, const SwayParams& params,
       response_cos_[t.first + k] = r.gain_rad_per_nm * std::cos(beta);
       response_sin_[t.first + k] = r.gain_rad_per_nm * std::sin(beta);
     }
+    t.mean_theta = quasiStaticAngles(static_cast<int>(j), Eigen::Vector3d::Zero());
   }
   // The modes' tree: each mode's nearest moving ancestor, and the modes in the parts' order.
   mode_parent_.assign(modes_.size(), -1);
@@ -377,12 +379,25 @@ void CanopySway::phasesAt(double t_s, Phases* out) const {
   for (auto* v : {&out->cos_along, &out->sin_along, &out->cos_cross, &out->sin_cross}) v->resize(k_count);
   for (std::size_t k = 0; k < k_count; ++k) {
     const double w_t = along_.omega_radps[k] * t_s;
-    out->cos_along[k] = std::cos(w_t + along_.phase_rad[k]);
-    out->sin_along[k] = std::sin(w_t + along_.phase_rad[k]);
-    out->cos_cross[k] = std::cos(w_t + cross_.phase_rad[k]);
-    out->sin_cross[k] = std::sin(w_t + cross_.phase_rad[k]);
+    out->cos_along[k] = along_.amplitude_mps[k] * std::cos(w_t + along_.phase_rad[k]);
+    out->sin_along[k] = along_.amplitude_mps[k] * std::sin(w_t + along_.phase_rad[k]);
+    out->cos_cross[k] = cross_.amplitude_mps[k] * std::cos(w_t + cross_.phase_rad[k]);
+    out->sin_cross[k] = cross_.amplitude_mps[k] * std::sin(w_t + cross_.phase_rad[k]);
   }
   out->gust = wind_.gustAt(t_s);
+}
+
+Eigen::Vector3d CanopySway::quasiStaticAngles(int index, const Eigen::Vector3d& gust_at_top_mps) const {
+  const SwayMode& mode = modes_[index];
+  const Eigen::Vector3d a = mode.axis.cast<double>();
+  const double top = canopy_top_mps_;
+  const double u = terms_[index].mean_mps;
+  // The mean wind and the gusts (slow against the modes: a gust lasts seconds, a branch swings in
+  // a fraction of one), scaled down into the canopy like the mean.
+  const Eigen::Vector3d gust = top > 0 ? Eigen::Vector3d((u / top) * gust_at_top_mps) : Eigen::Vector3d(Eigen::Vector3d::Zero());
+  Eigen::Vector3d w = u * down_wind_ + Eigen::Vector3d(gust.x(), gust.y(), 0.0);
+  w -= w.dot(a) * a;
+  return (mode.drag_moment_coefficient * w.norm() / mode.stiffness_nm_per_rad) * a.cross(w);
 }
 
 Eigen::Vector3d CanopySway::modeAngles(int index, double t_s) const {
@@ -392,17 +407,8 @@ Eigen::Vector3d CanopySway::modeAngles(int index, double t_s) const {
 }
 
 Eigen::Vector3d CanopySway::modeAngles(int index, double t_s, const Phases& phases) const {
-  const SwayMode& mode = modes_[index];
   const ModeTerms& terms = terms_[index];
-  const Eigen::Vector3d a = mode.axis.cast<double>();
-  const double top = canopy_top_mps_;
-  const double u = terms.mean_mps;
-  // Quasi-static part: the mean wind and the gusts (slow against the modes: a gust lasts seconds,
-  // a branch swings in a fraction of one), scaled down into the canopy like the mean.
-  const Eigen::Vector3d gust = top > 0 ? Eigen::Vector3d((u / top) * phases.gust) : Eigen::Vector3d(Eigen::Vector3d::Zero());
-  Eigen::Vector3d w = u * down_wind_ + Eigen::Vector3d(gust.x(), gust.y(), 0.0);
-  w -= w.dot(a) * a;
-  Eigen::Vector3d theta = (mode.drag_moment_coefficient * w.norm() / mode.stiffness_nm_per_rad) * a.cross(w);
+  Eigen::Vector3d theta = phases.gust.isZero() ? terms.mean_theta : quasiStaticAngles(index, phases.gust);
   // Dynamic part: each sinusoid of the turbulence through the oscillator, advected with the mean
   // wind (a point s metres downwind sees the same gusts s / U later): the response to sinusoid k
   // is g a_k cos(w_k (t - delay) + phi_k - lag), expanded about the series' phase at t.
@@ -410,8 +416,8 @@ Eigen::Vector3d CanopySway::modeAngles(int index, double t_s, const Phases& phas
     double su = 0.0, sv = 0.0;
     for (std::size_t k = 0; k < along_.omega_radps.size(); ++k) {
       const double p = response_cos_[terms.first + k], q = response_sin_[terms.first + k];
-      su += along_.amplitude_mps[k] * (phases.cos_along[k] * p + phases.sin_along[k] * q);
-      sv += cross_.amplitude_mps[k] * (phases.cos_cross[k] * p + phases.sin_cross[k] * q);
+      su += phases.cos_along[k] * p + phases.sin_along[k] * q;
+      sv += phases.cos_cross[k] * p + phases.sin_cross[k] * q;
     }
     theta += terms.sigma_mps * (su * terms.along_gain + sv * terms.cross_gain);
   }
@@ -492,6 +498,7 @@ CanopySway::PartRig CanopySway::rigOf(PartId id) const {
     rig.flutter_amplitude_rad = static_cast<float>(m.flutter_rad);
     rig.flutter_omega_radps = static_cast<float>(m.flutter_omega);
     rig.flutter_phase_rad = static_cast<float>(m.flutter_phase);
+    rig.flutter_reach_m = m.flutter_reach_m;
   }
   for (PartId a = m.parent; a != kNoPart; a = motion_[a - 1].parent) {
     const PartMotion& ma = motion_[a - 1];

@@ -111,21 +111,23 @@ struct PartRigTable {
     float amplitude_rad = 0.0f;                        ///< 0: no flutter
     float omega_radps = 0.0f;
     float phase_rad = 0.0f;
+    /// How far the part's farthest point lies from base_m [m], which bounds how far the flutter
+    /// moves it (culling); < 0: not known, and the part's cell bounds it instead.
+    float reach_m = -1.0f;
   };
   /// Index = part id; 0 = the rest pose, k = setPartMotion's slot_transforms[k - 1]. Ids beyond
   /// the table do not move.
   std::vector<std::uint32_t> slot_by_part_id;
   /// Empty (nothing flutters), or one per entry of slot_by_part_id.
   std::vector<Flutter> flutter_by_part_id;
-  /// How far any vertex can move from its rest position [m]: culling grows every box by it...
-  float max_displacement_m = 0.0f;
-  /// ... or, when not empty (one per entry of slot_by_part_id), by the largest bound of the parts
-  /// in the box: a canopy's few long branches then do not widen every leaf's cell.
-  std::vector<float> max_displacement_by_part_id_m;
+  /// Empty, or one per slot (index slot - 1): a point its motion turns about (a branch's joint)
+  /// [m]. Culling bounds a slot's displacement from there, tighter than from the centre of its
+  /// parts, which it takes otherwise.
+  std::vector<Eigen::Vector3f> slot_pivots_m;
 
   /// The largest slot referenced (setPartMotion needs that many transforms).
   std::uint32_t slotCount() const;
-  /// "" if usable, else the reason (sizes, non-finite or non-unit flutter, negative displacement).
+  /// "" if usable, else the reason (sizes, non-finite or non-unit flutter, non-finite pivots).
   std::string validate() const;
 };
 
@@ -169,7 +171,9 @@ class OsmesaRenderer {
   void setPartRig(const PartRigTable& rig);
   /// The moving parts' state for the following renders: each slot's rigid motion (world rest pose
   /// -> world pose now; slot k is slot_transforms[k - 1]) and the time t [s] the flutter is evaluated
-  /// at. Throws RenderError if fewer transforms than the rig's slots are given or one is not finite.
+  /// at. Culling grows each cell's box by how far these motions can move its parts, bounded anew
+  /// for every state (docs/renderer.md, "Moving parts"). Throws RenderError if fewer transforms
+  /// than the rig's slots are given or one is not finite.
   void setPartMotion(const std::vector<Eigen::Isometry3f>& slot_transforms, double time_s);
 
   /// Renders `camera` at `world_T_optical` (the optical frame in world). Throws RenderError if the

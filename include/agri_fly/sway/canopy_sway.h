@@ -133,6 +133,7 @@ class CanopySway {
     float flutter_amplitude_rad = 0.0f;
     float flutter_omega_radps = 0.0f;
     float flutter_phase_rad = 0.0f;
+    float flutter_reach_m = 0.0f;  ///< the leaf's farthest point from flutter_base_m, at most [m]
   };
   /// Throws std::invalid_argument for an unknown id, or a part whose motion is not one carrier and
   /// one flutter (a leaf carried by a fluttering part).
@@ -153,6 +154,7 @@ class CanopySway {
     PartId parent = kNoPart;
     bool leaf = false;
     double flutter_rad = 0.0, flutter_omega = 0.0, flutter_phase = 0.0;
+    float flutter_reach_m = 0.0f;  ///< a leaf's points lie this near its base [m]
     Eigen::Vector3f flutter_axis = Eigen::Vector3f::UnitX();
     Eigen::Vector3f base_m = Eigen::Vector3f::Zero();
   };
@@ -163,16 +165,19 @@ class CanopySway {
     Eigen::Vector3d along_gain = Eigen::Vector3d::Zero(), cross_gain = Eigen::Vector3d::Zero();
     double sigma_mps = 0.0;
     double mean_mps = 0.0;  ///< the canopy profile's mean speed at the joint
+    Eigen::Vector3d mean_theta = Eigen::Vector3d::Zero();  ///< the bend of the mean wind alone (no gust) [rad]
     double delay_s = 0.0;
     std::size_t first = 0;  ///< into gain_ / lag_
   };
-  /// What every mode shares at t: cos and sin of w_k t + phi_k of each sinusoid of the two
-  /// turbulence series, and the gust at the canopy top.
+  /// What every mode shares at t: a_k cos and a_k sin of w_k t + phi_k of each sinusoid of the two
+  /// turbulence series (a_k its amplitude [m/s]), and the gust at the canopy top.
   struct Phases {
     std::vector<double> cos_along, sin_along, cos_cross, sin_cross;
     Eigen::Vector3d gust = Eigen::Vector3d::Zero();
   };
   void phasesAt(double t_s, Phases* out) const;
+  /// The quasi-static bend of mode `index` [rad] under the mean wind plus a gust at the canopy top.
+  Eigen::Vector3d quasiStaticAngles(int index, const Eigen::Vector3d& gust_at_top_mps) const;
   Eigen::Vector3d modeAngles(int mode, double t_s) const;
   Eigen::Vector3d modeAngles(int mode, double t_s, const Phases& phases) const;
   Eigen::Isometry3f ownMotion(std::size_t index, double t_s, const Phases& phases) const;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 
 #include "agri_fly/render/osmesa_renderer.h"
 #include "analytic_meshes.h"
@@ -39,7 +40,6 @@ PartRigTable smallRig() {
   rig.flutter_by_part_id.resize(5);
   rig.flutter_by_part_id[3] = {{4.0f, 0.2f, 1.0f}, Eigen::Vector3f(0, 0, 1), 0.5f, 9.0f, 0.4f};
   rig.flutter_by_part_id[4] = {{5.0f, 1.4f, 1.6f}, Eigen::Vector3f(1, 0, 0), 0.35f, 5.0f, 1.1f};
-  rig.max_displacement_m = 1.0f;
   return rig;
 }
 
@@ -138,32 +138,108 @@ TEST(MovingParts, NoRigAnIdleRigAndARemovedRigAreTheRestPoseBitForBit) {
   }
 }
 
-// A part whose rest cell is outside the view but whose motion brings it in is drawn: culling grows
-// the boxes by the rig's displacement bound.
+int pixelsOf(const RenderedFrame& f, PartId id) {
+  int n = 0;
+  for (const PartId p : f.instance) n += p == id;
+  return n;
+}
+
+// A part whose rest cell is outside the view but whose motion brings it in is drawn: culling
+// bounds how far each state moves the cells' parts.
 TEST(MovingParts, APartMovedIntoViewFromACulledCellIsDrawn) {
   OsmesaRenderer r;
   r.addMesh(test::horizontalPlane(0.0f, 40.0f, 1));
   r.addMesh(test::box({4.0f, 5.0f, 0.8f}, {4.4f, 5.4f, 1.2f}, 2));  // far left of a 87 deg view along +x
   PinholeCameraParams c = camera(160, 120);
   const auto pose = lookAt({0, 0, 1.0}, {5, 0, 1.0});
-  auto pixelsOf = [](const RenderedFrame& f, PartId id) {
-    int n = 0;
-    for (const PartId p : f.instance) n += p == id;
-    return n;
-  };
   EXPECT_EQ(pixelsOf(r.render(c, pose), 2), 0);
   PartRigTable rig;
   rig.slot_by_part_id = {0, 0, 1};
+  r.setPartRig(rig);
+  const std::size_t rest_triangles = r.render(c, pose).stats.triangles_drawn;
   Eigen::Isometry3f into_view = Eigen::Isometry3f::Identity();
   into_view.translation() = Eigen::Vector3f(0.0f, -5.2f, 0.0f);
-  rig.max_displacement_m = 0.0f;  // a bound that does not hold: the moved box's rest cell is culled
-  r.setPartRig(rig);
   r.setPartMotion({into_view}, 0.0);
-  EXPECT_EQ(pixelsOf(r.render(c, pose), 2), 0);
-  rig.max_displacement_m = 5.5f;
-  r.setPartRig(rig);
-  r.setPartMotion({into_view}, 0.0);
+  const RenderedFrame moved = r.render(c, pose);
+  EXPECT_GT(pixelsOf(moved, 2), 40);
+  EXPECT_GT(moved.stats.triangles_drawn, rest_triangles) << "at rest the box is culled";
+  // Turned into view about a joint 5 m away (a long branch's small angle): the same.
+  Eigen::Isometry3f turned = Eigen::Isometry3f::Identity();
+  turned.linear() = Eigen::AngleAxisf(-0.9f, Eigen::Vector3f::UnitZ()).toRotationMatrix();  // about the origin
+  r.setPartMotion({turned}, 0.0);
   EXPECT_GT(pixelsOf(r.render(c, pose), 2), 40);
+}
+
+// The culling bound against no culling at all: many small parts on a grid of cells, each on its
+// own slot or fluttering, moved by random rigid motions (turns about far joints included). Every
+// image must be the unculled one, bit for bit, while culling still leaves cells out.
+TEST(MovingParts, CullingUnderMotionDropsNothingVisible) {
+  TriangleMesh scene = test::horizontalPlane(0.0f, 60.0f, 1);
+  PartRigTable rig;
+  rig.slot_by_part_id.assign(2, 0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+  PartId id = 2;
+  for (int i = -6; i <= 6; ++i)
+    for (int j = -6; j <= 6; ++j, ++id) {
+      const Eigen::Vector3f lo(3.0f * i + 1.0f, 3.0f * j + 1.0f, 0.5f + 2.0f * unit(rng));
+      scene.append(test::box(lo, lo + Eigen::Vector3f(0.3f, 0.3f, 0.3f), id));
+      rig.slot_by_part_id.push_back(id % 3 == 0 ? 0u : static_cast<std::uint32_t>(id));
+    }
+  rig.flutter_by_part_id.resize(rig.slot_by_part_id.size());
+  for (PartId p = 2; p < id; ++p)
+    if (p % 2 == 0) {
+      rig.flutter_by_part_id[p] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::UnitZ(), 0.6f, 7.0f, 0.3f * p,
+                                   p % 4 == 0 ? -1.0f : 0.0f};
+    }
+  // Each flutter turns about a corner of its own box; a known reach is the box's diagonal.
+  for (std::size_t t = 0; t < scene.triangleCount(); ++t) {
+    const PartId p = scene.triangle_part_ids[t];
+    if (p >= 2 && rig.flutter_by_part_id[p].amplitude_rad > 0.0f) {
+      PartRigTable::Flutter& f = rig.flutter_by_part_id[p];
+      f.base_m = scene.vertices_m[scene.triangles[t][0]];
+      if (f.reach_m >= 0.0f) f.reach_m = 0.3f * std::sqrt(3.0f) + 1e-3f;
+    }
+  }
+  for (const bool pivots : {false, true}) {
+  SCOPED_TRACE(pivots ? "pivots given (random points: the bound holds about any)" : "no pivots");
+  if (pivots) {
+    rig.slot_pivots_m.clear();
+    for (std::uint32_t k = 0; k < rig.slotCount(); ++k)
+      rig.slot_pivots_m.emplace_back(20.0f * unit(rng) - 10.0f, 20.0f * unit(rng) - 10.0f, 3.0f * unit(rng));
+  }
+  RendererParams culled_params, unculled_params;
+  unculled_params.frustum_culling = false;
+  unculled_params.level_of_detail = false;
+  culled_params.level_of_detail = false;
+  OsmesaRenderer culled(culled_params), unculled(unculled_params);
+  culled.addMesh(scene);
+  unculled.addMesh(scene);
+  culled.setPartRig(rig);
+  unculled.setPartRig(rig);
+  PinholeCameraParams c = camera(160, 120);
+  std::size_t fewer = 0;
+  for (int frame = 0; frame < 12; ++frame) {
+    std::vector<Eigen::Isometry3f> slots(rig.slotCount(), Eigen::Isometry3f::Identity());
+    for (Eigen::Isometry3f& m : slots) {
+      // A turn of up to 0.5 rad about a joint up to 8 m away, and a shift of up to 1.5 m.
+      const Eigen::Vector3f axis = Eigen::Vector3f(unit(rng) - 0.5f, unit(rng) - 0.5f, unit(rng) - 0.5f).normalized();
+      const Eigen::Vector3f joint(16.0f * unit(rng) - 8.0f, 16.0f * unit(rng) - 8.0f, 2.0f * unit(rng));
+      m.linear() = Eigen::AngleAxisf(0.5f * unit(rng), axis).toRotationMatrix();
+      m.translation() = joint - m.linear() * joint + 1.5f * Eigen::Vector3f(unit(rng) - 0.5f, unit(rng) - 0.5f, 0.0f);
+    }
+    const double t = 0.37 * frame;
+    culled.setPartMotion(slots, t);
+    unculled.setPartMotion(slots, t);
+    const float yaw = 0.5f * frame;
+    const auto pose = lookAt({0, 0, 1.2}, {std::cos(yaw), std::sin(yaw), 1.1});
+    const RenderedFrame a = culled.render(c, pose), b = unculled.render(c, pose);
+    ASSERT_EQ(a.instance, b.instance) << "frame " << frame;
+    EXPECT_EQ(0, std::memcmp(a.depth_m.data(), b.depth_m.data(), a.depth_m.size() * sizeof(float))) << frame;
+    fewer += a.stats.triangles_drawn < b.stats.triangles_drawn;
+  }
+  EXPECT_GE(fewer, 10u) << "culling must still leave cells out under motion";
+  }
 }
 
 TEST(MovingParts, BadRigsAndMotionsAreClearErrors) {
@@ -176,7 +252,12 @@ TEST(MovingParts, BadRigsAndMotionsAreClearErrors) {
   rig.flutter_by_part_id[3].axis = Eigen::Vector3f(0, 0, 2);
   EXPECT_THROW(r.setPartRig(rig), RenderError);
   rig = smallRig();
-  rig.max_displacement_m = std::numeric_limits<float>::quiet_NaN();
+  rig.flutter_by_part_id[4].reach_m = std::numeric_limits<float>::quiet_NaN();
+  EXPECT_THROW(r.setPartRig(rig), RenderError);
+  rig = smallRig();
+  rig.slot_pivots_m = {Eigen::Vector3f::Zero()};  // two slots
+  EXPECT_THROW(r.setPartRig(rig), RenderError);
+  rig.slot_pivots_m = {Eigen::Vector3f::Zero(), Eigen::Vector3f(0, std::nanf(""), 0)};
   EXPECT_THROW(r.setPartRig(rig), RenderError);
   r.setPartRig(smallRig());
   EXPECT_THROW(r.setPartMotion({Eigen::Isometry3f::Identity()}, 0.0), RenderError);  // two slots
