@@ -312,6 +312,9 @@ CanopySway::CanopySway(const std::vector<Part>& parts, const SwayParams& params,
   }
   for (const std::uint32_t i : order_)
     if (motion_[i].mode >= 0) mode_order_.push_back(motion_[i].mode);
+  mode_plant_.reserve(modes_.size());
+  for (const SwayMode& mode : modes_) mode_plant_.push_back(parts[mode.part_id - 1].plant_id);
+  for (const std::uint32_t plant : mode_plant_) every_plant_.resize(std::max<std::size_t>(every_plant_.size(), plant + 1), 1);
 
   // Displacement bounds, parents first: a part's points lie within `reach` of its joint; a
   // rotation by at most theta about a joint d away moves them by at most theta (d + what the inner
@@ -474,10 +477,18 @@ float CanopySway::maxDisplacementM(PartId id) const {
 
 void CanopySway::modeTransformsAt(double t_s, std::vector<Eigen::Isometry3f>* out) const {
   out->assign(modes_.size(), Eigen::Isometry3f::Identity());
+  modeTransformsAt(t_s, every_plant_, out);
+}
+
+void CanopySway::modeTransformsAt(double t_s, const std::vector<std::uint8_t>& plants,
+                                  std::vector<Eigen::Isometry3f>* out) const {
+  if (out->size() != modes_.size()) out->assign(modes_.size(), Eigen::Isometry3f::Identity());
   if (!moving_) return;
   Phases phases;
   phasesAt(t_s, &phases);
   for (const int j : mode_order_) {
+    const std::uint32_t plant = mode_plant_[j];
+    if (plant >= plants.size() || !plants[plant]) continue;
     const Eigen::Isometry3f own = rotationAbout(modes_[j].joint_m, modeAngles(j, t_s, phases).cast<float>());
     (*out)[j] = mode_parent_[j] >= 0 ? (*out)[mode_parent_[j]] * own : own;
   }

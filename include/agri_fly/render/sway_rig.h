@@ -15,6 +15,33 @@ namespace agri_fly {
 /// Throws std::invalid_argument when a part's motion is not one carrier and one flutter.
 PartRigTable swayRig(const CanopySway& sway);
 
+/// A canopy's state for a renderer that draws a few views at each instant, evaluated for what the
+/// views can show: a plant's modes are evaluated only when its rest box, grown by its parts'
+/// all-time displacement bound (CanopySway::maxDisplacementM), meets one of the views' frusta.
+/// The other plants keep an earlier state (at first the rest pose), which lies within the same
+/// bound, so outside every view: the images are those of the full update (test_sway_render).
+class SwayMotionForViews {
+ public:
+  struct View {
+    PinholeCameraParams camera;
+    Eigen::Isometry3d world_T_optical = Eigen::Isometry3d::Identity();
+  };
+  /// `parts` are the ones `sway` was built from (the scene's; parts[i].id == i + 1).
+  SwayMotionForViews(const CanopySway& sway, const std::vector<Part>& parts);
+  /// Uploads the state at t [s] for the next renders of `views`.
+  void apply(double t_s, const std::vector<View>& views, OsmesaRenderer* renderer);
+  /// Plants whose modes the last apply evaluated, of the plants with modes.
+  std::size_t plantsEvaluated() const { return evaluated_; }
+  std::size_t plantsMoving() const { return moving_plants_; }
+
+ private:
+  const CanopySway* sway_;
+  std::vector<Eigen::AlignedBox3f> plant_box_m_;  ///< by plant id; empty: nothing of it moves
+  std::vector<std::uint8_t> in_view_;
+  std::vector<Eigen::Isometry3f> transforms_;
+  std::size_t evaluated_ = 0, moving_plants_ = 0;
+};
+
 /// Uploads the canopy's state at t [s] for the next renders (`scratch` keeps the transforms'
 /// storage from frame to frame). Nothing to do in still air.
 void setSwayMotion(const CanopySway& sway, double t_s, OsmesaRenderer* renderer,

@@ -142,6 +142,13 @@ class CanopySway {
   /// one pass over the modes with the turbulence's phases computed once, for a renderer's frame
   /// (tens of thousands of modes, where transformsAt would evaluate every leaf too).
   void modeTransformsAt(double t_s, std::vector<Eigen::Isometry3f>* out) const;
+  /// The same for the modes of the plants marked in `plants` (index: plant id; ids beyond it are
+  /// not marked) only, leaving the other modes' entries of *out as they were (*out is first reset
+  /// to identities if it does not hold one per mode). A mode's ancestors are its own plant's, so
+  /// the marked modes are exact.
+  void modeTransformsAt(double t_s, const std::vector<std::uint8_t>& plants, std::vector<Eigen::Isometry3f>* out) const;
+  /// The plant (Part::plant_id) of each mode, indexed like modes().
+  const std::vector<std::uint32_t>& modePlants() const { return mode_plant_; }
   /// Every mode, in part-id order.
   const std::vector<SwayMode>& modes() const { return modes_; }
   /// The turbulence series (along-wind, cross-wind) every part samples.
@@ -201,6 +208,8 @@ class CanopySway {
   std::vector<double> response_cos_, response_sin_;
   std::vector<int> mode_parent_;       ///< per mode: the nearest moving ancestor's mode (-1: none)
   std::vector<int> mode_order_;        ///< modes, parents before children
+  std::vector<std::uint32_t> mode_plant_;  ///< per mode: its part's plant id
+  std::vector<std::uint8_t> every_plant_;  ///< every plant marked
   std::vector<PartMotion> motion_;     ///< per part (id - 1)
   std::vector<float> max_displacement_m_;
   std::vector<std::uint32_t> order_;   ///< part indices, parents before children

@@ -125,8 +125,9 @@ std::string cpuText(const Figures& f) {
   return text;
 }
 
-// Called before each frame i with the renderer: the moving parts' update (or nothing).
-using FrameHook = std::function<void(OsmesaRenderer*, int)>;
+// Called before each frame i with the renderer, the camera and its pose: the moving parts' update
+// (or nothing).
+using FrameHook = std::function<void(OsmesaRenderer*, int, const PinholeCameraParams&, const Eigen::Isometry3d&)>;
 
 Figures fly(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isometry3d& base_T_optical,
             const RenderRequest& request, int frames, double corridor_y, double x0, double x1,
@@ -138,12 +139,13 @@ Figures fly(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isom
   for (int i = 0; i < frames; ++i) {
     Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
     world_T_base.translation() = Eigen::Vector3d(x0 + (x1 - x0) * i / std::max(1, frames - 1), corridor_y, 2.0);
+    const Eigen::Isometry3d world_T_optical = world_T_base * base_T_optical;
     if (before_frame) {
       const double motion_start = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
-      before_frame(r, i);
+      before_frame(r, i, cam, world_T_optical);
       f.motion_cpu_ms_per_frame += 1e3 * (cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - motion_start) / frames;
     }
-    const RenderedFrame frame = r->render(cam, world_T_base * base_T_optical, request);
+    const RenderedFrame frame = r->render(cam, world_T_optical, request);
     triangles += frame.stats.triangles_drawn;
     chunks += frame.stats.chunks_drawn;
     f.phases.cull_s += frame.stats.cull_s / frames;
@@ -314,7 +316,9 @@ int main(int argc, char** argv) {
   std::unique_ptr<OsmesaRenderer> fast = make(true), slow = make(false);
 #ifdef AGRI_FLY_RENDER_WITH_SWAY
   std::unique_ptr<CanopySway> sway;
-  std::vector<Eigen::Isometry3f> sway_scratch;
+  std::unique_ptr<SwayMotionForViews> sway_for_views;
+  std::vector<Part> sway_parts;
+  std::vector<std::size_t> plants_evaluated;
 #endif
   FrameHook before_front_frame = nullptr;
   std::string what = "synthetic orchard (5 rows x 10 trees, 20k leaf quads each)";
@@ -353,6 +357,7 @@ int main(int argc, char** argv) {
         wind.canopy_height_m = 4.0;
         const double start = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
         sway = std::make_unique<CanopySway>(scene.parts(), SwayParams(), wind, 1);
+        sway_parts = scene.parts();
         const PartRigTable rig = swayRig(*sway);
         fast->setPartRig(rig);
         std::vector<float> bounds;
@@ -408,8 +413,12 @@ int main(int argc, char** argv) {
   }
 #ifdef AGRI_FLY_RENDER_WITH_SWAY
   if (sway) {
-    before_front_frame = [&sway, &sway_scratch](OsmesaRenderer* r, int i) {
-      setSwayMotion(*sway, i / 30.0, r, &sway_scratch);  // the front camera's 30 Hz
+    // Only the plants the front camera can show are evaluated (what the renderer node does).
+    sway_for_views = std::make_unique<SwayMotionForViews>(*sway, sway_parts);
+    before_front_frame = [&sway_for_views, &plants_evaluated](OsmesaRenderer* r, int i, const PinholeCameraParams& cam,
+                                                             const Eigen::Isometry3d& world_T_optical) {
+      sway_for_views->apply(i / 30.0, {{cam, world_T_optical}}, r);  // the front camera's 30 Hz
+      plants_evaluated.push_back(sway_for_views->plantsEvaluated());
     };
   }
 #endif
@@ -452,8 +461,13 @@ int main(int argc, char** argv) {
               front->intrinsics.width_px, front->intrinsics.height_px, instance ? "+instance" : "", f.fps,
               f.triangles_per_frame, f.chunks_per_frame);
   std::printf("  front phases: %s\n  front CPU/frame: %s\n", phaseText(f.phases).c_str(), cpuText(f).c_str());
-  if (before_front_frame)
-    std::printf("  front moving parts' update (mode motions + upload): %.2f ms CPU/frame\n", f.motion_cpu_ms_per_frame);
+  if (before_front_frame) {
+    double evaluated = 0.0;
+    for (const std::size_t n : plants_evaluated) evaluated += static_cast<double>(n) / plants_evaluated.size();
+    std::printf("  front moving parts' update (mode motions of the plants in view + upload): %.2f ms CPU/frame, "
+                "%.1f of %zu plants evaluated a frame\n",
+                f.motion_cpu_ms_per_frame, evaluated, sway_for_views ? sway_for_views->plantsMoving() : std::size_t{0});
+  }
   if (!front_only) {
     const Figures f_slow = fly(slow.get(), front->intrinsics, front->baseToOptical(), front_request,
                                std::max(5, frames / 10), corridor_y, x0, x1);

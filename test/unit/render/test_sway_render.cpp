@@ -86,5 +86,77 @@ TEST(SwayRender, FruitIdsFollowTheirMovedPosesThroughAGust) {
   EXPECT_GT(checked_total, 60);
 }
 
+// Evaluating only the plants a view can show gives the images of the full update: three almond
+// trees in a row, a camera panning along and across them through a gust, some trees out of view
+// at times (their modes keep an earlier state). Each moving part's triangles lie within |size| of
+// its position, the bound the plant boxes are built on.
+TEST(SwayRender, EvaluatingOnlyThePlantsInViewChangesNoPixel) {
+  PlantFactory factory(std::string(AGRI_FLY_SOURCE_DIR) + "/models");
+  SceneParams params;
+  params.name = "three_almonds";
+  PlantBlockParams block;
+  block.species = {{"almond", 1.0}};
+  block.plants_per_row = 3;
+  params.blocks = {block};
+  params.ground.size_m = {30, 30};
+  const Scene scene(params, factory);
+  ASSERT_EQ(scene.plants().size(), 3u);
+
+  WindParams wind;
+  wind.speed_mps = 6.0;
+  wind.direction_deg = 90.0;
+  wind.canopy_height_m = 4.0;
+  wind.turbulence_intensity = 0.3;
+  wind.gusts.push_back(WindGust{1.0, 3.0, 4.0, 0.0, true});
+  const CanopySway sway(scene.parts(), SwayParams(), wind, 11);
+  ASSERT_TRUE(sway.moving());
+  for (const SceneChunk& chunk : scene.chunks()) {
+    if (chunk.plant_id == 0) continue;
+    const TriangleMesh& mesh = chunk.lods[0];
+    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
+      const Part& p = scene.part(mesh.triangle_part_ids[t]);
+      for (int k = 0; k < 3; ++k)
+        ASSERT_LE((mesh.vertices_m[mesh.triangles[t][k]] - p.position_m).norm(), p.size_m.norm() + 1e-4f)
+            << "part " << p.id;
+    }
+  }
+
+  OsmesaRenderer full, lazy;
+  uploadScene(scene, &full);
+  uploadScene(scene, &lazy);
+  const PartRigTable rig = swayRig(sway);
+  full.setPartRig(rig);
+  lazy.setPartRig(rig);
+  SwayMotionForViews for_views(sway, scene.parts());
+  EXPECT_EQ(for_views.plantsMoving(), 3u);
+  PinholeCameraParams camera;
+  camera.name = "test";
+  camera.width_px = 320;
+  camera.height_px = 240;
+  ASSERT_TRUE(camera.setHorizontalFov(87.0));
+  const Eigen::Vector3d first = scene.plants().front().world_bounds.center().cast<double>();
+  const Eigen::Vector3d last = scene.plants().back().world_bounds.center().cast<double>();
+  std::vector<Eigen::Isometry3f> scratch;
+  int fewer = 0;
+  for (int i = 0; i < 8; ++i) {
+    const double t = 0.6 * i;
+    // Beside the row's first tree, 3 m to its side, turning round once: looking away from the
+    // row, the other trees are behind the camera.
+    const Eigen::Vector3d along = (last - first).normalized(), side(-along.y(), along.x(), 0.0);
+    const Eigen::Vector3d eye = first - 1.0 * along + 3.0 * side + Eigen::Vector3d(0, 0, 0.2);
+    const double turn = 2.0 * M_PI * i / 8.0;
+    const Eigen::Vector3d look = std::cos(turn) * along - std::sin(turn) * side;
+    const Eigen::Isometry3d pose = test::lookAt(eye, eye + look);
+    setSwayMotion(sway, t, &full, &scratch);
+    for_views.apply(t, {{camera, pose}}, &lazy);
+    fewer += for_views.plantsEvaluated() < for_views.plantsMoving();
+    std::printf("frame %d: %zu of %zu plants evaluated\n", i, for_views.plantsEvaluated(), for_views.plantsMoving());
+    const RenderedFrame a = full.render(camera, pose), b = lazy.render(camera, pose);
+    ASSERT_EQ(a.instance, b.instance) << "frame " << i;
+    EXPECT_EQ(a.rgb, b.rgb) << "frame " << i;
+  }
+  EXPECT_GE(fewer, 2) << "some frames must leave a plant out, or nothing is tested";
+}
+
 }  // namespace
 }  // namespace agri_fly
