@@ -16,23 +16,34 @@
 namespace agri_fly {
 namespace {
 
-TEST(SwayRender, FruitIdsFollowTheirMovedPosesThroughAGust) {
+// A row of `count` almond trees on a ground `ground_m` across.
+Scene almondRow(int count, float ground_m) {
   PlantFactory factory(std::string(AGRI_FLY_SOURCE_DIR) + "/models");
   SceneParams params;
-  params.name = "one_almond";
+  params.name = "almond_row";
   PlantBlockParams block;
   block.species = {{"almond", 1.0}};
+  block.plants_per_row = count;
   params.blocks = {block};
-  params.ground.size_m = {12, 12};
-  const Scene scene(params, factory);
+  params.ground.size_m = {ground_m, ground_m};
+  return Scene(params, factory);
+}
 
+// 6 m/s toward +y with 30 % turbulence and one gust of 5 m/s from `gust_start_s` for 4 s.
+WindParams gustyWind(double gust_start_s) {
   WindParams wind;
   wind.speed_mps = 6.0;
-  wind.direction_deg = 90.0;  // across the camera's view: the fruit swing sideways in the image
+  wind.direction_deg = 90.0;
   wind.canopy_height_m = 4.0;
   wind.turbulence_intensity = 0.3;
-  wind.gusts.push_back(WindGust{2.0, 4.0, 5.0, 0.0, true});
-  const CanopySway sway(scene.parts(), SwayParams(), wind, 7);
+  wind.gusts.push_back(WindGust{gust_start_s, 4.0, 5.0, 0.0, true});
+  return wind;
+}
+
+TEST(SwayRender, FruitIdsFollowTheirMovedPosesThroughAGust) {
+  const Scene scene = almondRow(1, 12.0f);
+  // Across the camera's view: the fruit swing sideways in the image.
+  const CanopySway sway(scene.parts(), SwayParams(), gustyWind(2.0), 7);
   ASSERT_TRUE(sway.moving());
 
   OsmesaRenderer renderer;
@@ -91,24 +102,9 @@ TEST(SwayRender, FruitIdsFollowTheirMovedPosesThroughAGust) {
 // at times (their modes keep an earlier state). Each moving part's triangles lie within |size| of
 // its position, the bound the plant boxes are built on.
 TEST(SwayRender, EvaluatingOnlyThePlantsInViewChangesNoPixel) {
-  PlantFactory factory(std::string(AGRI_FLY_SOURCE_DIR) + "/models");
-  SceneParams params;
-  params.name = "three_almonds";
-  PlantBlockParams block;
-  block.species = {{"almond", 1.0}};
-  block.plants_per_row = 3;
-  params.blocks = {block};
-  params.ground.size_m = {30, 30};
-  const Scene scene(params, factory);
+  const Scene scene = almondRow(3, 30.0f);
   ASSERT_EQ(scene.plants().size(), 3u);
-
-  WindParams wind;
-  wind.speed_mps = 6.0;
-  wind.direction_deg = 90.0;
-  wind.canopy_height_m = 4.0;
-  wind.turbulence_intensity = 0.3;
-  wind.gusts.push_back(WindGust{1.0, 3.0, 4.0, 0.0, true});
-  const CanopySway sway(scene.parts(), SwayParams(), wind, 11);
+  const CanopySway sway(scene.parts(), SwayParams(), gustyWind(1.0), 11);
   ASSERT_TRUE(sway.moving());
   for (const SceneChunk& chunk : scene.chunks()) {
     if (chunk.plant_id == 0) continue;
