@@ -9,6 +9,7 @@
 
 #include "agri_fly/common/polynomial_trajectory.h"
 #include "agri_fly/common/random.h"
+#include "depth_minimum.h"
 #include "section_geometry.h"
 
 namespace agri_fly {
@@ -272,14 +273,14 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
     if (stride_ > 1)
       for (int cu = 0; cu < grid_w_; ++cu) {
         const int u0 = cu * stride_, u1 = std::min(u0 + stride_, k.width_px);
-        out[cu] = *std::min_element(acc + u0, acc + u1);
+        out[cu] = planning_detail::depthMinimum(acc + u0, acc + u1);
       }
   }
   // The nearest depth in the field of view (a border band's unknown pixels are outside it).
   float min_depth = std::numeric_limits<float>::infinity();
   for (int cv = 0; cv < grid_h_; ++cv) {
     const float* r = depth_.data() + static_cast<std::size_t>(cv) * grid_w_;
-    min_depth = std::min(min_depth, *std::min_element(r + crop_left_cells_, r + grid_w_ - crop_right_cells_));
+    min_depth = std::min(min_depth, planning_detail::depthMinimum(r + crop_left_cells_, r + grid_w_ - crop_right_cells_));
   }
   if (valid_pixels_ == 0) return "depth image has no valid pixel (all NaN, -inf or <= 0)";
   if (valid_pixels_ < params_.min_valid_pixel_fraction * k.width_px * k.height_px) {

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <limits>
 
+#include "depth_minimum.h"
+
 namespace agri_fly {
 
 void NearFieldTiles::clear() {
@@ -28,8 +30,10 @@ void NearFieldTiles::build(const float* depth_grid, int grid_w, int grid_h, int 
           const int c0 = tu * cells_u, c1 = std::min(grid_w, c0 + cells_u) - 1;
           const int r0 = tv * cells_v, r1 = std::min(grid_h, r0 + cells_v) - 1;
           float dmin = std::numeric_limits<float>::infinity();
-          for (int r = r0; r <= r1; ++r)
-            for (int c = c0; c <= c1; ++c) dmin = std::min(dmin, depth_grid[static_cast<std::size_t>(r) * grid_w + c]);
+          for (int r = r0; r <= r1; ++r) {
+            const float* row = depth_grid + static_cast<std::size_t>(r) * grid_w;
+            dmin = std::min(dmin, planning_detail::depthMinimum(row + c0, row + c1 + 1));
+          }
           if (!(dmin < reach_m)) continue;
           // Pixel edges of the tile.
           const double u0 = c0 * stride_px - 0.5, u1 = std::min((c1 + 1) * stride_px, k.width_px) - 0.5;
