@@ -37,6 +37,10 @@ set(AGRI_FLY_RENDER_BENCH_DEPS agri_fly_render)
 set(AGRI_FLY_RENDER_BENCH_DEFS)
 if(AGRI_FLY_RENDER_HAS_SCENE)
   agri_fly_add_module(render_scene SOURCES scene_adapter.cpp DEPS agri_fly_render agri_fly_scene)
+  # The sky seen up through a canopy of the species' own leaves against Beer-Lambert (docs/renderer.md).
+  agri_fly_add_gtest(test_canopy_gap_fraction
+    SOURCES ${PROJECT_SOURCE_DIR}/test/unit/render/test_canopy_gap_fraction.cpp
+    DEPS agri_fly_render_scene)
   list(APPEND AGRI_FLY_RENDER_BENCH_DEPS agri_fly_render_scene)
   list(APPEND AGRI_FLY_RENDER_BENCH_DEFS AGRI_FLY_RENDER_WITH_SCENE=1)
 endif()
