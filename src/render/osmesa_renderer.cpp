@@ -226,8 +226,8 @@ struct OsmesaRenderer::Impl {
       for (const GpuCell::PartSphere* p : members[g]) {
         float flutter = 0.0f;
         if (const PartRigTable::Flutter* f = flutterOf(p->id)) {
-          const float reach = f->reach_m >= 0.0f ? f->reach_m : (f->base_m - p->centre_m).norm() + p->radius_m;
-          flutter = f->amplitude_rad * reach;
+          // From the triangles as drawn: a thinned level's leaves are enlarged about their centroid.
+          flutter = f->amplitude_rad * ((f->base_m - p->centre_m).norm() + p->radius_m);
           group.flutter_m = std::max(group.flutter_m, flutter);
         }
         if (const std::uint32_t k = slotOf(p->id); k > 0)
@@ -629,7 +629,7 @@ std::string PartRigTable::validate() const {
   for (std::size_t i = 0; i < flutter_by_part_id.size() && why.tellp() == 0; ++i) {
     const Flutter& f = flutter_by_part_id[i];
     if (!(f.base_m.allFinite() && f.axis.allFinite() && std::isfinite(f.amplitude_rad) && std::isfinite(f.omega_radps) &&
-          std::isfinite(f.phase_rad) && f.amplitude_rad >= 0.0f && !std::isnan(f.reach_m) && f.reach_m < std::numeric_limits<float>::infinity())) {
+          std::isfinite(f.phase_rad) && f.amplitude_rad >= 0.0f)) {
       why << "flutter_by_part_id[" << i << "] is not finite (or a negative amplitude)";
     } else if (f.amplitude_rad > 0.0f && std::abs(f.axis.norm() - 1.0f) > 1e-3f) {
       why << "flutter_by_part_id[" << i << "].axis is not a unit vector";

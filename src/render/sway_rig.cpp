@@ -22,7 +22,6 @@ PartRigTable swayRig(const CanopySway& sway) {
       f.amplitude_rad = part.flutter_amplitude_rad;
       f.omega_radps = part.flutter_omega_radps;
       f.phase_rad = part.flutter_phase_rad;
-      f.reach_m = part.flutter_reach_m;
     }
   }
   rig.slot_pivots_m.reserve(sway.modes().size());

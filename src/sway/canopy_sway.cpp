@@ -269,7 +269,6 @@ CanopySway::CanopySway(const std::vector<Part>& parts, const SwayParams& params,
       m.flutter_rad = amp_deg * kDeg;
       m.flutter_omega = 2.0 * kPi * params.leaf_flutter_frequency_hz * (0.8 + 0.4 * unitHash(seed, p.id, 3));
       m.flutter_phase = 2.0 * kPi * unitHash(seed, p.id, 4);
-      m.flutter_reach_m = 0.5f * p.size_m.norm() + p.size_m.y();  // as the displacement bound below
     }
   }
 
@@ -509,7 +508,6 @@ CanopySway::PartRig CanopySway::rigOf(PartId id) const {
     rig.flutter_amplitude_rad = static_cast<float>(m.flutter_rad);
     rig.flutter_omega_radps = static_cast<float>(m.flutter_omega);
     rig.flutter_phase_rad = static_cast<float>(m.flutter_phase);
-    rig.flutter_reach_m = m.flutter_reach_m;
   }
   for (PartId a = m.parent; a != kNoPart; a = motion_[a - 1].parent) {
     const PartMotion& ma = motion_[a - 1];

@@ -111,9 +111,6 @@ struct PartRigTable {
     float amplitude_rad = 0.0f;                        ///< 0: no flutter
     float omega_radps = 0.0f;
     float phase_rad = 0.0f;
-    /// How far the part's farthest point lies from base_m [m], which bounds how far the flutter
-    /// moves it (culling); < 0: not known, and the part's cell bounds it instead.
-    float reach_m = -1.0f;
   };
   /// Index = part id; 0 = the rest pose, k = setPartMotion's slot_transforms[k - 1]. Ids beyond
   /// the table do not move.

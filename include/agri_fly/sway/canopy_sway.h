@@ -133,7 +133,6 @@ class CanopySway {
     float flutter_amplitude_rad = 0.0f;
     float flutter_omega_radps = 0.0f;
     float flutter_phase_rad = 0.0f;
-    float flutter_reach_m = 0.0f;  ///< the leaf's farthest point from flutter_base_m, at most [m]
   };
   /// Throws std::invalid_argument for an unknown id, or a part whose motion is not one carrier and
   /// one flutter (a leaf carried by a fluttering part).
@@ -161,7 +160,6 @@ class CanopySway {
     PartId parent = kNoPart;
     bool leaf = false;
     double flutter_rad = 0.0, flutter_omega = 0.0, flutter_phase = 0.0;
-    float flutter_reach_m = 0.0f;  ///< a leaf's points lie this near its base [m]
     Eigen::Vector3f flutter_axis = Eigen::Vector3f::UnitX();
     Eigen::Vector3f base_m = Eigen::Vector3f::Zero();
   };

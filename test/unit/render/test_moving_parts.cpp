@@ -189,16 +189,14 @@ TEST(MovingParts, CullingUnderMotionDropsNothingVisible) {
   rig.flutter_by_part_id.resize(rig.slot_by_part_id.size());
   for (PartId p = 2; p < id; ++p)
     if (p % 2 == 0) {
-      rig.flutter_by_part_id[p] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::UnitZ(), 0.6f, 7.0f, 0.3f * p,
-                                   p % 4 == 0 ? -1.0f : 0.0f};
+      rig.flutter_by_part_id[p] = {Eigen::Vector3f::Zero(), Eigen::Vector3f::UnitZ(), 0.6f, 7.0f, 0.3f * p};
     }
-  // Each flutter turns about a corner of its own box; a known reach is the box's diagonal.
+  // Each flutter turns about a corner of its own box.
   for (std::size_t t = 0; t < scene.triangleCount(); ++t) {
     const PartId p = scene.triangle_part_ids[t];
     if (p >= 2 && rig.flutter_by_part_id[p].amplitude_rad > 0.0f) {
       PartRigTable::Flutter& f = rig.flutter_by_part_id[p];
       f.base_m = scene.vertices_m[scene.triangles[t][0]];
-      if (f.reach_m >= 0.0f) f.reach_m = 0.3f * std::sqrt(3.0f) + 1e-3f;
     }
   }
   for (const bool pivots : {false, true}) {
@@ -252,7 +250,7 @@ TEST(MovingParts, BadRigsAndMotionsAreClearErrors) {
   rig.flutter_by_part_id[3].axis = Eigen::Vector3f(0, 0, 2);
   EXPECT_THROW(r.setPartRig(rig), RenderError);
   rig = smallRig();
-  rig.flutter_by_part_id[4].reach_m = std::numeric_limits<float>::quiet_NaN();
+  rig.flutter_by_part_id[4].base_m.y() = std::numeric_limits<float>::quiet_NaN();
   EXPECT_THROW(r.setPartRig(rig), RenderError);
   rig = smallRig();
   rig.slot_pivots_m = {Eigen::Vector3f::Zero()};  // two slots
