@@ -610,6 +610,8 @@ void OsmesaRenderer::setPartTypes(const std::vector<PartType>& type_by_part_id) 
 
 std::size_t OsmesaRenderer::chunkCount() const { return impl_->chunks.size(); }
 
+Eigen::AlignedBox3f OsmesaRenderer::chunkBounds(std::size_t index) const { return impl_->chunks.at(index).bounds; }
+
 std::uint32_t PartRigTable::slotCount() const {
   std::uint32_t count = 0;
   for (const std::uint32_t slot : slot_by_part_id) count = std::max(count, slot);

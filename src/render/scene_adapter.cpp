@@ -30,6 +30,16 @@ std::size_t uploadScene(const Scene& scene, OsmesaRenderer* renderer) {
   return triangles;
 }
 
+std::vector<Eigen::AlignedBox3f> drawnPlantBounds(const Scene& scene, const OsmesaRenderer& renderer) {
+  std::vector<Eigen::AlignedBox3f> bounds;
+  for (std::size_t i = 0; i < scene.chunks().size(); ++i) {
+    const std::uint32_t plant = scene.chunks()[i].plant_id;
+    if (bounds.size() <= plant) bounds.resize(plant + 1);
+    bounds[plant].extend(renderer.chunkBounds(i));
+  }
+  return bounds;
+}
+
 DatasetWriter::CategoryResolver sceneCategoryResolver(const Scene& scene, const std::string& models_dir) {
   std::map<std::uint32_t, std::string> fruit_type_by_plant;
   std::map<std::string, std::string> fruit_type_by_species;

@@ -36,19 +36,29 @@ void setSwayMotion(const CanopySway& sway, double t_s, OsmesaRenderer* renderer,
   renderer->setPartMotion(*scratch, t_s);
 }
 
-SwayMotionForViews::SwayMotionForViews(const CanopySway& sway, const std::vector<Part>& parts) : sway_(&sway) {
+SwayMotionForViews::SwayMotionForViews(const CanopySway& sway, const std::vector<Part>& parts,
+                                       const std::vector<Eigen::AlignedBox3f>& drawn_bounds_by_plant)
+    : sway_(&sway) {
   if (!sway.moving()) return;
+  std::vector<float> bound_by_plant;  // the largest displacement bound of each plant's parts
   for (const Part& p : parts) {
     const float bound = sway.maxDisplacementM(p.id);
     if (!(bound > 0.0f) || p.plant_id == 0) continue;
-    if (plant_box_m_.size() <= p.plant_id) plant_box_m_.resize(p.plant_id + 1);
-    // A part's triangles lie within |size| of its position (a leaf's base is its position, the
-    // blade reaches out one length; tubes and fruit are centred), and they move by at most `bound`.
-    const Eigen::Vector3f reach = Eigen::Vector3f::Constant(p.size_m.norm() + bound);
-    plant_box_m_[p.plant_id].extend(p.position_m - reach);
-    plant_box_m_[p.plant_id].extend(p.position_m + reach);
+    if (bound_by_plant.size() <= p.plant_id) bound_by_plant.resize(p.plant_id + 1, 0.0f);
+    bound_by_plant[p.plant_id] = std::max(bound_by_plant[p.plant_id], bound);
   }
-  for (const Eigen::AlignedBox3f& box : plant_box_m_) moving_plants_ += !box.isEmpty();
+  plant_box_m_.resize(bound_by_plant.size());
+  for (std::size_t plant = 0; plant < bound_by_plant.size(); ++plant) {
+    if (!(bound_by_plant[plant] > 0.0f)) continue;
+    // Nothing drawn of a moving plant: an unbounded box, so that it is always evaluated.
+    Eigen::AlignedBox3f box(Eigen::Vector3f::Constant(-1e30f), Eigen::Vector3f::Constant(1e30f));
+    if (plant < drawn_bounds_by_plant.size() && !drawn_bounds_by_plant[plant].isEmpty()) {
+      const Eigen::Vector3f grow = Eigen::Vector3f::Constant(bound_by_plant[plant]);
+      box = Eigen::AlignedBox3f(drawn_bounds_by_plant[plant].min() - grow, drawn_bounds_by_plant[plant].max() + grow);
+    }
+    plant_box_m_[plant] = box;
+    ++moving_plants_;
+  }
   in_view_.assign(plant_box_m_.size(), 0);
 }
 

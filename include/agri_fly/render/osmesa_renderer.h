@@ -161,6 +161,9 @@ class OsmesaRenderer {
   /// Call before addChunk so that thinned LODs can find the leaves.
   void setPartTypes(const std::vector<PartType>& type_by_part_id);
   std::size_t chunkCount() const;
+  /// The box of everything chunk `index` draws at rest, at any level of detail (a thinned level's
+  /// enlarged leaves included), world frame [m]. Throws std::out_of_range for an unknown index.
+  Eigen::AlignedBox3f chunkBounds(std::size_t index) const;
 
   /// Installs how parts move (replacing any rig before). An empty table (no slots) removes it: the
   /// rest pose, bit for bit as without one. Until setPartMotion, every slot is at rest (identity)

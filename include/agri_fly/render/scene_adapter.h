@@ -24,6 +24,11 @@ std::vector<PartType> partTypeTable(const Scene& scene);
 /// Uploads every chunk (all LODs) and the part type table. Returns the full-detail triangle count.
 std::size_t uploadScene(const Scene& scene, OsmesaRenderer* renderer);
 
+/// The box of everything `renderer` draws of each plant at rest, at any level of detail (index:
+/// plant id; 0: the ground and structures), world frame [m], for a scene uploadScene put into a
+/// renderer that held nothing before.
+std::vector<Eigen::AlignedBox3f> drawnPlantBounds(const Scene& scene, const OsmesaRenderer& renderer);
+
 /// Dataset categories: a fruit is named after its species' fruit type (`fruit.type` in
 /// models_dir/species/<species>.yaml, e.g. "almond"); leaves, branches and trunks by type; the
 /// ground, flowers and structures are not annotated (""). Species files are read once here.

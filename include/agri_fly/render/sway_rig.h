@@ -16,8 +16,9 @@ namespace agri_fly {
 PartRigTable swayRig(const CanopySway& sway);
 
 /// A canopy's state for a renderer that draws a few views at each instant, evaluated for what the
-/// views can show: a plant's modes are evaluated only when its rest box, grown by its parts'
-/// all-time displacement bound (CanopySway::maxDisplacementM), meets one of the views' frusta.
+/// views can show: a plant's modes are evaluated only when the box of what the renderer draws of it
+/// at rest, grown by the largest all-time displacement bound of its parts
+/// (CanopySway::maxDisplacementM), meets one of the views' frusta.
 /// The other plants keep an earlier state (at first the rest pose), which lies within the same
 /// bound, so outside every view: the images are those of the full update (test_sway_render).
 class SwayMotionForViews {
@@ -26,8 +27,11 @@ class SwayMotionForViews {
     PinholeCameraParams camera;
     Eigen::Isometry3d world_T_optical = Eigen::Isometry3d::Identity();
   };
-  /// `parts` are the ones `sway` was built from (the scene's; parts[i].id == i + 1).
-  SwayMotionForViews(const CanopySway& sway, const std::vector<Part>& parts);
+  /// `parts` are the ones `sway` was built from (the scene's; parts[i].id == i + 1);
+  /// `drawn_bounds_by_plant[p]` holds everything the renderer draws of plant p at rest, at any
+  /// level of detail (drawnPlantBounds of render/scene_adapter.h) [m].
+  SwayMotionForViews(const CanopySway& sway, const std::vector<Part>& parts,
+                     const std::vector<Eigen::AlignedBox3f>& drawn_bounds_by_plant);
   /// Uploads the state at t [s] for the next renders of `views`.
   void apply(double t_s, const std::vector<View>& views, OsmesaRenderer* renderer);
   /// Plants whose modes the last apply evaluated, of the plants with modes.

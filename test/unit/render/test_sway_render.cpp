@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <stdexcept>
 
 #include "agri_fly/plants/plant_factory.h"
 #include "agri_fly/render/scene_adapter.h"
@@ -98,32 +99,24 @@ TEST(SwayRender, FruitIdsFollowTheirMovedPosesThroughAGust) {
 }
 
 // Evaluating only the plants a view can show gives the images of the full update: three almond
-// trees in a row, a camera panning along and across them through a gust, some trees out of view
-// at times (their modes keep an earlier state). Each moving part's triangles lie within |size| of
-// its position, the bound the plant boxes are built on.
+// trees in a row and a camera turning round beside them through a gust, some trees out of view at
+// times (their modes keep an earlier state).
 TEST(SwayRender, EvaluatingOnlyThePlantsInViewChangesNoPixel) {
   const Scene scene = almondRow(3, 30.0f);
   ASSERT_EQ(scene.plants().size(), 3u);
   const CanopySway sway(scene.parts(), SwayParams(), gustyWind(1.0), 11);
   ASSERT_TRUE(sway.moving());
-  for (const SceneChunk& chunk : scene.chunks()) {
-    if (chunk.plant_id == 0) continue;
-    const TriangleMesh& mesh = chunk.lods[0];
-    for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-      const Part& p = scene.part(mesh.triangle_part_ids[t]);
-      for (int k = 0; k < 3; ++k)
-        ASSERT_LE((mesh.vertices_m[mesh.triangles[t][k]] - p.position_m).norm(), p.size_m.norm() + 1e-4f)
-            << "part " << p.id;
-    }
-  }
-
   OsmesaRenderer full, lazy;
   uploadScene(scene, &full);
   uploadScene(scene, &lazy);
   const PartRigTable rig = swayRig(sway);
   full.setPartRig(rig);
   lazy.setPartRig(rig);
-  SwayMotionForViews for_views(sway, scene.parts());
+  const std::vector<Eigen::AlignedBox3f> drawn = drawnPlantBounds(scene, lazy);
+  for (const SceneChunk& chunk : scene.chunks())
+    EXPECT_TRUE(drawn.at(chunk.plant_id).contains(chunk.bounds)) << "plant " << chunk.plant_id;
+  EXPECT_THROW(lazy.chunkBounds(scene.chunks().size()), std::out_of_range);
+  SwayMotionForViews for_views(sway, scene.parts(), drawn);
   EXPECT_EQ(for_views.plantsMoving(), 3u);
   PinholeCameraParams camera;
   camera.name = "test";
