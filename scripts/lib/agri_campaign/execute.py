@@ -186,6 +186,11 @@ def _end(proc, token, stop_grace_s):
             os.kill(pid, signal.SIGKILL)
         except ProcessLookupError:
             pass
+    # SIGKILL is delivered asynchronously: wait (2 s at most) until the killed are gone, so that
+    # only what outlives the whole stop counts as left over, not what it has just killed.
+    deadline = time.monotonic() + 2.0
+    while processes_with(token) and time.monotonic() < deadline:
+        time.sleep(0.05)
 
 
 def _reap(proc):
