@@ -202,21 +202,19 @@ struct OsmesaRenderer::Impl {
           }
     }
     if (!moving) return;
-    if (new_references) {
+    if (new_references && !pivots.empty()) {
+      slot_reference_m = pivots;
+    } else if (new_references) {
       slot_reference_m.assign(slot_count, Eigen::Vector3f::Zero());
-      if (!pivots.empty()) {
-        slot_reference_m = pivots;
-      } else {
-        std::vector<int> count(slot_count, 0);
-        for (const auto& group : members)
-          for (const GpuCell::PartSphere* p : group)
-            if (const std::uint32_t k = slotOf(p->id); k > 0) {
-              slot_reference_m[k - 1] += p->centre_m;
-              ++count[k - 1];
-            }
-        for (std::uint32_t k = 0; k < slot_count; ++k)
-          if (count[k] > 0) slot_reference_m[k] /= static_cast<float>(count[k]);
-      }
+      std::vector<int> count(slot_count, 0);
+      for (const auto& group : members)
+        for (const GpuCell::PartSphere* p : group)
+          if (const std::uint32_t k = slotOf(p->id); k > 0) {
+            slot_reference_m[k - 1] += p->centre_m;
+            ++count[k - 1];
+          }
+      for (std::uint32_t k = 0; k < slot_count; ++k)
+        if (count[k] > 0) slot_reference_m[k] /= static_cast<float>(count[k]);
     }
     growth_groups.resize(members.size());
     std::vector<GrowthTerm> terms;

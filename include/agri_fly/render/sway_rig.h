@@ -10,8 +10,8 @@
 namespace agri_fly {
 
 /// Slot k + 1 carries mode k's composed motion (CanopySway::modeTransformsAt); each part rides its
-/// carrier mode's slot (CanopySway::rigOf), and each leaf flutters as the sway says, with its reach
-/// (the renderer's culling bound of the flutter). Still air (sway.moving() false): an empty rig.
+/// carrier mode's slot (CanopySway::rigOf), each leaf flutters as the sway says, and each slot's
+/// pivot is its mode's joint (for culling). Still air (sway.moving() false): an empty rig.
 /// Throws std::invalid_argument when a part's motion is not one carrier and one flutter.
 PartRigTable swayRig(const CanopySway& sway);
 

@@ -146,8 +146,6 @@ class CanopySway {
   /// to identities if it does not hold one per mode). A mode's ancestors are its own plant's, so
   /// the marked modes are exact.
   void modeTransformsAt(double t_s, const std::vector<std::uint8_t>& plants, std::vector<Eigen::Isometry3f>* out) const;
-  /// The plant (Part::plant_id) of each mode, indexed like modes().
-  const std::vector<std::uint32_t>& modePlants() const { return mode_plant_; }
   /// Every mode, in part-id order.
   const std::vector<SwayMode>& modes() const { return modes_; }
   /// The turbulence series (along-wind, cross-wind) every part samples.

@@ -317,8 +317,6 @@ int main(int argc, char** argv) {
 #ifdef AGRI_FLY_RENDER_WITH_SWAY
   std::unique_ptr<CanopySway> sway;
   std::unique_ptr<SwayMotionForViews> sway_for_views;
-  std::vector<Part> sway_parts;
-  std::vector<Eigen::AlignedBox3f> sway_drawn;
   std::vector<std::size_t> plants_evaluated;
 #endif
   FrameHook before_front_frame = nullptr;
@@ -358,8 +356,8 @@ int main(int argc, char** argv) {
         wind.canopy_height_m = 4.0;
         const double start = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
         sway = std::make_unique<CanopySway>(scene.parts(), SwayParams(), wind, 1);
-        sway_parts = scene.parts();
-        sway_drawn = drawnPlantBounds(scene, *fast);
+        // Only the plants the front camera can show are evaluated (what the renderer node does).
+        sway_for_views = std::make_unique<SwayMotionForViews>(*sway, scene.parts(), drawnPlantBounds(scene, *fast));
         const PartRigTable rig = swayRig(*sway);
         fast->setPartRig(rig);
         std::vector<float> bounds;
@@ -415,8 +413,6 @@ int main(int argc, char** argv) {
   }
 #ifdef AGRI_FLY_RENDER_WITH_SWAY
   if (sway) {
-    // Only the plants the front camera can show are evaluated (what the renderer node does).
-    sway_for_views = std::make_unique<SwayMotionForViews>(*sway, sway_parts, sway_drawn);
     before_front_frame = [&sway_for_views, &plants_evaluated](OsmesaRenderer* r, int i, const PinholeCameraParams& cam,
                                                              const Eigen::Isometry3d& world_T_optical) {
       sway_for_views->apply(i / 30.0, {{cam, world_T_optical}}, r);  // the front camera's 30 Hz
