@@ -14,7 +14,12 @@ renderer:
   sun_direction: [0.35, 0.25, 0.9]   # towards the sun, world frame
   ambient: 0.45
   diffuse: 0.6
+  leaf_transmittance: 0.1            # a leaf's shaded side takes this share of the sun (green leaves: 0.05-0.15)
   sky_color: [150, 195, 235]
+  # The sun's shadow map over everything that casts (all but the ground), drawn once at full
+  # detail: 4096 texels over the almond orchard's 50 m are ~1.5 cm, near the sun's own penumbra
+  # under a crown. 0: no shadows. Colour only; depth and ids never change (docs/renderer.md, "Light").
+  shadow_map_size_px: 4096
   frustum_culling: true
   level_of_detail: true
   lod_distance_scale: 1.5            # > 1: coarser LODs nearer (faster); LODs are chosen per cull cell

@@ -6,7 +6,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 agri_fly_add_module(render
-  SOURCES camera_model.cpp osmesa_renderer.cpp gl_program.cpp lod_builders.cpp culling.cpp sensor_effects.cpp visibility.cpp dataset_writer.cpp camera_config.cpp
+  SOURCES camera_model.cpp osmesa_renderer.cpp gl_program.cpp shadow_frame.cpp lod_builders.cpp culling.cpp sensor_effects.cpp visibility.cpp dataset_writer.cpp camera_config.cpp
           frame_schedule.cpp capture_policy.cpp
   DEPS agri_fly_common PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_include_directories(agri_fly_render PRIVATE ${OpenCV_INCLUDE_DIRS})
@@ -22,6 +22,7 @@ agri_fly_add_gtest(test_render
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_camera_config.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_capture_policy.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_moving_parts.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/render/test_sun_shadows.cpp
   DEPS agri_fly_render)
 
 # The planner's reading of the D455 model's holes against the depth behind them.
@@ -40,6 +41,10 @@ if(AGRI_FLY_RENDER_HAS_SCENE)
   # The sky seen up through a canopy of the species' own leaves against Beer-Lambert (docs/renderer.md).
   agri_fly_add_gtest(test_canopy_gap_fraction
     SOURCES ${PROJECT_SOURCE_DIR}/test/unit/render/test_canopy_gap_fraction.cpp
+    DEPS agri_fly_render_scene)
+  # Shadows under generated plants against the scene's ray caster (docs/renderer.md, "Light").
+  agri_fly_add_gtest(test_scene_shadows
+    SOURCES ${PROJECT_SOURCE_DIR}/test/unit/render/test_scene_shadows.cpp
     DEPS agri_fly_render_scene)
   list(APPEND AGRI_FLY_RENDER_BENCH_DEPS agri_fly_render_scene)
   list(APPEND AGRI_FLY_RENDER_BENCH_DEFS AGRI_FLY_RENDER_WITH_SCENE=1)

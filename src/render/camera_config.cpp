@@ -167,9 +167,10 @@ ConfigSchema camerasSchema() {
   thinned.number("from_distance_m").required().number("leaf_keep_fraction", {0.0, 1.0, true, false}).required()
       .boolean("octahedral_fruit");
   ConfigSchema renderer;
-  renderer.numbers("sun_direction", 3).number("ambient").number("diffuse").numbers("sky_color", 3, ConfigRange::closed(0, 255))
+  renderer.numbers("sun_direction", 3).number("ambient").number("diffuse").number("leaf_transmittance", ConfigRange::closed(0, 1)).numbers("sky_color", 3, ConfigRange::closed(0, 255))
       .boolean("frustum_culling").boolean("level_of_detail").integer("llvmpipe_threads").number("lod_distance_scale")
-      .number("cull_cell_size_m").integer("raster_flush_triangles").mapList("thinned_lods", thinned);
+      .number("cull_cell_size_m").integer("raster_flush_triangles").integer("shadow_map_size_px", ConfigRange::nonNegative())
+      .mapList("thinned_lods", thinned);
   ConfigSchema s;
   ConfigSchema dataset;
   dataset.strings("annotate");
@@ -194,6 +195,7 @@ RendererConfig loadRendererConfig(const YamlReader& y) {
     p.sun_direction = r.getVector3("sun_direction", p.sun_direction.cast<double>()).cast<float>();
     p.ambient = static_cast<float>(r.getDouble("ambient", p.ambient));
     p.diffuse = static_cast<float>(r.getDouble("diffuse", p.diffuse));
+    p.leaf_transmittance = static_cast<float>(r.getDouble("leaf_transmittance", p.leaf_transmittance));
     if (r.has("sky_color")) {
       const std::vector<double> sky = r.getDoubleList("sky_color");
       if (sky.size() != 3) r.fail("sky_color", "must be [r, g, b] in 0..255");
@@ -209,6 +211,9 @@ RendererConfig loadRendererConfig(const YamlReader& y) {
     p.lod_distance_scale = static_cast<float>(r.getDouble("lod_distance_scale", p.lod_distance_scale));
     p.cull_cell_size_m = static_cast<float>(r.getDouble("cull_cell_size_m", p.cull_cell_size_m));
     p.raster_flush_triangles = r.getInt("raster_flush_triangles", p.raster_flush_triangles);
+    p.shadow_map_size_px = r.getInt("shadow_map_size_px", p.shadow_map_size_px);
+    if (p.shadow_map_size_px != 0 && (p.shadow_map_size_px < 64 || p.shadow_map_size_px > 16384))
+      r.fail("shadow_map_size_px", "must be 0 (no shadows) or in [64, 16384]");
     if (r.has("thinned_lods")) {
       p.thinned_lods.clear();
       for (const YamlReader& t : r.sequence("thinned_lods")) {

@@ -13,7 +13,8 @@ namespace {
 // Lighting is per vertex (Gouraud): llvmpipe is bound by vertex and setup work under a canopy of
 // small leaf triangles, and every varying costs triangle setup. Depth needs none: it comes from the
 // reversed-Z float depth buffer (see projectionMatrix). The side of a face the camera sees is lit
-// (leaves are seen from both sides).
+// (leaves are seen from both sides); a leaf seen from its shaded side glows with the sunlight it
+// transmits (RendererParams::leaf_transmittance).
 // Moving parts (OsmesaRenderer::setPartRig / setPartMotion): a vertex first turns with its part's
 // flutter (a rotation by |axis * amplitude| sin(omega t + phase) about the axis through the base),
 // then takes its slot's rigid motion. Only the MOVING program has that code, so a static scene's
@@ -38,7 +39,17 @@ uniform samplerBuffer u_slot_rows;
 uniform samplerBuffer u_part_flutter;
 vec3 rotated(vec3 v, vec3 k, float c, float s) { return v * c + cross(k, v) * s + k * (dot(k, v) * (1.0 - c)); }
 #endif
+#ifdef SHADOWS
+uniform mat4 u_light;          // world -> shadow map (s, t, reference depth), each in [0, 1]
+uniform float u_normal_offset_m;
+uniform sampler2DShadow u_shadow_map;
+#endif
+#ifdef SHADOWS_PER_FRAGMENT
+out vec4 v_color;              // rgb: lit colour (unclamped), a: the sun's share of it
+out vec3 v_shadow;
+#else
 out vec3 v_color;
+#endif
 flat out uint v_part;
 void main() {
   vec3 position = a_position;
@@ -70,8 +81,26 @@ void main() {
 #endif
   vec4 p = u_world_to_optical * vec4(position, 1.0);
   if (dot(n, u_camera_w - position) < 0.0) n = -n;
-  float light = u_ambient + u_diffuse * max(dot(n, u_sun_w), 0.0);
+  // a_color.a: the share of the sun a leaf lets through to its shaded side (0: opaque).
+  float facing_sun = dot(n, u_sun_w);
+  float direct = u_diffuse * (facing_sun >= 0.0 ? facing_sun : -facing_sun * a_color.a);
+  float light = u_ambient + direct;
+#ifdef SHADOWS
+  // Looked up a little off the surface towards the sun (the normal offset), so that a surface
+  // does not shadow itself at the map's resolution.
+  vec3 towards_sun = facing_sun >= 0.0 ? n : -n;
+  vec3 shadow = (u_light * vec4(position + towards_sun * u_normal_offset_m, 1.0)).xyz;
+#endif
+#if defined(SHADOWS_PER_FRAGMENT)
+  v_color = vec4(a_color.rgb * light, light > 0.0 ? direct / light : 0.0);
+  v_shadow = shadow;
+#elif defined(SHADOWS)
+  // Small triangles (leaves, twigs, fruit: a few centimetres) take the sun at their vertices.
+  float sun = textureLod(u_shadow_map, vec3(shadow.xy, min(shadow.z, 1.0)), 0.0);
+  v_color = min(a_color.rgb * (u_ambient + direct * sun), vec3(1.0));
+#else
   v_color = min(a_color.rgb * light, vec3(1.0));
+#endif
   v_part = a_part;
   gl_Position = u_projection * p;
 }
@@ -79,8 +108,18 @@ void main() {
 
 // MASKED is defined for the pass that draws only some part types (visibility without occluders);
 // the discard lives in a separate program so that the normal pass keeps early depth testing.
+// SHADOWS_PER_FRAGMENT (large triangles: the ground, structures): the sun's share of a fragment's
+// light is scaled by how much of the sun the shadow map lets through there, one bilinear depth
+// comparison (2 x 2 texels: at the map's ~1.2 cm texels over an orchard, about the penumbra the
+// sun's 0.53 deg disc casts from a leaf 2.6 m up; four such taps cost 4x as much fragment work).
 const char* kFragmentShaderBody = R"(
+#ifdef SHADOWS_PER_FRAGMENT
+in vec4 v_color;
+in vec3 v_shadow;
+uniform sampler2DShadow u_shadow_map;
+#else
 in vec3 v_color;
+#endif
 flat in uint v_part;
 #ifdef MASKED
 uniform usamplerBuffer u_part_types;
@@ -95,9 +134,24 @@ void main() {
   if (int(v_part) < u_part_type_count) type = texelFetch(u_part_types, int(v_part)).r;
   if (((u_type_mask >> type) & 1u) == 0u) discard;
 #endif
+#ifdef SHADOWS_PER_FRAGMENT
+  float sun = texture(u_shadow_map, vec3(v_shadow.xy, min(v_shadow.z, 1.0)));
+  o_color = vec4(min(v_color.rgb * (1.0 - (1.0 - sun) * v_color.a), vec3(1.0)), 1.0);
+#else
   o_color = vec4(v_color, 1.0);
+#endif
   o_part = v_part;
 }
+)";
+
+// The sun's shadow map: depth only, the rest pose.
+const char* kShadowVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_position;
+uniform mat4 u_light_clip;
+void main() { gl_Position = u_light_clip * vec4(a_position, 1.0); }
+)";
+const char* kShadowFragmentShader = R"(#version 330 core
+void main() {}
 )";
 
 GLuint compileShader(GLenum type, const std::string& source) {
@@ -116,13 +170,9 @@ GLuint compileShader(GLenum type, const std::string& source) {
   return shader;
 }
 
-}  // namespace
-
-GLuint linkProgram(bool masked, bool moving) {
-  GLuint vs = compileShader(GL_VERTEX_SHADER, std::string("#version 330 core\n") + (moving ? "#define MOVING 1\n" : "") +
-                                                  kVertexShaderBody);
-  GLuint fs = compileShader(GL_FRAGMENT_SHADER, std::string("#version 330 core\n") +
-                                                    (masked ? "#define MASKED 1\n" : "") + kFragmentShaderBody);
+GLuint linkShaders(const std::string& vertex, const std::string& fragment) {
+  GLuint vs = compileShader(GL_VERTEX_SHADER, vertex);
+  GLuint fs = compileShader(GL_FRAGMENT_SHADER, fragment);
   GLuint program = glCreateProgram();
   glAttachShader(program, vs);
   glAttachShader(program, fs);
@@ -137,6 +187,18 @@ GLuint linkProgram(bool masked, bool moving) {
     glDeleteProgram(program);
     throw RenderError(std::string("render: shader link failed: ") + log);
   }
+  return program;
+}
+}  // namespace
+
+GLuint linkShadowProgram() { return linkShaders(kShadowVertexShader, kShadowFragmentShader); }
+
+GLuint linkProgram(bool masked, bool moving, Shadows shadows) {
+  const bool shadowed = shadows != Shadows::kNone;
+  const std::string defines = std::string("#version 330 core\n") + (moving ? "#define MOVING 1\n" : "") +
+                              (masked ? "#define MASKED 1\n" : "") + (shadowed ? "#define SHADOWS 1\n" : "") +
+                              (shadows == Shadows::kPerFragment ? "#define SHADOWS_PER_FRAGMENT 1\n" : "");
+  const GLuint program = linkShaders(defines + kVertexShaderBody, defines + kFragmentShaderBody);
   // Each sampler on its own texture unit, fixed for the program's life: samplers of different
   // types on one unit (all default to 0) make every draw an error, moving parts or not.
   glUseProgram(program);
@@ -145,6 +207,7 @@ GLuint linkProgram(bool masked, bool moving) {
     for (int k = 0; k < 3; ++k) glUniform1i(glGetUniformLocation(program, samplers[k]), kFirstRigTextureUnit + k);
   }
   if (masked) glUniform1i(glGetUniformLocation(program, "u_part_types"), 0);
+  if (shadowed) glUniform1i(glGetUniformLocation(program, "u_shadow_map"), kShadowTextureUnit);
   glUseProgram(0);
   return program;
 }

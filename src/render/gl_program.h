@@ -27,11 +27,21 @@ static_assert(sizeof(GpuVertex) == 32, "packed vertex");
 /// Texture units: 0 the part types (masked program), these and the next two the moving parts'
 /// slot table, slot rows and flutter table (OsmesaRenderer::setPartRig).
 constexpr int kFirstRigTextureUnit = 1;
+/// The sun's shadow map (a depth texture compared on lookup).
+constexpr int kShadowTextureUnit = 4;
+
+/// Where the sun's shadow map is looked up: not at all, at each vertex (small triangles: the
+/// fragments cost nothing more), or at each fragment (large triangles).
+enum class Shadows { kNone, kPerVertex, kPerFragment };
 
 /// Compiles and links the renderer's program; `masked` adds the part-type discard (u_part_types,
 /// u_type_mask, u_part_type_count), `moving` the moving parts' rig in the vertex shader (u_rig_count,
-/// u_has_flutter, u_time_s and the three rig samplers). Throws RenderError with the GL log on failure.
-GLuint linkProgram(bool masked, bool moving);
+/// u_has_flutter, u_time_s and the three rig samplers), `shadows` the sun's shadow map (u_light,
+/// u_normal_offset_m and the sampler on kShadowTextureUnit).
+/// Throws RenderError with the GL log on failure.
+GLuint linkProgram(bool masked, bool moving, Shadows shadows);
+/// The depth-only program that draws the shadow map (u_light_clip: world -> clip).
+GLuint linkShadowProgram();
 
 // The projection that maps the optical frame to clip space so that GL's window coordinates equal
 // image coordinates + 0.5 (fragment centres sit on ROS pixel centres) with row 0 at the top.

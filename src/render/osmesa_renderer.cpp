@@ -2,6 +2,7 @@
 
 // gl_program.h defines GL_GLEXT_PROTOTYPES, which must come before the first GL header.
 #include "gl_program.h"
+#include "shadow_frame.h"
 #include <GL/osmesa.h>
 
 #include <algorithm>
@@ -53,8 +54,14 @@ struct GpuCell : IndexRange {
   float grow_m = 0.0f;            // how far its parts can move now: culling grows its box by it
   int growth_group = -1;          // its index in Impl::growth_groups (-1: nothing in it moves)
   Eigen::AlignedBox3f grid_box;   // its cube of the cull_cell_size_m grid (same at every LOD); empty: no grid
+  bool large_triangles = false;   // its triangles have an edge over kLargeTriangleEdgeM (else none has): shadows per fragment
   std::array<IndexRange, kPartTypeCount> by_type;
 };
+
+// Shadows are looked up per vertex on cells of small triangles (leaves, twigs, fruit: a leaf is
+// in a sunfleck or not, nearly whole) and per fragment where a triangle is longer than this
+// (the ground, structures, long trunk segments), which a shadow crosses.
+constexpr float kLargeTriangleEdgeM = 0.3f;
 
 struct GpuMesh {
   GLuint vao = 0, vbo = 0, ibo = 0;
@@ -66,6 +73,7 @@ struct GpuMesh {
 
 struct GpuChunk {
   Eigen::AlignedBox3f bounds;
+  bool casts_shadow = true;  // false for a chunk of ground only (nothing lies below it)
   float grow_m = 0.0f;  // the largest of its cells' grow_m
   std::vector<GpuMesh> lods;
   std::vector<float> lod_max_distance_m;
@@ -106,6 +114,10 @@ std::string RendererParams::validate() const {
     why << "llvmpipe_threads must be >= 0";
   } else if (raster_flush_triangles < 0) {
     why << "raster_flush_triangles must be >= 0";
+  } else if (!(leaf_transmittance >= 0.0f && leaf_transmittance <= 1.0f)) {
+    why << "leaf_transmittance must be in [0, 1]";
+  } else if (shadow_map_size_px != 0 && (shadow_map_size_px < 64 || shadow_map_size_px > 16384)) {
+    why << "shadow_map_size_px must be 0 (no shadows) or in [64, 16384], got " << shadow_map_size_px;
   }
   for (std::size_t i = 0; i < thinned_lods.size() && why.str().empty(); ++i) {
     const ThinnedLodParams& t = thinned_lods[i];
@@ -124,6 +136,14 @@ struct OsmesaRenderer::Impl {
   std::vector<std::uint8_t> dummy_buffer = std::vector<std::uint8_t>(4 * 4 * 4);
   // [masked][moving]: the part-type discard, and the moving parts' rig.
   GLuint programs[2][2] = {{0, 0}, {0, 0}};
+  // The sun's shadow map (RendererParams::shadow_map_size_px > 0): drawn from every chunk that
+  // casts, at rest and at full detail, on the first RGB render after the geometry changed.
+  GLuint shadowed_programs[2][2] = {{0, 0}, {0, 0}};  // [moving][per fragment]
+  GLuint shadow_program = 0, shadow_fbo = 0, shadow_texture = 0;
+  int shadow_size_px = 0;
+  bool shadow_stale = true;
+  bool shadow_empty = true;  // nothing casts: the shadowed programs are not needed
+  render_shadow::ShadowFrame shadow_frame;
   GLuint part_type_buffer = 0, part_type_texture = 0;
   GLsizei part_type_count = 0;
   // The moving parts' rig (setPartRig) and state (setPartMotion), each a texture buffer the
@@ -311,6 +331,83 @@ struct OsmesaRenderer::Impl {
     return level < chunk.lods.size() ? chunk.lods[level] : chunk.thinned[level - chunk.lods.size()];
   }
 
+  void updateShadowMap() {
+    shadow_stale = false;
+    Eigen::AlignedBox3f casters;
+    float lowest_z = std::numeric_limits<float>::infinity();
+    for (const GpuChunk& chunk : chunks) {
+      lowest_z = std::min(lowest_z, chunk.bounds.min().z());
+      if (chunk.casts_shadow) casters.extend(chunk.bounds);
+    }
+    shadow_empty = casters.isEmpty();
+    if (shadow_empty) return;
+    if (!shadow_texture) {
+      GLint max_size = 0;
+      glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_size);
+      shadow_size_px = std::min(params.shadow_map_size_px, static_cast<int>(max_size));
+      glGenTextures(1, &shadow_texture);
+      glBindTexture(GL_TEXTURE_2D, shadow_texture);
+      glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, shadow_size_px, shadow_size_px, 0, GL_DEPTH_COMPONENT,
+                   GL_FLOAT, nullptr);
+      // Bilinear comparisons (percentage-closer filtering). The map's two-texel border holds no
+      // caster (fitShadowFrame), so clamping to its edge reads outside as lit.
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      const float lit[4] = {1.0f, 1.0f, 1.0f, 1.0f};
+      glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, lit);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+      glGenFramebuffers(1, &shadow_fbo);
+      glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
+      glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_texture, 0);
+      glDrawBuffer(GL_NONE);
+      glReadBuffer(GL_NONE);
+      const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
+      if (status != GL_FRAMEBUFFER_COMPLETE) {
+        std::ostringstream why;
+        why << "render: shadow map " << shadow_size_px << "x" << shadow_size_px << " incomplete (status 0x" << std::hex
+            << status << ")";
+        throw RenderError(why.str());
+      }
+      shadow_program = render_gl::linkShadowProgram();
+      for (int moving = 0; moving < 2; ++moving) {
+        shadowed_programs[moving][0] = linkProgram(false, moving, render_gl::Shadows::kPerVertex);
+        shadowed_programs[moving][1] = linkProgram(false, moving, render_gl::Shadows::kPerFragment);
+      }
+    }
+    shadow_frame = render_shadow::fitShadowFrame(params.sun_direction, casters, lowest_z, shadow_size_px);
+    glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
+    glViewport(0, 0, shadow_size_px, shadow_size_px);
+    clip_control(GL_LOWER_LEFT, GL_ZERO_TO_ONE);
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glDisable(GL_CULL_FACE);  // leaves cast from both sides
+    const float farthest = 1.0f;
+    glClearBufferfv(GL_DEPTH, 0, &farthest);
+    // A slope-scaled bias keeps a surface from shadowing itself where it runs along the rays.
+    glEnable(GL_POLYGON_OFFSET_FILL);
+    glPolygonOffset(1.5f, 2.0f);
+    glUseProgram(shadow_program);
+    glUniformMatrix4fv(glGetUniformLocation(shadow_program, "u_light_clip"), 1, GL_FALSE, shadow_frame.clip.data());
+    std::size_t since_flush = 0;
+    for (const GpuChunk& chunk : chunks) {
+      if (!chunk.casts_shadow || chunk.lods[0].index_count == 0) continue;
+      glBindVertexArray(chunk.lods[0].vao);
+      glDrawElements(GL_TRIANGLES, chunk.lods[0].index_count, GL_UNSIGNED_INT, nullptr);
+      since_flush += chunk.lods[0].triangle_count;
+      if (params.raster_flush_triangles > 0 && since_flush >= static_cast<std::size_t>(params.raster_flush_triangles)) {
+        glFlush();
+        since_flush = 0;
+      }
+    }
+    glBindVertexArray(0);
+    glDisable(GL_POLYGON_OFFSET_FILL);
+    glBindFramebuffer(GL_FRAMEBUFFER, 0);
+    checkGl("shadow map");
+  }
+
   Framebuffer& framebuffer(int w, int h) {
     auto it = framebuffers.find({w, h});
     if (it != framebuffers.end()) return it->second;
@@ -345,6 +442,8 @@ struct OsmesaRenderer::Impl {
     std::unordered_map<std::uint64_t, std::uint32_t> in_cell;
     std::vector<std::uint32_t> indices;
     indices.reserve(mesh.triangleCount() * 3);
+    const auto leaf_share = static_cast<std::uint8_t>(std::lround(255.0f * params.leaf_transmittance));
+    auto leaf_alpha = [&](PartId part) -> std::uint8_t { return partType(part) == PartType::kLeaf ? leaf_share : 0; };
     auto emit = [&](int v, PartId part) -> std::uint32_t {
       const std::uint64_t key = (static_cast<std::uint64_t>(v) << 32) | part;
       auto it = in_cell.find(key);
@@ -358,7 +457,7 @@ struct OsmesaRenderer::Impl {
       g.color[0] = c.r;
       g.color[1] = c.g;
       g.color[2] = c.b;
-      g.color[3] = 255;
+      g.color[3] = leaf_alpha(part);
       g.part_id = part;
       const auto index = static_cast<std::uint32_t>(vertices.size());
       vertices.push_back(g);
@@ -391,19 +490,26 @@ struct OsmesaRenderer::Impl {
         e.corners += 3;
       }
     }
-    std::map<std::array<int, 3>, std::vector<std::size_t>> by_cell;
+    // Large triangles get a cell of their own beside the small ones of the same grid cube, so
+    // that shadows are looked up per fragment only where they need to be (kLargeTriangleEdgeM).
+    std::map<std::array<int, 4>, std::vector<std::size_t>> by_cell;
     for (std::size_t t = 0; t < mesh.triangleCount(); ++t) {
-      std::array<int, 3> key{0, 0, 0};
+      std::array<int, 3> grid{0, 0, 0};
       if (cell > 0.0f) {
         const PartExtent& e = parts[mesh.triangle_part_ids[t]];
         if (e.box.sizes().maxCoeff() <= 0.5f * cell) {
-          key = keyOf(e.corner_sum / static_cast<float>(e.corners));
+          grid = keyOf(e.corner_sum / static_cast<float>(e.corners));
         } else {
-          key = keyOf((mesh.vertices_m[mesh.triangles[t][0]] + mesh.vertices_m[mesh.triangles[t][1]] +
-                       mesh.vertices_m[mesh.triangles[t][2]]) / 3.0f);
+          grid = keyOf((mesh.vertices_m[mesh.triangles[t][0]] + mesh.vertices_m[mesh.triangles[t][1]] +
+                        mesh.vertices_m[mesh.triangles[t][2]]) / 3.0f);
         }
       }
-      by_cell[key].push_back(t);
+      bool large = false;
+      for (int k = 0; k < 3; ++k) {
+        const Eigen::Vector3f edge = mesh.vertices_m[mesh.triangles[t][k]] - mesh.vertices_m[mesh.triangles[t][(k + 1) % 3]];
+        large = large || edge.squaredNorm() > kLargeTriangleEdgeM * kLargeTriangleEdgeM;
+      }
+      by_cell[{grid[0], grid[1], grid[2], large ? 1 : 0}].push_back(t);
     }
     GpuMesh g;
     for (auto& kv : by_cell) {
@@ -411,6 +517,7 @@ struct OsmesaRenderer::Impl {
         return partType(mesh.triangle_part_ids[a]) < partType(mesh.triangle_part_ids[b]);
       });
       GpuCell c;
+      c.large_triangles = kv.first[3] != 0;
       if (cell > 0.0f) {
         const Eigen::Vector3f lo(kv.first[0] * cell, kv.first[1] * cell, kv.first[2] * cell);
         c.grid_box = Eigen::AlignedBox3f(lo, lo + Eigen::Vector3f::Constant(cell));
@@ -494,6 +601,12 @@ struct OsmesaRenderer::Impl {
     for (auto& pair : programs)
       for (GLuint p : pair)
         if (p) glDeleteProgram(p);
+    for (auto& pair : shadowed_programs)
+      for (GLuint p : pair)
+        if (p) glDeleteProgram(p);
+    if (shadow_program) glDeleteProgram(shadow_program);
+    if (shadow_fbo) glDeleteFramebuffers(1, &shadow_fbo);
+    if (shadow_texture) glDeleteTextures(1, &shadow_texture);
     OSMesaDestroyContext(context);
   }
 };
@@ -528,7 +641,7 @@ OsmesaRenderer::OsmesaRenderer(const RendererParams& params) : impl_(new Impl) {
                       "needed for the reversed-Z depth buffer");
   }
   for (int masked = 0; masked < 2; ++masked)
-    for (int moving = 0; moving < 2; ++moving) impl_->programs[masked][moving] = linkProgram(masked, moving);
+    for (int moving = 0; moving < 2; ++moving) impl_->programs[masked][moving] = linkProgram(masked, moving, render_gl::Shadows::kNone);
   glGenBuffers(1, &impl_->part_type_buffer);
   glGenTextures(1, &impl_->part_type_texture);
   glGenBuffers(Impl::kRigBuffers, impl_->rig_buffers);
@@ -579,7 +692,10 @@ std::size_t OsmesaRenderer::addChunk(const Eigen::AlignedBox3f& bounds, const st
       chunk.thinned.push_back(impl_->upload(thin));
     }
   }
+  chunk.casts_shadow = std::any_of(lods[0].triangle_part_ids.begin(), lods[0].triangle_part_ids.end(),
+                                   [this](PartId id) { return impl_->partType(id) != PartType::kGround; });
   impl_->chunks.push_back(std::move(chunk));
+  impl_->shadow_stale = true;
   if (impl_->moving) {  // a chunk added under a rig: bound its cells too
     impl_->buildGrowthGroups(false, {});
     impl_->updateGrowth();
@@ -603,6 +719,12 @@ void OsmesaRenderer::setPartTypes(const std::vector<PartType>& type_by_part_id) 
   impl_->part_type_count = static_cast<GLsizei>(type_by_part_id.size());
   if (!impl_->chunks.empty() && type_by_part_id != impl_->part_types) impl_->type_groups_valid = false;
   impl_->part_types = type_by_part_id;
+  for (GpuChunk& chunk : impl_->chunks) {  // ground is known by its parts' type
+    chunk.casts_shadow = false;
+    for (const GpuCell& cell : chunk.lods[0].cells)
+      for (const GpuCell::PartSphere& part : cell.parts) chunk.casts_shadow |= impl_->partType(part.id) != PartType::kGround;
+  }
+  impl_->shadow_stale = true;
   checkGl("part type upload");
 }
 
@@ -712,6 +834,16 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   Clock::time_point t = Clock::now();
   double clear_s = 0.0;
   d.makeCurrent();
+  const bool masked = request.part_type_mask != 0xFFFFFFFFu;
+  // Shadows change only the colour image, of everything drawn.
+  const bool shadowed = request.rgb && !masked && d.params.shadow_map_size_px > 0;
+  double shadow_map_s = 0.0;
+  if (shadowed && d.shadow_stale) {
+    d.updateShadowMap();
+    glFinish();  // its cost is its own, not the frame's
+    shadow_map_s = seconds_since(t);
+  }
+  const bool use_shadows = shadowed && !d.shadow_empty;
   const int w = camera.width_px, h = camera.height_px;
   Framebuffer& fb = d.framebuffer(w, h);
   glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo);
@@ -733,44 +865,52 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   glClearBufferfv(GL_DEPTH, 0, &far_depth);
   clear_s = seconds_since(t);
 
-  const bool masked = request.part_type_mask != 0xFFFFFFFFu;
   // Masked passes draw only the masked types' triangle groups; the discarding program is needed
   // only when the groups are stale.
   const bool draw_groups = masked && d.type_groups_valid;
-  const GLuint program = d.programs[masked && !draw_groups][d.moving];
-  glUseProgram(program);
   const Eigen::Isometry3d optical_T_world = world_T_optical.inverse();
   const Eigen::Matrix4f view = optical_T_world.matrix().cast<float>();
   const Eigen::Matrix4f projection = projectionMatrix(camera, camera.view_distance_m);
   const Eigen::Vector3f sun = d.params.sun_direction.normalized();
   const Eigen::Vector3f camera_w = world_T_optical.translation().cast<float>();
-  glUniformMatrix4fv(glGetUniformLocation(program, "u_world_to_optical"), 1, GL_FALSE, view.data());
-  glUniformMatrix4fv(glGetUniformLocation(program, "u_projection"), 1, GL_FALSE, projection.data());
-  glUniform3fv(glGetUniformLocation(program, "u_sun_w"), 1, sun.data());
-  glUniform3fv(glGetUniformLocation(program, "u_camera_w"), 1, camera_w.data());
-  glUniform1f(glGetUniformLocation(program, "u_ambient"), d.params.ambient);
-  glUniform1f(glGetUniformLocation(program, "u_diffuse"), d.params.diffuse);
-  if (d.moving) {
-    glUniform1i(glGetUniformLocation(program, "u_rig_count"), d.rig_count);
-    glUniform1i(glGetUniformLocation(program, "u_has_flutter"), d.has_flutter ? 1 : 0);
-    glUniform1f(glGetUniformLocation(program, "u_time_s"), d.time_s);
-    for (int k = 0; k < Impl::kRigBuffers; ++k) {  // the program's sampler units (render_gl::linkProgram)
-      glActiveTexture(GL_TEXTURE0 + render_gl::kFirstRigTextureUnit + k);
-      glBindTexture(GL_TEXTURE_BUFFER, d.rig_textures[k]);
+  auto useProgram = [&](GLuint program) {
+    glUseProgram(program);
+    glUniformMatrix4fv(glGetUniformLocation(program, "u_world_to_optical"), 1, GL_FALSE, view.data());
+    glUniformMatrix4fv(glGetUniformLocation(program, "u_projection"), 1, GL_FALSE, projection.data());
+    glUniform3fv(glGetUniformLocation(program, "u_sun_w"), 1, sun.data());
+    glUniform3fv(glGetUniformLocation(program, "u_camera_w"), 1, camera_w.data());
+    glUniform1f(glGetUniformLocation(program, "u_ambient"), d.params.ambient);
+    glUniform1f(glGetUniformLocation(program, "u_diffuse"), d.params.diffuse);
+    if (d.moving) {
+      glUniform1i(glGetUniformLocation(program, "u_rig_count"), d.rig_count);
+      glUniform1i(glGetUniformLocation(program, "u_has_flutter"), d.has_flutter ? 1 : 0);
+      glUniform1f(glGetUniformLocation(program, "u_time_s"), d.time_s);
+      for (int k = 0; k < Impl::kRigBuffers; ++k) {  // the program's sampler units (render_gl::linkProgram)
+        glActiveTexture(GL_TEXTURE0 + render_gl::kFirstRigTextureUnit + k);
+        glBindTexture(GL_TEXTURE_BUFFER, d.rig_textures[k]);
+      }
     }
-  }
-  if (masked && !draw_groups) {
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_BUFFER, d.part_type_texture);
-    glUniform1ui(glGetUniformLocation(program, "u_type_mask"), request.part_type_mask);
-    glUniform1i(glGetUniformLocation(program, "u_part_type_count"), d.part_type_count);
-  }
+    if (use_shadows) {
+      glUniformMatrix4fv(glGetUniformLocation(program, "u_light"), 1, GL_FALSE, d.shadow_frame.lookup.data());
+      glUniform1f(glGetUniformLocation(program, "u_normal_offset_m"), 1.5f * d.shadow_frame.texel_m);
+      glActiveTexture(GL_TEXTURE0 + render_gl::kShadowTextureUnit);
+      glBindTexture(GL_TEXTURE_2D, d.shadow_texture);
+    }
+    if (masked && !draw_groups) {
+      glActiveTexture(GL_TEXTURE0);
+      glBindTexture(GL_TEXTURE_BUFFER, d.part_type_texture);
+      glUniform1ui(glGetUniformLocation(program, "u_type_mask"), request.part_type_mask);
+      glUniform1i(glGetUniformLocation(program, "u_part_type_count"), d.part_type_count);
+    }
+  };
+  useProgram(use_shadows ? d.shadowed_programs[d.moving][0] : d.programs[masked && !draw_groups][d.moving]);
 
   const std::vector<Eigen::Vector4d> planes = frustumPlanes(camera, world_T_optical);
   RenderedFrame frame;
   frame.width_px = w;
   frame.height_px = h;
   frame.stats.chunks_total = d.chunks.size();
+  frame.stats.shadow_map_s = shadow_map_s;
   std::vector<Draw>& draws = d.draws;  // reused: no allocation per frame
   draws.clear();
   const bool lod = d.params.level_of_detail && !request.full_detail;
@@ -852,7 +992,34 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
       if ((request.part_type_mask >> type) & 1u) drawRange(cell.by_type[type]);
     }
   };
-  for (const Draw& draw : draws) {
+  auto flushNow = [&]() {
+    if (flush_every > 0 && frame.stats.triangles_drawn >= next_flush) {
+      glFlush();
+      next_flush = frame.stats.triangles_drawn + flush_every;
+    }
+  };
+  // With shadows: the cells of small triangles first (per-vertex lookups), then those of large
+  // ones with the per-fragment program, each front to back. The large ones are mostly the ground,
+  // which the canopy drawn before hides from much of the view, so early depth testing skips it.
+  for (int pass = 0; use_shadows && pass < 2; ++pass) {
+    if (pass == 1) useProgram(d.shadowed_programs[d.moving][1]);
+    for (const Draw& draw : draws) {
+      if (draw.mesh->vao != bound_vao) {
+        glBindVertexArray(draw.mesh->vao);
+        bound_vao = draw.mesh->vao;
+      }
+      auto drawIfInPass = [&](const GpuCell& cell) {
+        if (cell.large_triangles == (pass == 1)) drawRange(cell);
+      };
+      if (draw.cell) {
+        drawIfInPass(*draw.cell);
+      } else {
+        for (const GpuCell& cell : draw.mesh->cells) drawIfInPass(cell);
+      }
+      flushNow();
+    }
+  }
+  for (const Draw& draw : use_shadows ? std::vector<Draw>{} : draws) {
     if (draw.mesh->vao != bound_vao) {
       glBindVertexArray(draw.mesh->vao);
       bound_vao = draw.mesh->vao;
@@ -865,10 +1032,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
       glDrawElements(GL_TRIANGLES, draw.mesh->index_count, GL_UNSIGNED_INT, nullptr);
       frame.stats.triangles_drawn += draw.mesh->triangle_count;
     }
-    if (flush_every > 0 && frame.stats.triangles_drawn >= next_flush) {
-      glFlush();
-      next_flush = frame.stats.triangles_drawn + flush_every;
-    }
+    flushNow();
   }
   glBindVertexArray(0);
   checkGl("draw");

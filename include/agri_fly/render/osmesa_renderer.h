@@ -39,7 +39,16 @@ struct RendererParams {
   Eigen::Vector3f sun_direction = Eigen::Vector3f(0.35f, 0.25f, 0.9f);  ///< towards the sun, world frame (normalised on use)
   float ambient = 0.45f;            ///< light on faces turned away from the sun (fraction of the part colour)
   float diffuse = 0.6f;             ///< extra light at normal incidence
+  /// Share of the sun's light a leaf (PartType::kLeaf, known from setPartTypes before addChunk)
+  /// lets through to its shaded side: seen from there it takes diffuse * this * |cos| of the sun.
+  /// A green leaf transmits 5-15 % of visible light, most near 550 nm (docs/renderer.md, "Light").
+  float leaf_transmittance = 0.1f;
   Rgb8 sky_color{150, 195, 235};    ///< where nothing is hit
+  /// Side of the sun's shadow map [texels]; 0: no shadows (every sunward face lit). The map is an
+  /// orthographic view along the sun over everything that casts (all but the ground), drawn once at
+  /// full detail in the rest pose when the geometry changes; where it shadows a point, the point
+  /// keeps only its ambient light (docs/renderer.md, "Light").
+  int shadow_map_size_px = 0;
   bool frustum_culling = true;      ///< skip chunks outside the view frustum (its far plane is at view_distance_m along the axis)
   bool level_of_detail = true;      ///< false: always draw lods[0]
   /// Meshes are split at upload into cubic cells of this side [m], each culled and given its level
@@ -80,6 +89,7 @@ struct RenderStats {
   /// Wall time of the frame's phases [s], for benchmarks (never asserted: it depends on the machine).
   /// In llvmpipe, draw calls run the vertex shader and bin triangles on the calling thread;
   /// rasterisation and fragment shading run on the LP_NUM_THREADS threads until glFinish.
+  double shadow_map_s = 0.0;  ///< drawing the sun's shadow map (only on the first RGB frame after the geometry changed)
   double cull_s = 0.0;      ///< culling, LOD choice, sorting
   double draw_s = 0.0;      ///< glClear + draw calls (vertex work)
   double draw_cpu_s = 0.0;  ///< CPU time of the calling thread in those draw calls [s] (insensitive to other load)

@@ -6,6 +6,8 @@
 //        [--front-only]        (only the front camera with culling + LOD)
 //        [--dataset-only]      (only the side camera's dataset frames: render + visibility + writer)
 //        [--census]            (triangles per scene LOD and part type)
+//        [--dump-rgb PREFIX]   (front RGB frames along the corridor as PREFIX<i>.png, then exit)
+//        [--shadow-map PX]     (the sun's shadow map size, overriding the config; 0: no shadows)
 //        [--wind SPEED]        (the canopy sways in a wind of SPEED m/s at the canopy top, across
 //                               the rows, 30 % turbulence: the vertex shader's rig, per-frame motion)
 //        [--effects PRESET]    (only the front camera's depth, then PRESET's sensor effects on each frame;
@@ -25,6 +27,10 @@
 #include <unistd.h>
 #include <memory>
 #include <string>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "agri_fly/common/random.h"
 #include "agri_fly/common/yaml_reader.h"
@@ -256,6 +262,23 @@ bool dumpDepthFrames(OsmesaRenderer* r, const PinholeCameraParams& cam, const Ei
   return ok && std::rename((path + ".tmp").c_str(), path.c_str()) == 0;
 }
 
+// Front RGB frames along the corridor, evenly from x0 to x1, as PNG (docs/renderer.md's images).
+bool dumpRgbFrames(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isometry3d& base_T_optical,
+                   int frames, double corridor_y, double x0, double x1, const std::string& prefix) {
+  RenderRequest request;
+  request.depth = false;
+  request.instance = false;
+  for (int i = 0; i < frames; ++i) {
+    Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
+    world_T_base.translation() = Eigen::Vector3d(x0 + (x1 - x0) * i / std::max(1, frames - 1), corridor_y, 2.0);
+    const RenderedFrame frame = r->render(cam, world_T_base * base_T_optical, request);
+    cv::Mat rgb(frame.height_px, frame.width_px, CV_8UC3, const_cast<std::uint8_t*>(frame.rgb.data())), bgr;
+    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+    if (!cv::imwrite(prefix + std::to_string(i) + ".png", bgr)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -269,6 +292,8 @@ int main(int argc, char** argv) {
   std::string config_path = std::string(AGRI_FLY_SOURCE_DIR) + "/config/cameras.yaml";
   std::string dump_depth;  // --dump-depth: write front depth frames for scripts/bench_planner and exit
   std::string effects_preset;  // --effects: time this preset's sensor effects on the front depth and exit
+  std::string dump_rgb;        // --dump-rgb: write front RGB frames and exit
+  int shadow_map_px = -1;      // --shadow-map: overrides the config's shadow_map_size_px
   double wind_speed_mps = 0.0;  // --wind: the canopy sways (front camera figure)
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--scene") && i + 1 < argc) {
@@ -289,13 +314,18 @@ int main(int argc, char** argv) {
       config_path = argv[++i];
     } else if (!std::strcmp(argv[i], "--dump-depth") && i + 1 < argc) {
       dump_depth = argv[++i];
+    } else if (!std::strcmp(argv[i], "--dump-rgb") && i + 1 < argc) {
+      dump_rgb = argv[++i];
+      front_only = true;
+    } else if (!std::strcmp(argv[i], "--shadow-map") && i + 1 < argc) {
+      shadow_map_px = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--wind") && i + 1 < argc) {
       wind_speed_mps = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--effects") && i + 1 < argc) {
       effects_preset = argv[++i];
       front_only = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE] [--front-only] [--dataset-only] [--census] [--wind SPEED] [--effects PRESET]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE] [--front-only] [--dataset-only] [--census] [--wind SPEED] [--effects PRESET] [--dump-rgb PREFIX] [--shadow-map PX]\n", argv[0]);
       return 2;
     }
   }
@@ -306,6 +336,11 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "%s\n", e.what());
     return 1;
+  }
+  if (shadow_map_px >= 0) cfg.renderer.shadow_map_size_px = shadow_map_px;
+  if (const std::string why = cfg.renderer.validate(); !why.empty()) {
+    std::fprintf(stderr, "bench_render: --shadow-map: %s\n", why.c_str());
+    return 2;
   }
   auto make = [&](bool culling_and_lod) {
     RendererParams p = cfg.renderer;
@@ -434,6 +469,14 @@ int main(int argc, char** argv) {
     std::printf("bench_render: %d front depth frames of %s written to %s\n", frames, what.c_str(), dump_depth.c_str());
     return 0;
   }
+  if (!dump_rgb.empty()) {
+    if (!dumpRgbFrames(fast.get(), front->intrinsics, front->baseToOptical(), frames, corridor_y, x0, x1, dump_rgb)) {
+      std::fprintf(stderr, "bench_render: cannot write %s*.png\n", dump_rgb.c_str());
+      return 1;
+    }
+    std::printf("bench_render: %d front RGB frames of %s written to %s<i>.png\n", frames, what.c_str(), dump_rgb.c_str());
+    return 0;
+  }
   if (effects) {
     double nan_fraction = 0.0;
     const double ms = effectsMsPerFrame(fast.get(), front->intrinsics, front->baseToOptical(), *effects, frames,
@@ -441,6 +484,13 @@ int main(int argc, char** argv) {
     std::printf("bench_render: front %dx%d %s effects %.2f ms/frame (thread CPU), %.1f %% NaN pixels\n",
                 front->intrinsics.width_px, front->intrinsics.height_px, effects_preset.c_str(), ms, 100.0 * nan_fraction);
     return 0;
+  }
+  if (cfg.renderer.shadow_map_size_px > 0) {  // drawn on the first colour frame
+    Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
+    world_T_base.translation() = Eigen::Vector3d(x0, corridor_y, 2.0);
+    const RenderedFrame first = fast->render(front->intrinsics, world_T_base * front->baseToOptical());
+    std::printf("shadow map %dx%d: drawn in %.2f s (once per scene)\n", cfg.renderer.shadow_map_size_px,
+                cfg.renderer.shadow_map_size_px, first.stats.shadow_map_s);
   }
   // Warm-up: shader JIT and framebuffer allocation happen on the first frames.
   RenderRequest side_request;
