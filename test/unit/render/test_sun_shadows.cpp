@@ -52,7 +52,9 @@ double shadowMargin(const Eigen::Vector3d& p) {
   return std::min(dx, dy);
 }
 
-TEST(SunShadows, TheGroundIsDarkExactlyWhereItsRayToTheSunMeetsThePlate) {
+// One frame, two truths: the ground is dark exactly where its ray to the sun meets the plate, and
+// the plate's sunlit top, which the map also holds, does not shadow itself.
+TEST(SunShadows, TheGroundIsDarkWhereItsRayToTheSunMeetsThePlateAndTheLitTopIsNot) {
   const auto r = plateOverGround(2048);
   const PinholeCameraParams c = camera();
   const Eigen::Isometry3d pose = downView();
@@ -60,12 +62,17 @@ TEST(SunShadows, TheGroundIsDarkExactlyWhereItsRayToTheSunMeetsThePlate) {
   const RendererParams defaults;
   const double lit = 120.0 * (defaults.ambient + defaults.diffuse * kSun.z());
   const double shade = 120.0 * defaults.ambient;
-  int shadowed = 0, open = 0, wrong = 0;
+  const double lit_top = std::min(255.0, 200.0 * (defaults.ambient + defaults.diffuse * kSun.z()));
+  int shadowed = 0, open = 0, wrong = 0, top = 0, wrong_top = 0;
   for (int v = 0; v < c.height_px; ++v)
     for (int u = 0; u < c.width_px; ++u) {
       const std::size_t i = f.index(u, v);
-      if (f.instance[i] != kGroundId) continue;
       const Eigen::Vector3d p = pose * c.deproject(u, v, f.depth_m[i]);
+      if (f.instance[i] == kPlateId && std::abs(p.z() - kPlateHi.z()) < 1e-3) {  // the top face
+        ++top;
+        if (std::abs(f.rgb[3 * i] - lit_top) > 2.0) ++wrong_top;
+      }
+      if (f.instance[i] != kGroundId) continue;
       const double margin = shadowMargin(p);
       // The plate's thickness and the filter's few millimetres blur the edge: judge only pixels
       // clearly on one side (the ray's crossing of the 5 cm slab moves 2 cm across).
@@ -77,27 +84,8 @@ TEST(SunShadows, TheGroundIsDarkExactlyWhereItsRayToTheSunMeetsThePlate) {
   EXPECT_GT(shadowed, 1000);
   EXPECT_GT(open, 10000);
   EXPECT_EQ(wrong, 0) << "of " << shadowed << " shadowed and " << open << " open ground pixels";
-}
-
-TEST(SunShadows, ASunlitFaceDoesNotShadowItself) {
-  const auto r = plateOverGround(2048);
-  const PinholeCameraParams c = camera();
-  const Eigen::Isometry3d pose = downView();
-  const RenderedFrame f = r->render(c, pose);
-  const RendererParams defaults;
-  const double lit_top = std::min(255.0, 200.0 * (defaults.ambient + defaults.diffuse * kSun.z()));
-  int top = 0, wrong = 0;
-  for (int v = 0; v < c.height_px; ++v)
-    for (int u = 0; u < c.width_px; ++u) {
-      const std::size_t i = f.index(u, v);
-      if (f.instance[i] != kPlateId) continue;
-      const Eigen::Vector3d p = pose * c.deproject(u, v, f.depth_m[i]);
-      if (std::abs(p.z() - kPlateHi.z()) > 1e-3) continue;  // the top face
-      ++top;
-      if (std::abs(f.rgb[3 * i] - lit_top) > 2.0) ++wrong;
-    }
   EXPECT_GT(top, 1000);
-  EXPECT_EQ(wrong, 0) << "of " << top << " pixels of the plate's top";
+  EXPECT_EQ(wrong_top, 0) << "of " << top << " pixels of the plate's top";
 }
 
 TEST(SunShadows, WithoutTheMapNothingIsShadowedAndDepthAndIdsNeverChange) {
