@@ -256,11 +256,16 @@ class RendererNode {
       const bool capture = policy_.mayCapture(index) && capturing(index, due.tick);
       if (!policy_.renders(index, capture, watched(index))) continue;
       const Eigen::Isometry3d world_T_optical = world_T_base * c.baseToOptical();
+      // Only the images someone takes: a subscriber, or the dataset while capturing (colour with
+      // shadows is the costliest; a navigation camera whose colour nobody watches renders depth).
+      const CameraTopics& t = topics_[index];
+      const bool dataset_frame = capture && c.dataset && dataset_;
       RenderRequest request;
-      request.rgb = c.rgb || (c.dataset && dataset_);
-      request.depth = c.depth;
-      request.instance = c.instance || (c.dataset && dataset_);
+      request.rgb = (c.rgb && t.rgb.getNumSubscribers() > 0) || dataset_frame;
+      request.depth = (c.depth && t.depth.getNumSubscribers() > 0) || dataset_frame;
+      request.instance = (c.instance && t.instance.getNumSubscribers() > 0) || dataset_frame;
       request.full_detail = c.full_detail;
+      if (!request.rgb && !request.depth && !request.instance) continue;  // nobody takes this camera now
       RenderedFrame frame;
       try {
         frame = renderer_.render(c.intrinsics, world_T_optical, request);
@@ -273,16 +278,16 @@ class RendererNode {
       const std::string frame_id = c.opticalFrame();
       const int w = frame.width_px, h = frame.height_px;
       const sensor_msgs::CameraInfo info = cameraInfo(c.intrinsics, stamp, frame_id);
-      if (c.rgb) {
+      if (c.rgb && request.rgb) {
         topics_[index].rgb.publish(image(frame.rgb, w, h, 3, sensor_msgs::image_encodings::RGB8, stamp, frame_id),
                                    sensor_msgs::CameraInfoPtr(new sensor_msgs::CameraInfo(info)));
       }
-      if (c.depth) {
+      if (c.depth && request.depth) {
         topics_[index].depth.publish(
             image(frame.depth_m, w, h, 1, sensor_msgs::image_encodings::TYPE_32FC1, stamp, frame_id),
             sensor_msgs::CameraInfoPtr(new sensor_msgs::CameraInfo(info)));
       }
-      if (c.instance) {
+      if (c.instance && request.instance) {
         topics_[index].instance.publish(
             image(frame.instance, w, h, 1, sensor_msgs::image_encodings::TYPE_32SC1, stamp, frame_id));
       }

@@ -42,7 +42,7 @@ vec3 rotated(vec3 v, vec3 k, float c, float s) { return v * c + cross(k, v) * s 
 #ifdef SHADOWS
 uniform mat4 u_light;          // world -> shadow map (s, t, reference depth), each in [0, 1]
 uniform float u_normal_offset_m;
-uniform sampler2DShadow u_shadow_map;
+uniform sampler2DShadow u_shadow_map_nearest;  // the map, one comparison a lookup
 #endif
 #ifdef SHADOWS_PER_FRAGMENT
 out vec4 v_color;              // rgb: lit colour (unclamped), a: the sun's share of it
@@ -95,8 +95,9 @@ void main() {
   v_color = vec4(a_color.rgb * light, light > 0.0 ? direct / light : 0.0);
   v_shadow = shadow;
 #elif defined(SHADOWS)
-  // Small triangles (leaves, twigs, fruit: a few centimetres) take the sun at their vertices.
-  float sun = textureLod(u_shadow_map, vec3(shadow.xy, min(shadow.z, 1.0)), 0.0);
+  // Small triangles (leaves, twigs, fruit: a few centimetres) take the sun at their vertices,
+  // unfiltered: a vertex is a point, and one comparison costs a quarter of a bilinear one.
+  float sun = textureLod(u_shadow_map_nearest, vec3(shadow.xy, min(shadow.z, 1.0)), 0.0);
   v_color = min(a_color.rgb * (u_ambient + direct * sun), vec3(1.0));
 #else
   v_color = min(a_color.rgb * light, vec3(1.0));
@@ -207,7 +208,10 @@ GLuint linkProgram(bool masked, bool moving, Shadows shadows) {
     for (int k = 0; k < 3; ++k) glUniform1i(glGetUniformLocation(program, samplers[k]), kFirstRigTextureUnit + k);
   }
   if (masked) glUniform1i(glGetUniformLocation(program, "u_part_types"), 0);
-  if (shadowed) glUniform1i(glGetUniformLocation(program, "u_shadow_map"), kShadowTextureUnit);
+  if (shadowed) {
+    glUniform1i(glGetUniformLocation(program, "u_shadow_map"), kShadowTextureUnit);
+    glUniform1i(glGetUniformLocation(program, "u_shadow_map_nearest"), kShadowNearestTextureUnit);
+  }
   glUseProgram(0);
   return program;
 }

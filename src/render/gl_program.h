@@ -27,8 +27,10 @@ static_assert(sizeof(GpuVertex) == 32, "packed vertex");
 /// Texture units: 0 the part types (masked program), these and the next two the moving parts'
 /// slot table, slot rows and flutter table (OsmesaRenderer::setPartRig).
 constexpr int kFirstRigTextureUnit = 1;
-/// The sun's shadow map (a depth texture compared on lookup).
+/// The sun's shadow map (a depth texture compared on lookup): bilinear on this unit, and the
+/// same texture unfiltered on the next (sampler objects, for per-vertex lookups).
 constexpr int kShadowTextureUnit = 4;
+constexpr int kShadowNearestTextureUnit = 5;
 
 /// Where the sun's shadow map is looked up: not at all, at each vertex (small triangles: the
 /// fragments cost nothing more), or at each fragment (large triangles).

@@ -140,6 +140,7 @@ struct OsmesaRenderer::Impl {
   // casts, at rest and at full detail, on the first RGB render after the geometry changed.
   GLuint shadowed_programs[2][2] = {{0, 0}, {0, 0}};  // [moving][per fragment]
   GLuint shadow_program = 0, shadow_fbo = 0, shadow_texture = 0;
+  GLuint shadow_samplers[2] = {0, 0};  // bilinear, nearest (both comparing)
   int shadow_size_px = 0;
   bool shadow_stale = true;
   bool shadow_empty = true;  // nothing casts: the shadowed programs are not needed
@@ -349,16 +350,19 @@ struct OsmesaRenderer::Impl {
       glBindTexture(GL_TEXTURE_2D, shadow_texture);
       glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT32F, shadow_size_px, shadow_size_px, 0, GL_DEPTH_COMPONENT,
                    GL_FLOAT, nullptr);
-      // Bilinear comparisons (percentage-closer filtering). The map's two-texel border holds no
-      // caster (fitShadowFrame), so clamping to its edge reads outside as lit.
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
-      const float lit[4] = {1.0f, 1.0f, 1.0f, 1.0f};
-      glTexParameterfv(GL_TEXTURE_2D, GL_TEXTURE_BORDER_COLOR, lit);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
-      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+      // Read through two sampler objects, both comparing depths: bilinear (percentage-closer
+      // filtering) per fragment, nearest per vertex. The map's two-texel border holds no caster
+      // (fitShadowFrame), so clamping to its edge reads outside as lit.
+      glGenSamplers(2, shadow_samplers);
+      for (int k = 0; k < 2; ++k) {
+        const GLint filter = k == 0 ? GL_LINEAR : GL_NEAREST;
+        glSamplerParameteri(shadow_samplers[k], GL_TEXTURE_MIN_FILTER, filter);
+        glSamplerParameteri(shadow_samplers[k], GL_TEXTURE_MAG_FILTER, filter);
+        glSamplerParameteri(shadow_samplers[k], GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+        glSamplerParameteri(shadow_samplers[k], GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+        glSamplerParameteri(shadow_samplers[k], GL_TEXTURE_COMPARE_MODE, GL_COMPARE_REF_TO_TEXTURE);
+        glSamplerParameteri(shadow_samplers[k], GL_TEXTURE_COMPARE_FUNC, GL_LEQUAL);
+      }
       glGenFramebuffers(1, &shadow_fbo);
       glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
       glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_texture, 0);
@@ -607,6 +611,7 @@ struct OsmesaRenderer::Impl {
     if (shadow_program) glDeleteProgram(shadow_program);
     if (shadow_fbo) glDeleteFramebuffers(1, &shadow_fbo);
     if (shadow_texture) glDeleteTextures(1, &shadow_texture);
+    if (shadow_samplers[0]) glDeleteSamplers(2, shadow_samplers);
     OSMesaDestroyContext(context);
   }
 };
@@ -893,8 +898,12 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
     if (use_shadows) {
       glUniformMatrix4fv(glGetUniformLocation(program, "u_light"), 1, GL_FALSE, d.shadow_frame.lookup.data());
       glUniform1f(glGetUniformLocation(program, "u_normal_offset_m"), 1.5f * d.shadow_frame.texel_m);
-      glActiveTexture(GL_TEXTURE0 + render_gl::kShadowTextureUnit);
-      glBindTexture(GL_TEXTURE_2D, d.shadow_texture);
+      for (int k = 0; k < 2; ++k) {
+        const int unit = k == 0 ? render_gl::kShadowTextureUnit : render_gl::kShadowNearestTextureUnit;
+        glActiveTexture(GL_TEXTURE0 + unit);
+        glBindTexture(GL_TEXTURE_2D, d.shadow_texture);
+        glBindSampler(unit, d.shadow_samplers[k]);
+      }
     }
     if (masked && !draw_groups) {
       glActiveTexture(GL_TEXTURE0);
