@@ -29,7 +29,7 @@ planner:
   near_field_margin_m: 0.3        # near the camera a section may leave the FOV by this much [m]
   near_field_max_depth_m: 2.0     # ... but only down to this depth [m]
   local_near_field: true          # near field proven by distance to image tiles, not the nearest pixel anywhere
-  near_field_sphere_in_fov: false # true: beyond the start region the whole sphere stays in the view (docs/planner.md)
+  near_field_sphere_in_fov: true  # beyond the start region the whole sphere stays in the view (docs/planner.md); false: RAPPIDS rule
   min_valid_pixel_fraction: 0.0
   goal_reach_distance_m: 1.5
   goal_sample_fraction: 0.25

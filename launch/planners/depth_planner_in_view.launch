@@ -1,5 +1,6 @@
 <!-- The depth planner with near_field_sphere_in_fov: beyond the start region the whole planning
      sphere stays inside the camera's view in the near field too (docs/planner.md, "Unseen space").
+     config/planner.yaml has it on, so this is depth_planner whatever a planner_config says.
      As every planner launch: gets `planner` (its name) and `seed`. -->
 <launch>
   <arg name="planner" default="depth_planner_in_view"/>

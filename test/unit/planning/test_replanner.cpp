@@ -29,6 +29,7 @@ DepthPyramidPlannerParams missionParams(double max_speed_mps) {
   p.max_speed_mps = max_speed_mps;
   p.adaptive_sampling = true;
   p.max_candidates = 4000;
+  p.near_field_sphere_in_fov = true;
   return p;
 }
 
@@ -114,6 +115,10 @@ TEST(LocalNearField, NearBranchesInTheCornersDoNotStopThePlanner) {
     for (int u = 0; u < k.width_px; ++u) points.push_back(backProject(k, u, v, depth[v * k.width_px + u]));
   DepthPyramidPlannerParams params = missionParams(1.5);
   params.local_near_field = false;
+  // The margin rule: with the whole sphere in view (the missions' rule), branches this near (0.6 m,
+  // inside the 0.95 m start region) leave no plan past 1 m; from 0.8 m on, 10 of 10 again
+  // (docs/planner.md, "Unseen space").
+  params.near_field_sphere_in_fov = false;
   PlannerStartState start;
   start.position_m = Eigen::Vector3d(0, 0, -0.1);
   int global_plans = 0, local_plans = 0;
