@@ -138,7 +138,7 @@ struct OsmesaRenderer::Impl {
   GLuint programs[2][2] = {{0, 0}, {0, 0}};
   // The sun's shadow map (RendererParams::shadow_map_size_px > 0): drawn from every chunk that
   // casts, at rest and at full detail, on the first RGB render after the geometry changed.
-  GLuint shadowed_programs[2][2] = {{0, 0}, {0, 0}};  // [moving][per fragment]
+  GLuint shadowed_programs[2] = {0, 0};  // per vertex, per fragment (static scenes only)
   GLuint shadow_program = 0, shadow_fbo = 0, shadow_texture = 0;
   GLuint shadow_samplers[2] = {0, 0};  // bilinear, nearest (both comparing)
   int shadow_size_px = 0;
@@ -376,10 +376,8 @@ struct OsmesaRenderer::Impl {
         throw RenderError(why.str());
       }
       shadow_program = render_gl::linkShadowProgram();
-      for (int moving = 0; moving < 2; ++moving) {
-        shadowed_programs[moving][0] = linkProgram(false, moving, render_gl::Shadows::kPerVertex);
-        shadowed_programs[moving][1] = linkProgram(false, moving, render_gl::Shadows::kPerFragment);
-      }
+      shadowed_programs[0] = linkProgram(false, false, render_gl::Shadows::kPerVertex);
+      shadowed_programs[1] = linkProgram(false, false, render_gl::Shadows::kPerFragment);
     }
     shadow_frame = render_shadow::fitShadowFrame(params.sun_direction, casters, lowest_z, shadow_size_px);
     glBindFramebuffer(GL_FRAMEBUFFER, shadow_fbo);
@@ -605,9 +603,8 @@ struct OsmesaRenderer::Impl {
     for (auto& pair : programs)
       for (GLuint p : pair)
         if (p) glDeleteProgram(p);
-    for (auto& pair : shadowed_programs)
-      for (GLuint p : pair)
-        if (p) glDeleteProgram(p);
+    for (GLuint p : shadowed_programs)
+      if (p) glDeleteProgram(p);
     if (shadow_program) glDeleteProgram(shadow_program);
     if (shadow_fbo) glDeleteFramebuffers(1, &shadow_fbo);
     if (shadow_texture) glDeleteTextures(1, &shadow_texture);
@@ -843,12 +840,14 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   // Shadows change only the colour image, of everything drawn.
   const bool shadowed = request.rgb && !masked && d.params.shadow_map_size_px > 0;
   double shadow_map_s = 0.0;
-  if (shadowed && d.shadow_stale) {
+  if (shadowed && !d.moving && d.shadow_stale) {
     d.updateShadowMap();
     glFinish();  // its cost is its own, not the frame's
     shadow_map_s = seconds_since(t);
   }
-  const bool use_shadows = shadowed && !d.shadow_empty;
+  // A swaying canopy is drawn without shadows: the map holds the rest pose, whose shadows would
+  // not follow the leaves above them, and the lookups would take the frame under 30 fps.
+  const bool use_shadows = shadowed && !d.shadow_empty && !d.moving;
   const int w = camera.width_px, h = camera.height_px;
   Framebuffer& fb = d.framebuffer(w, h);
   glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo);
@@ -912,7 +911,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
       glUniform1i(glGetUniformLocation(program, "u_part_type_count"), d.part_type_count);
     }
   };
-  useProgram(use_shadows ? d.shadowed_programs[d.moving][0] : d.programs[masked && !draw_groups][d.moving]);
+  useProgram(use_shadows ? d.shadowed_programs[0] : d.programs[masked && !draw_groups][d.moving]);
 
   const std::vector<Eigen::Vector4d> planes = frustumPlanes(camera, world_T_optical);
   RenderedFrame frame;
@@ -1011,7 +1010,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   // ones with the per-fragment program, each front to back. The large ones are mostly the ground,
   // which the canopy drawn before hides from much of the view, so early depth testing skips it.
   for (int pass = 0; use_shadows && pass < 2; ++pass) {
-    if (pass == 1) useProgram(d.shadowed_programs[d.moving][1]);
+    if (pass == 1) useProgram(d.shadowed_programs[1]);
     for (const Draw& draw : draws) {
       if (draw.mesh->vao != bound_vao) {
         glBindVertexArray(draw.mesh->vao);

@@ -138,6 +138,21 @@ TEST(Lighting, ABacklitLeafTransmitsItsShareOfTheSunAndAnOpaqueFaceNone) {
   }
 }
 
+// The map holds the rest pose: a canopy that moves (any rig installed, here an idle one) is drawn
+// without shadows, the same colour as with no map at all.
+TEST(SunShadows, ASwayingSceneIsDrawnWithoutShadows) {
+  const auto shadowed = plateOverGround(2048), flat = plateOverGround(0);
+  PartRigTable rig;
+  rig.slot_by_part_id = {0, 0, 1};  // the plate on slot 1
+  shadowed->setPartRig(rig);
+  shadowed->setPartMotion({Eigen::Isometry3f::Identity()}, 0.0);
+  const PinholeCameraParams c = camera();
+  EXPECT_EQ(shadowed->render(c, downView()).rgb, flat->render(c, downView()).rgb);
+  shadowed->setPartRig(PartRigTable());  // no rig: shadows again
+  const RenderedFrame still = shadowed->render(c, downView()), none = flat->render(c, downView());
+  EXPECT_NE(still.rgb, none.rgb);
+}
+
 TEST(SunShadows, AMapSizeOutsideItsRangeIsAClearError) {
   RendererParams p;
   p.shadow_map_size_px = 16;
