@@ -47,7 +47,8 @@ struct RendererParams {
   /// Side of the sun's shadow map [texels]; 0: no shadows (every sunward face lit). The map is an
   /// orthographic view along the sun over everything that casts (all but the ground), drawn once at
   /// full detail in the rest pose when the geometry changes; where it shadows a point, the point
-  /// keeps only its ambient light (docs/renderer.md, "Light").
+  /// keeps only its ambient light. A scene with a part rig (a swaying canopy) is drawn without
+  /// shadows, as the rest pose's would not follow it (docs/renderer.md, "Light").
   int shadow_map_size_px = 0;
   bool frustum_culling = true;      ///< skip chunks outside the view frustum (its far plane is at view_distance_m along the axis)
   bool level_of_detail = true;      ///< false: always draw lods[0]
