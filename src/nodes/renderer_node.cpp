@@ -279,16 +279,16 @@ class RendererNode {
       const int w = frame.width_px, h = frame.height_px;
       const sensor_msgs::CameraInfo info = cameraInfo(c.intrinsics, stamp, frame_id);
       if (c.rgb && request.rgb) {
-        topics_[index].rgb.publish(image(frame.rgb, w, h, 3, sensor_msgs::image_encodings::RGB8, stamp, frame_id),
-                                   sensor_msgs::CameraInfoPtr(new sensor_msgs::CameraInfo(info)));
+        t.rgb.publish(image(frame.rgb, w, h, 3, sensor_msgs::image_encodings::RGB8, stamp, frame_id),
+                    sensor_msgs::CameraInfoPtr(new sensor_msgs::CameraInfo(info)));
       }
       if (c.depth && request.depth) {
-        topics_[index].depth.publish(
+        t.depth.publish(
             image(frame.depth_m, w, h, 1, sensor_msgs::image_encodings::TYPE_32FC1, stamp, frame_id),
             sensor_msgs::CameraInfoPtr(new sensor_msgs::CameraInfo(info)));
       }
       if (c.instance && request.instance) {
-        topics_[index].instance.publish(
+        t.instance.publish(
             image(frame.instance, w, h, 1, sensor_msgs::image_encodings::TYPE_32SC1, stamp, frame_id));
       }
       if (capture) writeDataset(c, stamp, world_T_optical, std::move(frame));

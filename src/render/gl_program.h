@@ -39,7 +39,7 @@ enum class Shadows { kNone, kPerVertex, kPerFragment };
 /// Compiles and links the renderer's program; `masked` adds the part-type discard (u_part_types,
 /// u_type_mask, u_part_type_count), `moving` the moving parts' rig in the vertex shader (u_rig_count,
 /// u_has_flutter, u_time_s and the three rig samplers), `shadows` the sun's shadow map (u_light,
-/// u_normal_offset_m and the sampler on kShadowTextureUnit).
+/// u_normal_offset_m, and the samplers on kShadowTextureUnit and kShadowNearestTextureUnit).
 /// Throws RenderError with the GL log on failure.
 GLuint linkProgram(bool masked, bool moving, Shadows shadows);
 /// The depth-only program that draws the shadow map (u_light_clip: world -> clip).

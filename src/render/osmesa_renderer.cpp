@@ -73,7 +73,6 @@ struct GpuMesh {
 
 struct GpuChunk {
   Eigen::AlignedBox3f bounds;
-  bool casts_shadow = true;  // false for a chunk of ground only (nothing lies below it)
   float grow_m = 0.0f;  // the largest of its cells' grow_m
   std::vector<GpuMesh> lods;
   std::vector<float> lod_max_distance_m;
@@ -332,13 +331,25 @@ struct OsmesaRenderer::Impl {
     return level < chunk.lods.size() ? chunk.lods[level] : chunk.thinned[level - chunk.lods.size()];
   }
 
+  // Everything but a chunk of ground only (nothing lies below it) casts; ground is known by its
+  // parts' type (setPartTypes).
+  bool castsShadow(const GpuChunk& chunk) const {
+    for (const GpuCell& cell : chunk.lods[0].cells)
+      for (const GpuCell::PartSphere& part : cell.parts)
+        if (partType(part.id) != PartType::kGround) return true;
+    return false;
+  }
+
   void updateShadowMap() {
     shadow_stale = false;
     Eigen::AlignedBox3f casters;
     float lowest_z = std::numeric_limits<float>::infinity();
+    std::vector<const GpuChunk*> casting;
     for (const GpuChunk& chunk : chunks) {
       lowest_z = std::min(lowest_z, chunk.bounds.min().z());
-      if (chunk.casts_shadow) casters.extend(chunk.bounds);
+      if (!castsShadow(chunk)) continue;
+      casters.extend(chunk.bounds);
+      casting.push_back(&chunk);
     }
     shadow_empty = casters.isEmpty();
     if (shadow_empty) return;
@@ -394,11 +405,12 @@ struct OsmesaRenderer::Impl {
     glUseProgram(shadow_program);
     glUniformMatrix4fv(glGetUniformLocation(shadow_program, "u_light_clip"), 1, GL_FALSE, shadow_frame.clip.data());
     std::size_t since_flush = 0;
-    for (const GpuChunk& chunk : chunks) {
-      if (!chunk.casts_shadow || chunk.lods[0].index_count == 0) continue;
-      glBindVertexArray(chunk.lods[0].vao);
-      glDrawElements(GL_TRIANGLES, chunk.lods[0].index_count, GL_UNSIGNED_INT, nullptr);
-      since_flush += chunk.lods[0].triangle_count;
+    for (const GpuChunk* chunk : casting) {
+      const GpuMesh& mesh = chunk->lods[0];
+      if (mesh.index_count == 0) continue;
+      glBindVertexArray(mesh.vao);
+      glDrawElements(GL_TRIANGLES, mesh.index_count, GL_UNSIGNED_INT, nullptr);
+      since_flush += mesh.triangle_count;
       if (params.raster_flush_triangles > 0 && since_flush >= static_cast<std::size_t>(params.raster_flush_triangles)) {
         glFlush();
         since_flush = 0;
@@ -694,8 +706,6 @@ std::size_t OsmesaRenderer::addChunk(const Eigen::AlignedBox3f& bounds, const st
       chunk.thinned.push_back(impl_->upload(thin));
     }
   }
-  chunk.casts_shadow = std::any_of(lods[0].triangle_part_ids.begin(), lods[0].triangle_part_ids.end(),
-                                   [this](PartId id) { return impl_->partType(id) != PartType::kGround; });
   impl_->chunks.push_back(std::move(chunk));
   impl_->shadow_stale = true;
   if (impl_->moving) {  // a chunk added under a rig: bound its cells too
@@ -721,12 +731,7 @@ void OsmesaRenderer::setPartTypes(const std::vector<PartType>& type_by_part_id) 
   impl_->part_type_count = static_cast<GLsizei>(type_by_part_id.size());
   if (!impl_->chunks.empty() && type_by_part_id != impl_->part_types) impl_->type_groups_valid = false;
   impl_->part_types = type_by_part_id;
-  for (GpuChunk& chunk : impl_->chunks) {  // ground is known by its parts' type
-    chunk.casts_shadow = false;
-    for (const GpuCell& cell : chunk.lods[0].cells)
-      for (const GpuCell::PartSphere& part : cell.parts) chunk.casts_shadow |= impl_->partType(part.id) != PartType::kGround;
-  }
-  impl_->shadow_stale = true;
+  impl_->shadow_stale = true;  // what casts depends on the types
   checkGl("part type upload");
 }
 
@@ -837,17 +842,17 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   double clear_s = 0.0;
   d.makeCurrent();
   const bool masked = request.part_type_mask != 0xFFFFFFFFu;
-  // Shadows change only the colour image, of everything drawn.
-  const bool shadowed = request.rgb && !masked && d.params.shadow_map_size_px > 0;
+  // Shadows change only the colour image, of everything drawn. A swaying canopy is drawn without
+  // them: the map holds the rest pose, whose shadows would not follow the leaves above them, and
+  // the lookups would take the frame under 30 fps.
+  const bool shadowed = request.rgb && !masked && d.params.shadow_map_size_px > 0 && !d.moving;
   double shadow_map_s = 0.0;
-  if (shadowed && !d.moving && d.shadow_stale) {
+  if (shadowed && d.shadow_stale) {
     d.updateShadowMap();
     glFinish();  // its cost is its own, not the frame's
     shadow_map_s = seconds_since(t);
   }
-  // A swaying canopy is drawn without shadows: the map holds the rest pose, whose shadows would
-  // not follow the leaves above them, and the lookups would take the frame under 30 fps.
-  const bool use_shadows = shadowed && !d.shadow_empty && !d.moving;
+  const bool use_shadows = shadowed && !d.shadow_empty;
   const int w = camera.width_px, h = camera.height_px;
   Framebuffer& fb = d.framebuffer(w, h);
   glBindFramebuffer(GL_FRAMEBUFFER, fb.fbo);
@@ -1000,47 +1005,33 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
       if ((request.part_type_mask >> type) & 1u) drawRange(cell.by_type[type]);
     }
   };
-  auto flushNow = [&]() {
-    if (flush_every > 0 && frame.stats.triangles_drawn >= next_flush) {
-      glFlush();
-      next_flush = frame.stats.triangles_drawn + flush_every;
-    }
-  };
-  // With shadows: the cells of small triangles first (per-vertex lookups), then those of large
-  // ones with the per-fragment program, each front to back. The large ones are mostly the ground,
-  // which the canopy drawn before hides from much of the view, so early depth testing skips it.
-  for (int pass = 0; use_shadows && pass < 2; ++pass) {
+  // With shadows, two passes: the cells of small triangles (per-vertex lookups), then those of
+  // large ones with the per-fragment program, each front to back. The large ones are mostly the
+  // ground, which the canopy drawn before hides from much of the view, so early depth testing skips it.
+  const int passes = use_shadows ? 2 : 1;
+  for (int pass = 0; pass < passes; ++pass) {
     if (pass == 1) useProgram(d.shadowed_programs[1]);
+    auto drawInPass = [&](const GpuCell& cell) {
+      if (!use_shadows || cell.large_triangles == (pass == 1)) drawCell(cell);
+    };
     for (const Draw& draw : draws) {
       if (draw.mesh->vao != bound_vao) {
         glBindVertexArray(draw.mesh->vao);
         bound_vao = draw.mesh->vao;
       }
-      auto drawIfInPass = [&](const GpuCell& cell) {
-        if (cell.large_triangles == (pass == 1)) drawRange(cell);
-      };
       if (draw.cell) {
-        drawIfInPass(*draw.cell);
+        drawInPass(*draw.cell);
+      } else if (draw_groups || use_shadows) {
+        for (const GpuCell& cell : draw.mesh->cells) drawInPass(cell);
       } else {
-        for (const GpuCell& cell : draw.mesh->cells) drawIfInPass(cell);
+        glDrawElements(GL_TRIANGLES, draw.mesh->index_count, GL_UNSIGNED_INT, nullptr);
+        frame.stats.triangles_drawn += draw.mesh->triangle_count;
       }
-      flushNow();
+      if (flush_every > 0 && frame.stats.triangles_drawn >= next_flush) {
+        glFlush();
+        next_flush = frame.stats.triangles_drawn + flush_every;
+      }
     }
-  }
-  for (const Draw& draw : use_shadows ? std::vector<Draw>{} : draws) {
-    if (draw.mesh->vao != bound_vao) {
-      glBindVertexArray(draw.mesh->vao);
-      bound_vao = draw.mesh->vao;
-    }
-    if (draw.cell) {
-      drawCell(*draw.cell);
-    } else if (draw_groups) {
-      for (const GpuCell& cell : draw.mesh->cells) drawCell(cell);
-    } else {
-      glDrawElements(GL_TRIANGLES, draw.mesh->index_count, GL_UNSIGNED_INT, nullptr);
-      frame.stats.triangles_drawn += draw.mesh->triangle_count;
-    }
-    flushNow();
   }
   glBindVertexArray(0);
   checkGl("draw");
