@@ -348,12 +348,12 @@ bool DepthPyramidPlanner::buildPyramid(const Eigen::Vector3d& seed, DepthPyramid
     return true;
   };
   auto row = [&](int vr, float& mn) {
+    // Every cell deeper than the threshold iff their minimum is (the grid holds no NaN), and the
+    // minimum of a run vectorises where the early out does not.
     const float* p = img + vr * w;
-    for (int c = u0; c <= u1; ++c) {
-      const float d = p[c];
-      if (!(d > threshold)) return false;
-      mn = std::min(mn, d);
-    }
+    const float d = planning_detail::depthMinimum(p + u0, p + u1 + 1);
+    if (!(d > threshold)) return false;
+    mn = std::min(mn, d);
     return true;
   };
   // Grow one pixel per side per round, so the rectangle stays roughly centred on the seed.
