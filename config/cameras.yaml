@@ -11,7 +11,11 @@ dataset:
   annotate: [fruit, trunk]
 
 renderer:
-  sun_direction: [0.35, 0.25, 0.9]   # towards the sun, world frame
+  # The sun of a place at a time (NOAA's solar position, docs/renderer.md; world axes east, north,
+  # up): the GPS origin of config/sensors.yaml on a June late morning, 64 deg up in the east-south-
+  # east. The missions' sun_time:= argument moves it through the day; a fixed
+  # `sun_direction: [x, y, z]` (towards the sun, world frame) may be given instead.
+  sun: {latitude_deg: 37.7596, longitude_deg: -121.9477, time: "2026-06-21T11:30:00-07:00"}
   ambient: 0.45
   diffuse: 0.6
   leaf_transmittance: 0.1            # a leaf's shaded side takes this share of the sun (green leaves: 0.05-0.15)

@@ -31,6 +31,7 @@
   <arg name="sim_config" default="$(find agri_fly)/config/sim.yaml"/>
   <arg name="sensors_config" default="$(find agri_fly)/config/sensors.yaml"/>
   <arg name="collect_data" default="true" doc="the side cameras write an annotated dataset into run_dir/dataset"/>
+  <arg name="sun_time" default="" doc="ISO 8601 date and time with its zone (e.g. 2026-06-21T16:00-07:00): the sun of cameras_config's renderer.sun place then (docs/renderer.md); empty: as cameras_config says"/>
   <arg name="cameras" default="[front, left, right, chase]" doc="cameras of cameras_config the renderer serves ([front]: navigation only, fastest)"/>
   <arg name="scene_manager_config" default="$(find agri_fly)/config/scene_manager.yaml"/>
   <arg name="planner_config" default="" doc="depth_planner only: its planner.yaml (empty: config/planner.yaml)"/>
@@ -85,6 +86,7 @@
   <node pkg="agri_fly" type="renderer" name="renderer" output="screen" required="true">
     <param name="config" value="$(arg cameras_config)"/>
     <param name="depth_preset" value="$(arg depth_preset)"/>
+    <param name="sun_time" value="$(arg sun_time)"/>
     <param name="scene" value="$(arg scene)"/>
     <param name="dataset_dir" value="$(arg run_dir)/dataset" if="$(arg collect_data)"/>
     <rosparam param="cameras" subst_value="true">$(arg cameras)</rosparam>

@@ -1,6 +1,6 @@
 <!-- A vertical-farm aisle: between racks 1 and 2 at 1.5 m (config/missions/vertical_farm_aisle.json).
      Takes the common arguments of orchard_mission.launch:
-       roslaunch agri_fly vertical_farm_mission.launch [rviz:=true] [record:=true] [seed:=N] [run_dir:=DIR] [planner:=NAME] [lidar:=true] [wind_speed_mps:=V wind_direction_deg:=D] -->
+       roslaunch agri_fly vertical_farm_mission.launch [rviz:=true] [record:=true] [seed:=N] [run_dir:=DIR] [planner:=NAME] [lidar:=true] [wind_speed_mps:=V wind_direction_deg:=D] [sun_time:=ISO8601] -->
 <launch>
   <arg name="seed" default="1"/>
   <arg name="initial_position" default="" doc="overrides the mission's start position"/>
@@ -16,6 +16,7 @@
   <arg name="wind_direction_deg" default="" doc="toward which it blows, counter-clockwise from world +x [deg]"/>
   <arg name="depth_preset" default="d455" doc="navigation depth camera effects preset: d455 (the RealSense D455 model, the missions' default) or ground_truth; empty: as config/cameras.yaml says"/>
   <arg name="canopy_gps" default="" doc="true: GPS satellites hidden by the scene (docs/sensors.md)"/>
+  <arg name="sun_time" default="" doc="ISO 8601 date and time with its zone: the sun of config/cameras.yaml's place then (docs/renderer.md)"/>
   <include file="$(find agri_fly)/launch/orchard_mission.launch">
     <arg name="scene" value="vertical_farm"/>
     <arg name="mission" value="$(find agri_fly)/config/missions/vertical_farm_aisle.json"/>
@@ -33,5 +34,6 @@
     <arg name="wind_direction_deg" value="$(arg wind_direction_deg)"/>
     <arg name="depth_preset" value="$(arg depth_preset)"/>
     <arg name="canopy_gps" value="$(arg canopy_gps)"/>
+    <arg name="sun_time" value="$(arg sun_time)"/>
   </include>
 </launch>

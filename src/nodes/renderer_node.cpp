@@ -90,6 +90,20 @@ NodeSettings loadSettings(const ros::NodeHandle& pnh) {
     const std::string why = selectEffectsPreset(&s.config, timing.depth_camera, depth_preset);
     if (!why.empty()) throw ConfigError("ROS parameter server", pnh.resolveName("depth_preset"), why + " in " + s.config_path);
   }
+  // ~sun_time: the sun of the config's place (renderer.sun) at another time, e.g. for a dataset
+  // over a day (the missions' sun_time:= argument); "" keeps what the file says.
+  const std::string sun_time = pnh.param<std::string>("sun_time", "");
+  if (!sun_time.empty()) {
+    if (!s.config.sun)
+      throw ConfigError("ROS parameter server", pnh.resolveName("sun_time"),
+                        "needs a place for the sun: " + s.config_path + " gives renderer.sun_direction, not renderer.sun");
+    s.config.sun->time = sun_time;
+    try {
+      s.config.renderer.sun_direction = sunDirection(*s.config.sun);
+    } catch (const std::invalid_argument& e) {
+      throw ConfigError("ROS parameter server", pnh.resolveName("sun_time"), e.what());
+    }
+  }
   pnh.param<std::string>("scene", s.scene, "almond_orchard");
   s.scenes_dir = packageDataPath("scenes", pnh.param<std::string>("scenes_dir", ""));
   s.models_dir = packageDataPath("models", pnh.param<std::string>("models_dir", ""));

@@ -4,9 +4,11 @@
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 #include "agri_fly/common/config_schema.h"
 #include "agri_fly/common/random.h"
+#include "agri_fly/common/solar_position.h"
 #include "agri_fly/common/timing_contract.h"
 #include "agri_fly/common/yaml_reader.h"
 
@@ -166,8 +168,11 @@ ConfigSchema camerasSchema() {
   ConfigSchema thinned;
   thinned.number("from_distance_m").required().number("leaf_keep_fraction", {0.0, 1.0, true, false}).required()
       .boolean("octahedral_fruit");
+  ConfigSchema sun;
+  sun.number("latitude_deg", ConfigRange::closed(-90, 90)).required().number("longitude_deg", ConfigRange::closed(-180, 180)).required()
+      .string("time").required();
   ConfigSchema renderer;
-  renderer.numbers("sun_direction", 3).number("ambient").number("diffuse").number("leaf_transmittance", ConfigRange::closed(0, 1)).numbers("sky_color", 3, ConfigRange::closed(0, 255))
+  renderer.numbers("sun_direction", 3).map("sun", sun).number("ambient").number("diffuse").number("leaf_transmittance", ConfigRange::closed(0, 1)).numbers("sky_color", 3, ConfigRange::closed(0, 255))
       .boolean("frustum_culling").boolean("level_of_detail").integer("llvmpipe_threads").number("lod_distance_scale")
       .number("cull_cell_size_m").integer("raster_flush_triangles").integer("shadow_map_size_px", ConfigRange::nonNegative()).boolean("ambient_occlusion")
       .mapList("thinned_lods", thinned);
@@ -181,6 +186,18 @@ ConfigSchema camerasSchema() {
 
 }  // namespace
 
+Eigen::Vector3f sunDirection(const SunPlaceAndTime& sun) {
+  const SolarPosition at = solarPosition(sun.latitude_deg, sun.longitude_deg, parseIso8601Utc(sun.time));
+  if (!(at.elevation_deg > 0.0)) {
+    std::ostringstream why;
+    why << "the sun is below the horizon at " << sun.time << " (elevation " << at.elevation_deg
+        << " deg at latitude " << sun.latitude_deg << ", longitude " << sun.longitude_deg << "): give a daytime";
+    throw std::invalid_argument(why.str());
+  }
+  // The world frame's axes are east, north, up (REP 103), as the GPS model's origin has them.
+  return at.towardsSunEnu().cast<float>();
+}
+
 RendererConfig loadRendererConfig(const YamlReader& y) {
   camerasSchema().check(y);
   RendererConfig cfg;
@@ -193,6 +210,17 @@ RendererConfig loadRendererConfig(const YamlReader& y) {
     const YamlReader r = y.child("renderer");
     RendererParams& p = cfg.renderer;
     p.sun_direction = r.getVector3("sun_direction", p.sun_direction.cast<double>()).cast<float>();
+    if (r.has("sun")) {
+      if (r.has("sun_direction")) r.fail("sun", "give either sun (a place and a time) or sun_direction, not both");
+      const YamlReader sun = r.child("sun");
+      SunPlaceAndTime place{sun.getDouble("latitude_deg"), sun.getDouble("longitude_deg"), sun.getString("time")};
+      try {
+        p.sun_direction = sunDirection(place);
+      } catch (const std::invalid_argument& e) {
+        sun.fail("time", e.what());
+      }
+      cfg.sun = place;
+    }
     p.ambient = static_cast<float>(r.getDouble("ambient", p.ambient));
     p.diffuse = static_cast<float>(r.getDouble("diffuse", p.diffuse));
     p.leaf_transmittance = static_cast<float>(r.getDouble("leaf_transmittance", p.leaf_transmittance));

@@ -87,6 +87,18 @@ def test_renderer_refuses_a_depth_rate_off_the_timing_contract(roscore, tmp_path
     assert "config/timing.yaml: depth_rate_hz = 30 Hz" in out, out
 
 
+def test_renderer_refuses_a_night_or_malformed_sun_time(roscore):
+    """sun_time:= moves the config's sun through the day; a time of night or no time at all stops
+    the renderer naming the parameter."""
+    for sun_time, why in (("2026-06-21T01:00:00-07:00", "the sun is below the horizon at 2026-06-21T01:00:00-07:00"),
+                          ("tomorrow", "'tomorrow' is not an ISO 8601 time")):
+        result = run_node(roscore, "renderer", {"config": REPO / "config/cameras.yaml", "scene": "vertical_farm",
+                                                "sun_time": sun_time})
+        out = result.stdout + result.stderr
+        assert result.returncode != 0
+        assert "ROS parameter server: /renderer/sun_time: " + why in out, out
+
+
 def test_scene_manager_rejects_bad_sway_before_building(roscore, tmp_path):
     bad = tmp_path / "sim.yaml"
     bad.write_text((REPO / "config/sim.yaml").read_text() + "sway:\n  damping_ratio: 1.5\n")

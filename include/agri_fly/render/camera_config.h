@@ -4,6 +4,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,10 +37,22 @@ struct CameraConfig {
   std::string validate() const;
 };
 
+/// `renderer.sun`: the sun of a place at a time (solarPosition), instead of a fixed sun_direction.
+struct SunPlaceAndTime {
+  double latitude_deg = 0.0;   ///< north +
+  double longitude_deg = 0.0;  ///< east +
+  std::string time;            ///< ISO 8601 with a zone, e.g. "2026-06-21T11:30:00-07:00"
+};
+
+/// The unit vector towards that sun in the world frame's east-north-up axes (REP 103). Throws
+/// std::invalid_argument for a malformed time, an impossible place, or a sun below the horizon.
+Eigen::Vector3f sunDirection(const SunPlaceAndTime& sun);
+
 struct RendererConfig {
   double tick_s = 0.001;                 ///< physics tick; camera ticks are TickClock events at rate_hz
   std::uint64_t seed = 1;                ///< sensor-effect noise seed (per camera and tick streams are derived)
-  RendererParams renderer;
+  RendererParams renderer;              ///< renderer.sun_direction is `sun`'s when that is given
+  std::optional<SunPlaceAndTime> sun;  ///< `renderer.sun`, if the file places the sun
   std::vector<CameraConfig> cameras;
   /// `effects_presets`: named sensor-effect sets a camera's `effects: {preset: NAME}` starts from.
   std::map<std::string, SensorEffectsParams> effects_presets;

@@ -116,6 +116,42 @@ TEST(CameraConfig, BadInputNamesTheFileAndKey) {
             std::string::npos);
 }
 
+TEST(CameraConfig, SunOfAPlaceAndATime) {
+  const auto sun = [](const std::string& map) {
+    return loadRendererConfig(YamlReader::fromString(std::string(kMinimal) + "renderer: {sun: " + map + "}\n", "cams.yaml"))
+        .renderer.sun_direction.cast<double>();
+  };
+  // Overhead at the equator at the March equinox's solar noon (12:00 UTC minus the equation of
+  // time, -7.4 min on 20 March, at longitude 0).
+  const Eigen::Vector3d equinox = sun("{latitude_deg: 0, longitude_deg: 0, time: '2026-03-20T12:07:24Z'}");
+  EXPECT_GT(equinox.z(), 0.9999);
+  // Solar noon at the solstice in California (UTC-8 h 8 min of longitude, equation of time
+  // -1.7 min): due south, 90 - 37.76 + 23.44 deg up; world axes are east-north-up.
+  const Eigen::Vector3d noon = sun("{latitude_deg: 37.76, longitude_deg: -121.95, time: '2026-06-21T13:09:30-07:00'}");
+  EXPECT_NEAR(noon.z(), std::sin((90.0 - 37.76 + 23.44) * M_PI / 180.0), 0.001);
+  EXPECT_LT(noon.y(), -0.2);
+  EXPECT_NEAR(noon.x(), 0.0, 0.01);
+  EXPECT_NEAR(noon.norm(), 1.0, 1e-6);
+  // Bad input is named by file and key.
+  EXPECT_NE(errorOf(std::string(kMinimal) + "renderer: {sun_direction: [0, 0, 1], sun: {latitude_deg: 0, longitude_deg: 0, "
+                                            "time: '2026-03-20T12:00Z'}}\n")
+                .find("cams.yaml: renderer.sun: give either sun"),
+            std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "renderer: {sun: {latitude_deg: 37.76, longitude_deg: -121.95, time: "
+                                            "'2026-06-21T00:30-07:00'}}\n")
+                .find("cams.yaml: renderer.sun.time: the sun is below the horizon"),
+            std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "renderer: {sun: {latitude_deg: 0, longitude_deg: 0, time: '2026-02-30T12:00Z'}}\n")
+                .find("cams.yaml: renderer.sun.time: '2026-02-30T12:00Z' is not an ISO 8601 time"),
+            std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "renderer: {sun: {latitude_deg: 95, longitude_deg: 0, time: '2026-03-20T12:00Z'}}\n")
+                .find("renderer.sun.latitude_deg"),
+            std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "renderer: {sun: {longitude_deg: 0, time: '2026-03-20T12:00Z'}}\n")
+                .find("renderer.sun.latitude_deg"),
+            std::string::npos);
+}
+
 TEST(CameraConfig, DatasetAnnotatesFruitAndTrunksUnlessToldOtherwise) {
   const auto load = [](const std::string& yaml) { return loadRendererConfig(YamlReader::fromString(yaml, "cams.yaml")); };
   EXPECT_EQ(load(kMinimal).dataset_annotate, (std::vector<std::string>{"fruit", "trunk"}));
