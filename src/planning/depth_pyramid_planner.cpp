@@ -228,6 +228,10 @@ std::string DepthPyramidPlanner::prepareFrame(const DepthImageView& depth, const
                                                : std::max(1, static_cast<int>(std::lround(k.width_px / 160.0)));
   grid_w_ = (k.width_px + stride_ - 1) / stride_;
   grid_h_ = (k.height_px + stride_ - 1) / stride_;
+  cell_of_u_.resize(k.width_px);
+  cell_of_v_.resize(k.height_px);
+  for (int u = 0; u < k.width_px; ++u) cell_of_u_[u] = u / stride_;
+  for (int v = 0; v < k.height_px; ++v) cell_of_v_[v] = v / stride_;
   const float far = static_cast<float>(params_.no_return_depth_m);
   // An unknown pixel may hide an obstacle anywhere along its ray but in the space round the vehicle
   // that is assumed free (or no plan could start, and no sphere leave it): unknown_depth_radii.
@@ -396,8 +400,8 @@ bool DepthPyramidPlanner::cellOf(double x, double y, double z, int& cu, int& cv)
   // Pixel i covers [i - 0.5, i + 0.5): i = floor(u + 0.5), a truncation once it is known >= 0.
   const double u = k.fx_px * x * inv_z + k.cx_px + 0.5, v = k.fy_px * y * inv_z + k.cy_px + 0.5;
   if (!(u >= 0 && u < k.width_px && v >= 0 && v < k.height_px)) return false;
-  cu = static_cast<int>(u) / stride_;
-  cv = static_cast<int>(v) / stride_;
+  cu = cell_of_u_[static_cast<int>(u)];
+  cv = cell_of_v_[static_cast<int>(v)];
   return true;
 }
 

@@ -301,6 +301,7 @@ class DepthPyramidPlanner {
   std::vector<float> hole_row_;  ///< one image row with its stereo holes filled (scratch of prepareFrame)
   int crop_left_cells_ = 0, crop_right_cells_ = 0;  ///< grid columns of a stereo border band (outside the view)
   int stride_ = 1, grid_w_ = 0, grid_h_ = 0;
+  std::vector<int> cell_of_u_, cell_of_v_;  ///< pixel column / row -> grid cell (no division in the hot path)
   double min_depth_m_ = 0;    ///< over the whole image
   double near_field_depth_m_ = 0;  ///< sections below this depth are free of every observed point
   Eigen::Vector3d fov_normals_[4];
