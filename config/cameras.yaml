@@ -19,7 +19,12 @@ renderer:
   ambient: 0.45
   diffuse: 0.6
   leaf_transmittance: 0.1            # a leaf's shaded side takes this share of the sun (green leaves: 0.05-0.15)
-  sky_color: [150, 195, 235]
+  sky_color: [150, 195, 235]          # the sky where sky_model is false
+  # The sky from the CIE standard clear sky round the sun, whitening to the horizon, and below
+  # the horizon the scene's ground beyond the view distance seen through the air (Koschmieder);
+  # colour only (docs/renderer.md, "Sky and distance").
+  sky_model: true
+  sky: {zenith_color: [150, 195, 235], horizon_color: [222, 228, 235], zenith_luminance: 0.6, visibility_m: 20000}
   # The sun's shadow map over everything that casts (all but the ground), drawn once at full
   # detail: 4096 texels over the almond orchard's 50 m are ~1.5 cm, near the sun's own penumbra
   # under a crown. 0: no shadows. Colour only; depth and ids never change (docs/renderer.md, "Light").

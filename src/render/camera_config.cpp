@@ -171,8 +171,12 @@ ConfigSchema camerasSchema() {
   ConfigSchema sun;
   sun.number("latitude_deg", ConfigRange::closed(-90, 90)).required().number("longitude_deg", ConfigRange::closed(-180, 180)).required()
       .string("time").required();
+  ConfigSchema sky;
+  sky.numbers("zenith_color", 3, ConfigRange::closed(0, 255)).numbers("horizon_color", 3, ConfigRange::closed(0, 255))
+      .number("zenith_luminance", ConfigRange::positive()).number("visibility_m", ConfigRange::positive())
+      .number("rayleigh_optical_depth", ConfigRange::nonNegative());
   ConfigSchema renderer;
-  renderer.numbers("sun_direction", 3).map("sun", sun).number("ambient").number("diffuse").number("leaf_transmittance", ConfigRange::closed(0, 1)).numbers("sky_color", 3, ConfigRange::closed(0, 255))
+  renderer.numbers("sun_direction", 3).map("sun", sun).boolean("sky_model").map("sky", sky).number("ambient").number("diffuse").number("leaf_transmittance", ConfigRange::closed(0, 1)).numbers("sky_color", 3, ConfigRange::closed(0, 255))
       .boolean("frustum_culling").boolean("level_of_detail").integer("llvmpipe_threads").number("lod_distance_scale")
       .number("cull_cell_size_m").integer("raster_flush_triangles").integer("shadow_map_size_px", ConfigRange::nonNegative()).boolean("ambient_occlusion")
       .mapList("thinned_lods", thinned);
@@ -232,6 +236,20 @@ RendererConfig loadRendererConfig(const YamlReader& y) {
       }
       p.sky_color = Rgb8{static_cast<std::uint8_t>(sky[0]), static_cast<std::uint8_t>(sky[1]),
                          static_cast<std::uint8_t>(sky[2])};
+    }
+    p.sky_model = r.getBool("sky_model", p.sky_model);
+    if (r.has("sky")) {
+      const YamlReader sky = r.child("sky");
+      auto color = [&sky](const char* key, Rgb8 fallback) {
+        if (!sky.has(key)) return fallback;
+        const std::vector<double> c = sky.getDoubleList(key);
+        return Rgb8{static_cast<std::uint8_t>(c[0]), static_cast<std::uint8_t>(c[1]), static_cast<std::uint8_t>(c[2])};
+      };
+      p.sky.zenith_color = color("zenith_color", p.sky.zenith_color);
+      p.sky.horizon_color = color("horizon_color", p.sky.horizon_color);
+      p.sky.zenith_luminance = static_cast<float>(sky.getDouble("zenith_luminance", p.sky.zenith_luminance));
+      p.sky.visibility_m = static_cast<float>(sky.getDouble("visibility_m", p.sky.visibility_m));
+      p.sky.rayleigh_optical_depth = static_cast<float>(sky.getDouble("rayleigh_optical_depth", p.sky.rayleigh_optical_depth));
     }
     p.frustum_culling = r.getBool("frustum_culling", p.frustum_culling);
     p.level_of_detail = r.getBool("level_of_detail", p.level_of_detail);

@@ -160,6 +160,28 @@ const char* kShadowFragmentShader = R"(#version 330 core
 void main() {}
 )";
 
+// The sky and the ground beyond the view distance (sky_model.h): a dome of unit directions about
+// the camera, rotated with it (w = 0: no translation), coloured per vertex on the CPU, and drawn at
+// the far plane (window depth 0, reversed Z) into the colour image alone, where nothing else is.
+const char* kSkyVertexShader = R"(#version 330 core
+layout(location = 0) in vec3 a_direction;
+layout(location = 1) in vec3 a_color;
+uniform mat4 u_world_to_optical;
+uniform mat4 u_projection;
+out vec3 v_color;
+void main() {
+  vec3 o = (u_world_to_optical * vec4(a_direction, 0.0)).xyz;
+  gl_Position = u_projection * vec4(o, 1.0);
+  gl_Position.z = 0.0;
+  v_color = a_color;
+}
+)";
+const char* kSkyFragmentShader = R"(#version 330 core
+in vec3 v_color;
+layout(location = 0) out vec4 o_color;
+void main() { o_color = vec4(min(v_color, vec3(1.0)), 1.0); }
+)";
+
 GLuint compileShader(GLenum type, const std::string& source) {
   GLuint shader = glCreateShader(type);
   const char* text = source.c_str();
@@ -198,6 +220,8 @@ GLuint linkShaders(const std::string& vertex, const std::string& fragment) {
 }  // namespace
 
 GLuint linkShadowProgram() { return linkShaders(kShadowVertexShader, kShadowFragmentShader); }
+
+GLuint linkSkyProgram() { return linkShaders(kSkyVertexShader, kSkyFragmentShader); }
 
 GLuint linkProgram(bool masked, bool moving, Shadows shadows) {
   const bool shadowed = shadows != Shadows::kNone;

@@ -44,6 +44,9 @@ enum class Shadows { kNone, kPerVertex, kPerFragment };
 GLuint linkProgram(bool masked, bool moving, Shadows shadows);
 /// The depth-only program that draws the shadow map (u_light_clip: world -> clip).
 GLuint linkShadowProgram();
+/// The sky dome's program: a_direction (world, unit), a_color (0..1) per vertex; u_world_to_optical
+/// and u_projection as the main program's; every fragment at window depth 0 (the far plane).
+GLuint linkSkyProgram();
 
 // The projection that maps the optical frame to clip space so that GL's window coordinates equal
 // image coordinates + 0.5 (fragment centres sit on ROS pixel centres) with row 0 at the top.

@@ -107,6 +107,12 @@ std::string RendererParams::validate() const {
     why << "gl version " << gl_major_version << "." << gl_minor_version << " is below the 3.3 the shaders need";
   } else if (!(std::isfinite(lod_distance_scale) && lod_distance_scale > 0.0f)) {
     why << "lod_distance_scale must be > 0";
+  } else if (!(std::isfinite(sky.zenith_luminance) && sky.zenith_luminance > 0.0f)) {
+    why << "sky.zenith_luminance must be > 0";
+  } else if (!(std::isfinite(sky.visibility_m) && sky.visibility_m > 0.0f)) {
+    why << "sky.visibility_m must be > 0";
+  } else if (!(std::isfinite(sky.rayleigh_optical_depth) && sky.rayleigh_optical_depth >= 0.0f)) {
+    why << "sky.rayleigh_optical_depth must be >= 0";
   } else if (!(std::isfinite(cull_cell_size_m) && cull_cell_size_m >= 0.0f)) {
     why << "cull_cell_size_m must be >= 0";
   } else if (llvmpipe_threads < 0) {
@@ -138,6 +144,17 @@ struct OsmesaRenderer::Impl {
   // The sun's shadow map (RendererParams::shadow_map_size_px > 0): drawn from every chunk that
   // casts, at rest and at full detail, on the first RGB render after the geometry changed.
   GLuint shadowed_programs[2] = {0, 0};  // per vertex, per fragment (static scenes only)
+  // The sky dome (RendererParams::sky_model): rings of unit directions, finer near the horizon.
+  // The sky's colours depend on the sun alone and are made once; the ground's below the horizon
+  // on the camera's height, made again when it changes.
+  GLuint sky_program = 0, sky_vao = 0, sky_vbo = 0, sky_ibo = 0;
+  GLsizei sky_index_count = 0;
+  std::vector<Eigen::Vector3f> sky_directions, sky_colors;
+  std::vector<float> sky_vertices;  // per vertex: direction (3), colour (3)
+  bool has_distant_ground = false;
+  Eigen::Vector3f distant_ground_lit = Eigen::Vector3f::Zero();  // 0..1, lit as open ground
+  float distant_ground_z = 0.0f;
+  double sky_height_m = std::numeric_limits<double>::quiet_NaN();  // the ground colours were made for it
   GLuint shadow_program = 0, shadow_fbo = 0, shadow_texture = 0;
   GLuint shadow_samplers[2] = {0, 0};  // bilinear, nearest (both comparing)
   int shadow_size_px = 0;
@@ -596,6 +613,85 @@ struct OsmesaRenderer::Impl {
     return g;
   }
 
+  void buildSkyDome() {
+    static const float kElevationsDeg[] = {-90, -60, -40, -25, -15, -10, -6, -4, -2.5f, -1.5f, -0.8f, -0.3f, 0,
+                                           0.3f, 0.8f, 1.5f, 2.5f, 4, 6, 10, 15, 20, 30, 40, 50, 60, 75, 90};
+    constexpr int kRings = sizeof(kElevationsDeg) / sizeof(kElevationsDeg[0]);
+    constexpr int kAzimuths = 96;  // 3.75 deg
+    const Eigen::Vector3f sun = params.sun_direction.normalized();
+    sky_directions.clear();
+    for (int r = 0; r < kRings; ++r) {
+      const float el = kElevationsDeg[r] * static_cast<float>(M_PI / 180.0);
+      for (int a = 0; a <= kAzimuths; ++a) {
+        const float az = 2.0f * static_cast<float>(M_PI) * a / kAzimuths;
+        sky_directions.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
+      }
+    }
+    sky_colors.resize(sky_directions.size());
+    for (std::size_t i = 0; i < sky_directions.size(); ++i) sky_colors[i] = skyColor(params.sky, sky_directions[i], sun);
+    std::vector<std::uint32_t> indices;
+    for (int r = 0; r + 1 < kRings; ++r)
+      for (int a = 0; a < kAzimuths; ++a) {
+        const std::uint32_t i0 = r * (kAzimuths + 1) + a, i1 = i0 + 1, j0 = i0 + kAzimuths + 1, j1 = j0 + 1;
+        indices.insert(indices.end(), {i0, i1, j1, i0, j1, j0});
+      }
+    sky_index_count = static_cast<GLsizei>(indices.size());
+    sky_vertices.assign(sky_directions.size() * 6, 0.0f);
+    for (std::size_t i = 0; i < sky_directions.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        sky_vertices[6 * i + k] = sky_directions[i][k];
+        sky_vertices[6 * i + 3 + k] = sky_colors[i][k];
+      }
+    sky_program = render_gl::linkSkyProgram();
+    glGenVertexArrays(1, &sky_vao);
+    glGenBuffers(1, &sky_vbo);
+    glGenBuffers(1, &sky_ibo);
+    glBindVertexArray(sky_vao);
+    glBindBuffer(GL_ARRAY_BUFFER, sky_vbo);
+    glBufferData(GL_ARRAY_BUFFER, sky_vertices.size() * sizeof(float), sky_vertices.data(), GL_DYNAMIC_DRAW);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, sky_ibo);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, indices.size() * sizeof(std::uint32_t), indices.data(), GL_STATIC_DRAW);
+    glEnableVertexAttribArray(0);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), nullptr);
+    glEnableVertexAttribArray(1);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 6 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
+    glBindVertexArray(0);
+    checkGl("sky dome");
+  }
+
+  // Draws the dome where nothing else is: at window depth 0 (reversed Z's far plane, the cleared
+  // value) with GL_GEQUAL, into the colour image alone, writing no depth.
+  void drawSkyDome(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, double camera_z,
+                   const GLenum (&buffers)[2]) {
+    if (!sky_program) buildSkyDome();
+    const double height = std::max(0.0, camera_z - distant_ground_z);
+    if (has_distant_ground && !(std::abs(height - sky_height_m) < 1e-3)) {
+      const Eigen::Vector3f sun = params.sun_direction.normalized();
+      for (std::size_t i = 0; i < sky_directions.size(); ++i) {
+        if (!(sky_directions[i].z() < 0.0f)) continue;
+        const Eigen::Vector3f c = distantGroundColor(params.sky, sky_directions[i], sun, distant_ground_lit, height);
+        for (int k = 0; k < 3; ++k) sky_vertices[6 * i + 3 + k] = c[k];
+      }
+      glBindBuffer(GL_ARRAY_BUFFER, sky_vbo);
+      glBufferSubData(GL_ARRAY_BUFFER, 0, sky_vertices.size() * sizeof(float), sky_vertices.data());
+      sky_height_m = height;
+    }
+    glUseProgram(sky_program);
+    glUniformMatrix4fv(glGetUniformLocation(sky_program, "u_world_to_optical"), 1, GL_FALSE, view.data());
+    glUniformMatrix4fv(glGetUniformLocation(sky_program, "u_projection"), 1, GL_FALSE, projection.data());
+    const GLenum colour_only[2] = {GL_COLOR_ATTACHMENT0, GL_NONE};
+    glDrawBuffers(2, colour_only);
+    glDepthMask(GL_FALSE);
+    glDepthFunc(GL_GEQUAL);
+    glBindVertexArray(sky_vao);
+    glDrawElements(GL_TRIANGLES, sky_index_count, GL_UNSIGNED_INT, nullptr);
+    glBindVertexArray(0);
+    glDepthFunc(GL_GREATER);
+    glDepthMask(GL_TRUE);
+    glDrawBuffers(2, buffers);
+    checkGl("sky dome draw");
+  }
+
   ~Impl() {
     if (!context) return;
     OSMesaMakeCurrent(context, dummy_buffer.data(), GL_UNSIGNED_BYTE, 4, 4);
@@ -624,6 +720,10 @@ struct OsmesaRenderer::Impl {
     for (GLuint p : shadowed_programs)
       if (p) glDeleteProgram(p);
     if (shadow_program) glDeleteProgram(shadow_program);
+    if (sky_program) glDeleteProgram(sky_program);
+    if (sky_vao) glDeleteVertexArrays(1, &sky_vao);
+    if (sky_vbo) glDeleteBuffers(1, &sky_vbo);
+    if (sky_ibo) glDeleteBuffers(1, &sky_ibo);
     if (shadow_fbo) glDeleteFramebuffers(1, &shadow_fbo);
     if (shadow_texture) glDeleteTextures(1, &shadow_texture);
     if (shadow_samplers[0]) glDeleteSamplers(2, shadow_samplers);
@@ -671,6 +771,20 @@ OsmesaRenderer::OsmesaRenderer(const RendererParams& params) : impl_(new Impl) {
 }
 
 OsmesaRenderer::~OsmesaRenderer() = default;
+
+void OsmesaRenderer::setDistantGround(const Rgb8& color, float height_m, float sky_view) {
+  if (!std::isfinite(height_m)) throw RenderError("render: setDistantGround: the height must be finite");
+  if (!(sky_view >= 0.0f && sky_view <= 1.0f)) throw RenderError("render: setDistantGround: sky_view must be in [0, 1]");
+  Impl& d = *impl_;
+  // Level ground in the sun: the sky's light (times its sky view with ambient occlusion) and the
+  // beam on a level surface, unshadowed (the "Light" model).
+  const float sky = d.params.ambient * (d.params.ambient_occlusion ? sky_view : 1.0f);
+  const float light = sky + d.params.diffuse * std::max(0.0f, d.params.sun_direction.normalized().z());
+  d.distant_ground_lit = Eigen::Vector3f(color.r, color.g, color.b) / 255.0f * light;
+  d.distant_ground_z = height_m;
+  d.has_distant_ground = true;
+  d.sky_height_m = std::numeric_limits<double>::quiet_NaN();  // the ground's colours are stale
+}
 
 std::size_t OsmesaRenderer::addChunk(const Eigen::AlignedBox3f& bounds, const std::vector<TriangleMesh>& lods,
                                      const std::vector<float>& lod_max_distance_m) {
@@ -1047,6 +1161,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
     }
   }
   glBindVertexArray(0);
+  if (request.rgb && d.params.sky_model) d.drawSkyDome(view, projection, camera_w.z(), buffers);
   checkGl("draw");
   frame.stats.draw_s = clear_s + seconds_since(t);
   frame.stats.draw_cpu_s = threadCpuSeconds() - draw_cpu_start;

@@ -60,6 +60,19 @@ std::size_t uploadScene(const Scene& scene, OsmesaRenderer* renderer, std::share
   }
   std::size_t triangles = 0;
   for (const SceneChunk& chunk : scene.chunks()) {
+    // The ground goes on beyond the view distance, in the sky model's lower half, in the scene's
+    // ground colour at its height, seeing the sky its open part sees on average (the mean over a
+    // 1 m grid of the ground: rows of plants farther on shade it as these do).
+    if (chunk.kind == PartType::kGround && !chunk.lods.empty() && !chunk.lods[0].colors.empty()) {
+      float sky_view = 1.0f;
+      if (occlusion) {
+        const TriangleMesh grid = groundGrid(chunk.lods[0], kGroundCellM);
+        double sum = 0;
+        for (const Eigen::Vector3f& v : grid.vertices_m) sum += sky->at(v);
+        if (!grid.vertices_m.empty()) sky_view = static_cast<float>(sum / grid.vertices_m.size());
+      }
+      renderer->setDistantGround(chunk.lods[0].colors[0], chunk.bounds.max().z(), std::clamp(sky_view, 0.0f, 1.0f));
+    }
     const bool flat_ground = occlusion && chunk.kind == PartType::kGround && chunk.lods.size() == 1 &&
                              chunk.lods[0].triangleCount() <= 2 && chunk.lods[0].triangleCount() > 0;
     if (flat_ground) {

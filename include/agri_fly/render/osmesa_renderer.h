@@ -15,6 +15,7 @@
 #include "agri_fly/common/part.h"
 #include "agri_fly/common/triangle_mesh.h"
 #include "agri_fly/render/camera_model.h"
+#include "agri_fly/render/sky_model.h"
 
 namespace agri_fly {
 
@@ -55,6 +56,12 @@ struct RendererParams {
   /// it sees through the plants (setSkyView, e.g. the scene's SkyViewField, baked at upload).
   /// False: the whole sky everywhere (docs/renderer.md, "Light").
   bool ambient_occlusion = false;
+  /// The sky (where nothing is drawn) from the CIE clear sky round the sun, whitening towards the
+  /// horizon, and below the horizon the ground beyond the view distance seen through the air
+  /// (setDistantGround); false: sky_color everywhere. Colour only (docs/renderer.md, "Sky and
+  /// distance").
+  bool sky_model = false;
+  SkyModelParams sky;
   bool frustum_culling = true;      ///< skip chunks outside the view frustum (its far plane is at view_distance_m along the axis)
   bool level_of_detail = true;      ///< false: always draw lods[0]
   /// Meshes are split at upload into cubic cells of this side [m], each culled and given its level
@@ -177,6 +184,10 @@ class OsmesaRenderer {
   /// after this call when RendererParams::ambient_occlusion is set (its sky light times that);
   /// none set: 1 everywhere.
   void setSkyView(std::function<float(const Eigen::Vector3f&)> sky_view_at);
+  /// The ground plane beyond the view distance, for the sky model's lower half: its colour, its
+  /// height [m] (world z) and the share of the sky it sees (its sky light's factor under ambient
+  /// occlusion, [0, 1]); it takes the sun unshadowed. Not set: the horizon's sky down there.
+  void setDistantGround(const Rgb8& color, float height_m, float sky_view = 1.0f);
   /// Type of every part id (index = id; ids not listed draw as PartType::kStructure for masks).
   /// Call before addChunk so that thinned LODs can find the leaves.
   void setPartTypes(const std::vector<PartType>& type_by_part_id);

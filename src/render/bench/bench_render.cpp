@@ -8,6 +8,7 @@
 //        [--census]            (triangles per scene LOD and part type)
 //        [--dump-rgb PREFIX]   (front RGB frames along the corridor as PREFIX<i>.png, then exit)
 //        [--shadow-map PX]     (the sun's shadow map size, overriding the config; 0: no shadows)
+//        [--ambient-occlusion 0|1], [--sky-model 0|1]  (override the config's)
 //        [--wind SPEED]        (the canopy sways in a wind of SPEED m/s at the canopy top, across
 //                               the rows, 30 % turbulence: the vertex shader's rig, per-frame motion)
 //        [--effects PRESET]    (only the front camera's depth, then PRESET's sensor effects on each frame;
@@ -296,6 +297,7 @@ int main(int argc, char** argv) {
   std::string dump_rgb;        // --dump-rgb: write front RGB frames and exit
   int shadow_map_px = -1;      // --shadow-map: overrides the config's shadow_map_size_px
   int ambient_occlusion = -1;  // --ambient-occlusion 0|1: overrides the config's ambient_occlusion
+  int sky_model = -1;          // --sky-model 0|1: overrides the config's sky_model
   double wind_speed_mps = 0.0;  // --wind: the canopy sways (front camera figure)
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--scene") && i + 1 < argc) {
@@ -323,13 +325,15 @@ int main(int argc, char** argv) {
       shadow_map_px = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--ambient-occlusion") && i + 1 < argc) {
       ambient_occlusion = std::atoi(argv[++i]) != 0;
+    } else if (!std::strcmp(argv[i], "--sky-model") && i + 1 < argc) {
+      sky_model = std::atoi(argv[++i]) != 0;
     } else if (!std::strcmp(argv[i], "--wind") && i + 1 < argc) {
       wind_speed_mps = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--effects") && i + 1 < argc) {
       effects_preset = argv[++i];
       front_only = true;
     } else {
-      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE] [--front-only] [--dataset-only] [--census] [--wind SPEED] [--effects PRESET] [--dump-rgb PREFIX] [--shadow-map PX] [--ambient-occlusion 0|1]\n", argv[0]);
+      std::fprintf(stderr, "usage: %s [--scene NAME|PATH] [--frames N] [--synthetic] [--no-instance] [--config cameras.yaml] [--dump-depth FILE] [--front-only] [--dataset-only] [--census] [--wind SPEED] [--effects PRESET] [--dump-rgb PREFIX] [--shadow-map PX] [--ambient-occlusion 0|1] [--sky-model 0|1]\n", argv[0]);
       return 2;
     }
   }
@@ -343,6 +347,7 @@ int main(int argc, char** argv) {
   }
   if (shadow_map_px >= 0) cfg.renderer.shadow_map_size_px = shadow_map_px;
   if (ambient_occlusion >= 0) cfg.renderer.ambient_occlusion = ambient_occlusion != 0;
+  if (sky_model >= 0) cfg.renderer.sky_model = sky_model != 0;
   if (const std::string why = cfg.renderer.validate(); !why.empty()) {
     std::fprintf(stderr, "bench_render: --shadow-map: %s\n", why.c_str());
     return 2;

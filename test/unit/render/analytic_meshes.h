@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "agri_fly/common/triangle_mesh.h"
+#include "agri_fly/render/camera_model.h"
 
 namespace agri_fly {
 namespace test {
@@ -116,6 +117,16 @@ inline BruteHit bruteRaycast(const TriangleMesh& m, const Eigen::Vector3d& origi
 }
 
 /// Camera pose looking from `eye` toward `target` with world +z up (optical: z forward, y down).
+// A camera of w x h pixels and a horizontal field of view [deg], principal point at the centre.
+inline PinholeCameraParams pinholeCamera(int w, int h, double hfov_deg, const char* name = "test") {
+  PinholeCameraParams c;
+  c.name = name;
+  c.width_px = w;
+  c.height_px = h;
+  c.setHorizontalFov(hfov_deg);
+  return c;
+}
+
 inline Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target) {
   const Eigen::Vector3d z = (target - eye).normalized();
   Eigen::Vector3d x = z.cross(Eigen::Vector3d::UnitZ());

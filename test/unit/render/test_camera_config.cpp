@@ -152,6 +152,22 @@ TEST(CameraConfig, SunOfAPlaceAndATime) {
             std::string::npos);
 }
 
+TEST(CameraConfig, SkyModelKeys) {
+  const RendererConfig cfg = loadRendererConfig(YamlReader::fromString(
+      std::string(kMinimal) + "renderer: {sky_model: true, sky: {visibility_m: 5000, horizon_color: [1, 2, 3]}}\n", "cams.yaml"));
+  EXPECT_TRUE(cfg.renderer.sky_model);
+  EXPECT_EQ(cfg.renderer.sky.visibility_m, 5000.0f);
+  EXPECT_EQ(cfg.renderer.sky.horizon_color.b, 3);
+  EXPECT_EQ(cfg.renderer.sky.zenith_luminance, SkyModelParams().zenith_luminance);
+  EXPECT_FALSE(loadRendererConfig(YamlReader::fromString(kMinimal, "cams.yaml")).renderer.sky_model);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "renderer: {sky: {visibility_m: 0}}\n").find("cams.yaml: renderer.sky.visibility_m"),
+            std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "renderer: {sky: {zenith_color: [1, 2]}}\n").find("renderer.sky.zenith_color"),
+            std::string::npos);
+  EXPECT_NE(errorOf(std::string(kMinimal) + "renderer: {sky: {horizon_colour: [1, 2, 3]}}\n").find("renderer.sky"),
+            std::string::npos);
+}
+
 TEST(CameraConfig, DatasetAnnotatesFruitAndTrunksUnlessToldOtherwise) {
   const auto load = [](const std::string& yaml) { return loadRendererConfig(YamlReader::fromString(yaml, "cams.yaml")); };
   EXPECT_EQ(load(kMinimal).dataset_annotate, (std::vector<std::string>{"fruit", "trunk"}));

@@ -15,14 +15,7 @@ namespace {
 
 using test::lookAt;
 
-PinholeCameraParams camera(int w = 320, int h = 240, double hfov_deg = 87.0) {
-  PinholeCameraParams c;
-  c.name = "test";
-  c.width_px = w;
-  c.height_px = h;
-  EXPECT_TRUE(c.setHorizontalFov(hfov_deg));
-  return c;
-}
+PinholeCameraParams camera(int w = 320, int h = 240, double hfov_deg = 87.0) { return test::pinholeCamera(w, h, hfov_deg); }
 
 // Optical-axis depth of the ray through pixel (u, v) hitting the plane z = height (world).
 double analyticPlaneDepth(const PinholeCameraParams& c, const Eigen::Isometry3d& pose, double u, double v,
