@@ -76,6 +76,9 @@ cameras:
     # depth; d455: the RealSense D455 model (docs/sensors.md). The missions take depth_preset:=d455.
     effects:
       preset: ground_truth
+    # The colour's exposure steers each frame towards a mean luma of target_luminance, as a camera's
+    # auto-exposure does (docs/renderer.md, "Exposure"); {mode: fixed, ev: 0} keeps one for a dataset.
+    exposure: {mode: auto, target_luminance: 0.35, adaptation_rate: 0.25, min_ev: -3, max_ev: 3}
 
   # Data-collection cameras yawed +-90 deg (the paper saves side images every 0.3 s).
   - name: left
@@ -92,6 +95,7 @@ cameras:
     depth: true
     instance: true
     dataset: true                    # full_detail defaults to true for dataset cameras
+    exposure: {mode: auto}
 
   - name: right
     rate_hz: 3.3333333333
@@ -107,6 +111,7 @@ cameras:
     depth: true
     instance: true
     dataset: true
+    exposure: {mode: auto}
 
   # Chase camera for videos: behind and above, pitched down 15 deg; colour only.
   - name: chase
@@ -122,3 +127,4 @@ cameras:
     rgb: true
     depth: false
     instance: false
+    exposure: {mode: auto}

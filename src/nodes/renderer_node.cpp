@@ -201,6 +201,7 @@ class RendererNode {
       if (c.depth) t.depth = it_.advertiseCamera(name + "/depth/image", queue);
       if (c.instance) t.instance = it_.advertise(name + "/instance", queue);
       topics_.push_back(t);
+      exposure_.emplace_back(c.exposure);
       rates_.push_back(c.rate_hz);
       ROS_INFO("renderer: camera '%s' %dx%d, %.1f deg HFOV, %.3f Hz, frame %s%s", name.c_str(), c.intrinsics.width_px,
                c.intrinsics.height_px, c.intrinsics.horizontalFovDeg(), c.rate_hz, c.opticalFrame().c_str(),
@@ -300,6 +301,7 @@ class RendererNode {
       request.depth = (c.depth && t.depth.getNumSubscribers() > 0) || dataset_frame;
       request.instance = (c.instance && t.instance.getNumSubscribers() > 0) || dataset_frame;
       request.full_detail = c.full_detail;
+      request.exposure = exposure_[index].gain();
       if (!request.rgb && !request.depth && !request.instance) continue;  // nobody takes this camera now
       shots.push_back({index, capture, request, world_T_base * c.baseToOptical()});
     }
@@ -319,6 +321,8 @@ class RendererNode {
       RenderedFrame frame;
       try {
         frame = renderer_.render(c.intrinsics, world_T_optical, request);
+        // The camera's loop meters what it drew (before the sensor's noise) for its next frame.
+        if (request.rgb) exposure_[index].update(frame.rgb, frame.width_px, frame.height_px);
         applySensorEffects(c.effects, c.intrinsics, frameNoiseSeed(s_.config.seed, s_.config_index[index], due.tick), &frame);
       } catch (const std::exception& e) {
         ROS_FATAL("renderer: camera '%s' at %.3f s: %s", c.intrinsics.name.c_str(), stamp.toSec(), e.what());
@@ -510,6 +514,7 @@ class RendererNode {
   OsmesaRenderer renderer_;
   image_transport::ImageTransport it_;
   std::vector<CameraTopics> topics_;
+  std::vector<AutoExposure> exposure_;  ///< per camera: the exposure its next colour frame takes
   std::vector<double> rates_;
   std::unique_ptr<DatasetWriter> dataset_;
   bool dataset_closed_ = false;

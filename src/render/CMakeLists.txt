@@ -6,7 +6,7 @@ pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 agri_fly_add_module(render
-  SOURCES camera_model.cpp osmesa_renderer.cpp gl_program.cpp shadow_frame.cpp lod_builders.cpp culling.cpp sky_model.cpp sensor_effects.cpp visibility.cpp dataset_writer.cpp camera_config.cpp
+  SOURCES camera_model.cpp osmesa_renderer.cpp gl_program.cpp shadow_frame.cpp lod_builders.cpp culling.cpp sky_model.cpp auto_exposure.cpp sensor_effects.cpp visibility.cpp dataset_writer.cpp camera_config.cpp
           frame_schedule.cpp capture_policy.cpp
   DEPS agri_fly_common PkgConfig::OSMESA opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_include_directories(agri_fly_render PRIVATE ${OpenCV_INCLUDE_DIRS})
@@ -24,6 +24,7 @@ agri_fly_add_gtest(test_render
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_moving_parts.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_sun_shadows.cpp
           ${PROJECT_SOURCE_DIR}/test/unit/render/test_sky_model.cpp
+          ${PROJECT_SOURCE_DIR}/test/unit/render/test_auto_exposure.cpp
   DEPS agri_fly_render)
 
 # The planner's reading of the D455 model's holes against the depth behind them.

@@ -26,6 +26,8 @@ std::string CameraConfig::validate() const {
   if (!rgb && !depth && !instance) return "camera produces no output (rgb, depth and instance all false)";
   why = effects.validate();
   if (!why.empty()) return "effects: " + why;
+  why = exposure.validate();
+  if (!why.empty()) return "exposure: " + why;
   return "";
 }
 
@@ -135,6 +137,19 @@ CameraConfig loadCamera(const YamlReader& y, const std::map<std::string, SensorE
   c.dataset = y.getBool("dataset", c.dataset);
   c.full_detail = y.getBool("full_detail", c.dataset);
   if (y.has("effects")) c.effects = loadEffects(y.child("effects"), presets, &c.effects_preset);
+  if (y.has("exposure")) {
+    const YamlReader e = y.child("exposure");
+    const std::string mode = e.getString("mode", "fixed");
+    if (mode != "fixed" && mode != "auto") e.fail("mode", "must be fixed or auto (got '" + mode + "')");
+    ExposureParams& x = c.exposure;
+    x.automatic = mode == "auto";
+    x.ev = e.getDouble("ev", x.ev);
+    x.target_luminance = e.getDouble("target_luminance", x.target_luminance);
+    x.adaptation_rate = e.getDouble("adaptation_rate", x.adaptation_rate);
+    x.min_ev = e.getDouble("min_ev", x.min_ev);
+    x.max_ev = e.getDouble("max_ev", x.max_ev);
+    throwIfInvalid(x.validate(), y.file(), e.prefix());
+  }
   throwIfInvalid(c.validate(), y.file(), y.prefix());
   return c;
 }
@@ -158,13 +173,15 @@ ConfigSchema camerasSchema() {
   effects.string("preset");
   ConfigSchema presets;  // names are data; each is checked against effectsPresetSchema by the loader
   presets.openKeys();
+  ConfigSchema exposure;
+  exposure.string("mode").number("ev").number("target_luminance").number("adaptation_rate").number("min_ev").number("max_ev");
   ConfigSchema camera;
   camera.string("name").required().number("rate_hz", ConfigRange::positive()).required()
       .integer("width_px", ConfigRange::positive()).required().integer("height_px", ConfigRange::positive()).required()
       .number("hfov_deg").number("fx_px").number("fy_px").number("cx_px").number("cy_px").number("near_m")
       .number("far_m").number("clip_near_m").number("view_distance_m").numbers("position_m", 3)
       .numbers("rpy_deg", 3).numbers("rpy_rad", 3).string("frame_id").boolean("rgb").boolean("depth")
-      .boolean("instance").boolean("dataset").boolean("full_detail").map("effects", effects);
+      .boolean("instance").boolean("dataset").boolean("full_detail").map("effects", effects).map("exposure", exposure);
   ConfigSchema thinned;
   thinned.number("from_distance_m").required().number("leaf_keep_fraction", {0.0, 1.0, true, false}).required()
       .boolean("octahedral_fruit");

@@ -31,6 +31,7 @@ uniform vec3 u_camera_w;
 uniform float u_ambient;
 uniform float u_diffuse;
 uniform float u_leaf_transmittance;
+uniform float u_exposure;      // the camera's exposure: a gain on the light before the 8-bit clamp
 #ifdef MOVING
 uniform int u_rig_count;
 uniform int u_has_flutter;
@@ -89,7 +90,8 @@ void main() {
   float sky = u_ambient * (alpha_byte - 128.0 * leaf) / 127.0;
   float facing_sun = dot(n, u_sun_w);
   float direct = u_diffuse * (facing_sun >= 0.0 ? facing_sun : -facing_sun * leaf * u_leaf_transmittance);
-  float light = sky + direct;
+  float light = (sky + direct) * u_exposure;
+  direct *= u_exposure;
 #ifdef SHADOWS
   // Looked up a little off the surface towards the sun (the normal offset), so that a surface
   // does not shadow itself at the map's resolution.
@@ -103,7 +105,7 @@ void main() {
   // Small triangles (leaves, twigs, fruit: a few centimetres) take the sun at their vertices,
   // unfiltered: a vertex is a point, and one comparison costs a quarter of a bilinear one.
   float sun = textureLod(u_shadow_map_nearest, vec3(shadow.xy, min(shadow.z, 1.0)), 0.0);
-  v_color = min(a_color.rgb * (sky + direct * sun), vec3(1.0));
+  v_color = min(a_color.rgb * (sky * u_exposure + direct * sun), vec3(1.0));
 #else
   v_color = min(a_color.rgb * light, vec3(1.0));
 #endif
@@ -168,12 +170,13 @@ layout(location = 0) in vec3 a_direction;
 layout(location = 1) in vec3 a_color;
 uniform mat4 u_world_to_optical;
 uniform mat4 u_projection;
+uniform float u_exposure;
 out vec3 v_color;
 void main() {
   vec3 o = (u_world_to_optical * vec4(a_direction, 0.0)).xyz;
   gl_Position = u_projection * vec4(o, 1.0);
   gl_Position.z = 0.0;
-  v_color = a_color;
+  v_color = a_color * u_exposure;
 }
 )";
 const char* kSkyFragmentShader = R"(#version 330 core

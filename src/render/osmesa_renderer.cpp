@@ -661,7 +661,7 @@ struct OsmesaRenderer::Impl {
 
   // Draws the dome where nothing else is: at window depth 0 (reversed Z's far plane, the cleared
   // value) with GL_GEQUAL, into the colour image alone, writing no depth.
-  void drawSkyDome(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, double camera_z,
+  void drawSkyDome(const Eigen::Matrix4f& view, const Eigen::Matrix4f& projection, double camera_z, float exposure,
                    const GLenum (&buffers)[2]) {
     if (!sky_program) buildSkyDome();
     const double height = std::max(0.0, camera_z - distant_ground_z);
@@ -679,6 +679,7 @@ struct OsmesaRenderer::Impl {
     glUseProgram(sky_program);
     glUniformMatrix4fv(glGetUniformLocation(sky_program, "u_world_to_optical"), 1, GL_FALSE, view.data());
     glUniformMatrix4fv(glGetUniformLocation(sky_program, "u_projection"), 1, GL_FALSE, projection.data());
+    glUniform1f(glGetUniformLocation(sky_program, "u_exposure"), exposure);
     const GLenum colour_only[2] = {GL_COLOR_ATTACHMENT0, GL_NONE};
     glDrawBuffers(2, colour_only);
     glDepthMask(GL_FALSE);
@@ -956,6 +957,8 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   const std::string why = camera.validate();
   if (!why.empty()) throw RenderError("render: camera '" + camera.name + "': " + why);
   if (!world_T_optical.matrix().allFinite()) throw RenderError("render: camera '" + camera.name + "': pose is not finite");
+  if (!(std::isfinite(request.exposure) && request.exposure > 0.0f))
+    throw RenderError("render: camera '" + camera.name + "': exposure must be finite and > 0");
   Impl& d = *impl_;
   using Clock = std::chrono::steady_clock;
   auto seconds_since = [](Clock::time_point& t) {
@@ -992,7 +995,10 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   glDepthFunc(GL_GREATER);  // reversed Z
   glDisable(GL_CULL_FACE);  // leaves are single-sided quads seen from both sides
   glDisable(GL_BLEND);
-  const float sky[4] = {d.params.sky_color.r / 255.0f, d.params.sky_color.g / 255.0f, d.params.sky_color.b / 255.0f, 1.0f};
+  // The one-colour sky takes the exposure as everything else does (the 8-bit clamp included).
+  const float e = request.exposure;
+  const float sky[4] = {std::min(1.0f, d.params.sky_color.r / 255.0f * e), std::min(1.0f, d.params.sky_color.g / 255.0f * e),
+                        std::min(1.0f, d.params.sky_color.b / 255.0f * e), 1.0f};
   const GLuint no_part[4] = {kNoPart, 0, 0, 0};
   const float far_depth = 0.0f;  // reversed Z
   if (request.rgb) glClearBufferfv(GL_COLOR, 0, sky);
@@ -1017,6 +1023,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
     glUniform1f(glGetUniformLocation(program, "u_ambient"), d.params.ambient);
     glUniform1f(glGetUniformLocation(program, "u_diffuse"), d.params.diffuse);
     glUniform1f(glGetUniformLocation(program, "u_leaf_transmittance"), d.params.leaf_transmittance);
+    glUniform1f(glGetUniformLocation(program, "u_exposure"), request.exposure);
     if (d.moving) {
       glUniform1i(glGetUniformLocation(program, "u_rig_count"), d.rig_count);
       glUniform1i(glGetUniformLocation(program, "u_has_flutter"), d.has_flutter ? 1 : 0);
@@ -1161,7 +1168,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
     }
   }
   glBindVertexArray(0);
-  if (request.rgb && d.params.sky_model) d.drawSkyDome(view, projection, camera_w.z(), buffers);
+  if (request.rgb && d.params.sky_model) d.drawSkyDome(view, projection, camera_w.z(), request.exposure, buffers);
   checkGl("draw");
   frame.stats.draw_s = clear_s + seconds_since(t);
   frame.stats.draw_cpu_s = threadCpuSeconds() - draw_cpu_start;

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "agri_fly/render/auto_exposure.h"
 #include "agri_fly/render/camera_model.h"
 #include "agri_fly/render/osmesa_renderer.h"
 #include "agri_fly/render/sensor_effects.h"
@@ -30,6 +31,7 @@ struct CameraConfig {
   bool full_detail = false;
   SensorEffectsParams effects;
   std::string effects_preset;            ///< the effects preset the effects start from ("" = none)
+  ExposureParams exposure;               ///< `exposure:` fixed (default, 0 EV) or automatic
 
   /// base_T_optical.
   Eigen::Isometry3d baseToOptical() const { return mountToOptical(position_m, rpy_rad); }

@@ -92,6 +92,10 @@ struct RenderRequest {
   std::uint32_t part_type_mask = 0xFFFFFFFFu;
   /// Draw lods[0] of every chunk (no LOD, no thinning): ground-truth labels and visibility.
   bool full_detail = false;
+  /// The camera's exposure: a gain on all light (sun, sky and the sky model) before the colour is
+  /// clamped to 8 bits, > 0 (1: the lighting model's own scale; AutoExposure sets it per frame).
+  /// Colour only.
+  float exposure = 1.0f;
   static std::uint32_t maskOf(PartType type) { return 1u << static_cast<unsigned>(type); }
 };
 
