@@ -143,11 +143,12 @@ CameraConfig loadCamera(const YamlReader& y, const std::map<std::string, SensorE
     if (mode != "fixed" && mode != "auto") e.fail("mode", "must be fixed or auto (got '" + mode + "')");
     ExposureParams& x = c.exposure;
     x.automatic = mode == "auto";
-    x.ev = e.getDouble("ev", x.ev);
-    x.target_luminance = e.getDouble("target_luminance", x.target_luminance);
-    x.adaptation_rate = e.getDouble("adaptation_rate", x.adaptation_rate);
-    x.min_ev = e.getDouble("min_ev", x.min_ev);
-    x.max_ev = e.getDouble("max_ev", x.max_ev);
+    const std::pair<const char*, double*> fields[] = {{"ev", &x.ev},
+                                                      {"target_luminance", &x.target_luminance},
+                                                      {"adaptation_rate", &x.adaptation_rate},
+                                                      {"min_ev", &x.min_ev},
+                                                      {"max_ev", &x.max_ev}};
+    for (const auto& [key, field] : fields) *field = e.getDouble(key, *field);
     throwIfInvalid(x.validate(), y.file(), e.prefix());
   }
   throwIfInvalid(c.validate(), y.file(), y.prefix());
