@@ -5,7 +5,8 @@
 //   services scene/get_parts (agri_fly/GetSceneParts) and scene/export (agri_fly/ExportScene).
 //   In a wind the plants sway: scene/parts stays the rest pose (stamp 0), scene/moving_parts
 //   (agri_fly/PlantParts, stamped) gives the parts of moving_parts.types where they are at sim
-//   time t, and scene/get_parts answers for the request's stamp (docs/sway.md).
+//   time t, scene/moving_markers (visualization_msgs/MarkerArray) draws them there, and
+//   scene/get_parts answers for the request's stamp (docs/sway.md).
 // Params (private): scene (name or path), models_dir, scenes_dir, seed (>= 0 overrides the
 // file's), config (YAML, see config/scene_manager.yaml); the run's air as the simulator has it:
 // sim_config (its `seed`, `wind:`, `sway:`), run_seed, wind_speed_mps, wind_direction_deg.
@@ -31,6 +32,7 @@
 #include "agri_fly/scene/scene_manager_config.h"
 #include "agri_fly/scene/scene_params.h"
 #include "agri_fly/sway/scene_in_wind.h"
+#include "agri_fly/visualization/part_markers.h"
 #include "agri_fly/visualization/scene_markers.h"
 #include "marker_msgs.h"
 #include "ros_conversions.h"
@@ -134,18 +136,29 @@ class SceneManager {
       if (wanted && canopy_->sway().maxDisplacementM(p.id) > 0.0f) moving_ids_.push_back(p.id);
     }
     moving_pub_ = nh.advertise<agri_fly::PlantParts>("scene/moving_parts", 10);
+    moving_markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("scene/moving_markers", 2);
     const double period_s = 1.0 / params_.moving_parts_rate_hz;
     moving_timer_ = nh.createTimer(ros::Duration(period_s), [this, period_s](const ros::TimerEvent& e) {
-      if (moving_pub_.getNumSubscribers() == 0) return;
+      const bool parts = moving_pub_.getNumSubscribers() > 0, markers = moving_markers_pub_.getNumSubscribers() > 0;
+      if (!parts && !markers) return;
       // On the rate's grid of sim time, whatever the timer's jitter.
       const ros::Time stamp = ros::Time(std::round(e.current_real.toSec() / period_s) * period_s);
-      agri_fly::PlantParts m;
-      m.header.frame_id = params_.frame_id;
-      m.header.stamp = stamp;
-      m.species = "moving";
-      m.ids.reserve(moving_ids_.size());
-      for (PartId id : moving_ids_) appendPart(canopy_->partAt(id, stamp.toSec()), &m);
-      moving_pub_.publish(m);
+      std::vector<Part> moved;
+      moved.reserve(moving_ids_.size());
+      for (PartId id : moving_ids_) moved.push_back(canopy_->partAt(id, stamp.toSec()));
+      std_msgs::Header h;
+      h.frame_id = params_.frame_id;
+      h.stamp = stamp;
+      if (parts) {
+        agri_fly::PlantParts m;
+        m.header = h;
+        m.species = "moving";
+        m.ids.reserve(moved.size());
+        for (const Part& p : moved) appendPart(p, &m);
+        moving_pub_.publish(m);
+      }
+      // The same parts at the same instant, for rviz (rviz/mission.rviz shows them in a wind).
+      if (markers) moving_markers_pub_.publish(rc::toMarkerArray(partMarkers(moved), h));
     });
     ROS_INFO("scene_manager: the canopy sways in a %.1f m/s wind; scene/moving_parts: %zu parts at %.1f Hz",
              canopy_->wind().speed_mps, moving_ids_.size(), params_.moving_parts_rate_hz);
@@ -260,7 +273,7 @@ class SceneManager {
   Scene scene_;
   std::unique_ptr<SceneInWind> canopy_;  // null in still air
   std::vector<PartId> moving_ids_;       // published on scene/moving_parts
-  ros::Publisher moving_pub_;
+  ros::Publisher moving_pub_, moving_markers_pub_;
   ros::Timer moving_timer_;
   std::vector<agri_fly::PlantParts> part_messages_;
   ros::Publisher plants_pub_, parts_pub_, markers_pub_;

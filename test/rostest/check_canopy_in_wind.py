@@ -4,7 +4,7 @@ air, agree on where every fruit is at a stamp. A camera hovers in front of a cro
 instants of a gust the fruit centres the scene manager gives (scene/get_parts at the image's
 stamp) are projected into the renderer's instance image of that stamp: where a fruit shows, it is
 the fruit projected there. The fruit also really moved: their rest-pose centres find them far less
-often."""
+often. scene/moving_markers draws the moving parts where scene/moving_parts has them."""
 import array
 import math
 import time
@@ -16,6 +16,7 @@ from agri_fly.msg import PlantParts
 from agri_fly.srv import GetSceneParts, GetScenePartsRequest
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import Image
+from visualization_msgs.msg import MarkerArray
 
 FRUIT = 4  # agri_fly PartType::kFruit
 INSTANTS_S = [0.1, 0.9, 1.5, 2.2]  # before and in the gust (gusty_air.yaml: from 0.4 s for 2 s)
@@ -132,6 +133,27 @@ class CanopyInWind(unittest.TestCase):
         self.assertEqual(set(streamed), set(fruit))
         for pid, (_, p) in streamed.items():
             self.assertEqual(p, again[pid][1])
+
+        # scene/moving_markers: each fruit an octahedron (8 triangles) round the centre
+        # scene/get_parts gives at the markers' stamp, in the parts' order.
+        arrays = []
+        sub = rospy.Subscriber("scene/moving_markers", MarkerArray, arrays.append, queue_size=5)
+        end = time.time() + 30
+        while not arrays and time.time() < end:
+            time.sleep(0.1)
+        sub.unregister()
+        self.assertTrue(arrays, "no scene/moving_markers")
+        faces = [mk for mk in arrays[0].markers if mk.ns == "moving_parts" and mk.id == 0]
+        self.assertEqual(len(faces), 1)
+        faces = faces[0]
+        at = parts_of(get_parts(GetScenePartsRequest(type="fruit", stamp=faces.header.stamp)).parts)
+        ordered = sorted(at)  # the moving parts go in id order
+        self.assertEqual(len(faces.points), 24 * len(ordered))
+        for k, pid in enumerate(ordered):
+            pts = faces.points[24 * k:24 * (k + 1)]
+            centre = [sum(getattr(q, a) for q in pts) / 24.0 for a in "xyz"]
+            for a in range(3):
+                self.assertAlmostEqual(centre[a], at[pid][1][a], delta=1e-4)
 
 
 if __name__ == "__main__":

@@ -2,11 +2,14 @@
 // scene's meshes counted directly.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <tuple>
 
 #include "../scene/scene_test_support.h"
+#include "agri_fly/visualization/part_markers.h"
 #include "agri_fly/visualization/planner_markers.h"
 #include "agri_fly/visualization/scene_markers.h"
 
@@ -191,6 +194,63 @@ TEST(SceneMarkers, PartTypesHaveDistinctColours) {
     colours.insert({c.r, c.g, c.b});
   }
   EXPECT_EQ(colours.size(), static_cast<std::size_t>(kPartTypeCount));
+}
+
+}  // namespace
+}  // namespace agri_fly
+
+namespace agri_fly {
+namespace {
+
+// Parts at poses of their own: each marker's points lie where the part's pose and size put them.
+TEST(PartMarkers, FruitOctahedraBladeRectanglesAndStemSegmentsAtThePartsPoses) {
+  const Eigen::Quaternionf turn(Eigen::AngleAxisf(0.7f, Eigen::Vector3f(1, 2, 3).normalized()));
+  Part fruit;
+  fruit.type = PartType::kFruit;
+  fruit.position_m = {1, 2, 3};
+  fruit.orientation = turn;
+  fruit.size_m = {0.04f, 0.04f, 0.06f};
+  Part leaf;
+  leaf.type = PartType::kLeaf;
+  leaf.position_m = {-1, 0, 2};
+  leaf.orientation = turn;
+  leaf.size_m = {0.02f, 0.08f, 0.0f};
+  Part branch;
+  branch.type = PartType::kBranch;
+  branch.position_m = {0, 0, 1};
+  branch.orientation = turn;
+  branch.size_m = {0.02f, 0.02f, 0.5f};
+  const std::vector<MarkerGeometry> m = partMarkers({fruit, leaf, branch});
+  ASSERT_EQ(m.size(), 2u);
+  const MarkerGeometry &faces = m[0], &lines = m[1];
+  EXPECT_EQ(faces.shape, MarkerShape::kTriangleList);
+  EXPECT_EQ(lines.shape, MarkerShape::kLineList);
+  ASSERT_EQ(faces.points.size(), 8u * 3 + 6);
+  ASSERT_EQ(lines.points.size(), 2u);
+  const Eigen::Matrix3d R = turn.cast<double>().toRotationMatrix();
+  // The octahedron's corners are the fruit's centre plus or minus its half extents along its axes.
+  for (int i = 0; i < 24; ++i) {
+    const Eigen::Vector3d local = R.transpose() * (faces.points[i] - fruit.position_m.cast<double>());
+    const Eigen::Vector3d half = 0.5 * fruit.size_m.cast<double>();
+    EXPECT_NEAR(local.cwiseAbs().cwiseQuotient(half).sum(), 1.0, 1e-6);  // one axis at +-1, the others 0
+    EXPECT_EQ(faces.colors[i].r, partTypeColor(PartType::kFruit).r);
+  }
+  // The blade spans its width across and its length along from the attachment point.
+  double along_max = 0;
+  for (int i = 24; i < 30; ++i) {
+    const Eigen::Vector3d local = R.transpose() * (faces.points[i] - leaf.position_m.cast<double>());
+    EXPECT_NEAR(std::abs(local.x()), 0.01, 1e-6);
+    EXPECT_NEAR(local.z(), 0.0, 1e-6);
+    along_max = std::max(along_max, local.y());
+  }
+  EXPECT_NEAR(along_max, 0.08, 1e-6);
+  EXPECT_TRUE(lines.points[0].isApprox(branch.position_m.cast<double>()));
+  EXPECT_NEAR((lines.points[1] - lines.points[0]).norm(), 0.5, 1e-6);
+  EXPECT_NEAR((lines.points[1] - lines.points[0]).normalized().dot(R.col(2)), 1.0, 1e-9);
+  // No parts: both markers empty (publishing them deletes what they drew).
+  const std::vector<MarkerGeometry> none = partMarkers({});
+  ASSERT_EQ(none.size(), 2u);
+  EXPECT_TRUE(none[0].points.empty() && none[1].points.empty());
 }
 
 }  // namespace
