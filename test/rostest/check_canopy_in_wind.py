@@ -26,6 +26,17 @@ def quat_yaw(yaw):
     return (math.cos(yaw / 2.0), 0.0, 0.0, math.sin(yaw / 2.0))  # w, x, y, z
 
 
+def first_message(topic, kind, timeout_s=30.0):
+    """The first message on topic after subscribing, or None after timeout_s (wall clock)."""
+    got = []
+    sub = rospy.Subscriber(topic, kind, got.append, queue_size=5)
+    end = time.time() + timeout_s
+    while not got and time.time() < end:
+        time.sleep(0.1)
+    sub.unregister()
+    return got[0] if got else None
+
+
 def parts_of(msg):
     out = {}
     for i, pid in enumerate(msg.ids):
@@ -120,14 +131,8 @@ class CanopyInWind(unittest.TestCase):
         self.assertGreater(total_match, 1.3 * total_rest_match, "the images do not show the canopy where it is now")
 
         # scene/moving_parts carries the same poses (its stamp's) when the clock runs.
-        msgs = []
-        sub = rospy.Subscriber("scene/moving_parts", PlantParts, msgs.append, queue_size=5)
-        end = time.time() + 30
-        while not msgs and time.time() < end:
-            time.sleep(0.1)
-        sub.unregister()
-        self.assertTrue(msgs, "no scene/moving_parts")
-        m = msgs[0]
+        m = first_message("scene/moving_parts", PlantParts)
+        self.assertIsNotNone(m, "no scene/moving_parts")
         again = parts_of(get_parts(GetScenePartsRequest(type="fruit", stamp=m.header.stamp)).parts)
         streamed = parts_of(m)
         self.assertEqual(set(streamed), set(fruit))
@@ -136,14 +141,9 @@ class CanopyInWind(unittest.TestCase):
 
         # scene/moving_markers: each fruit an octahedron (8 triangles) round the centre
         # scene/get_parts gives at the markers' stamp, in the parts' order.
-        arrays = []
-        sub = rospy.Subscriber("scene/moving_markers", MarkerArray, arrays.append, queue_size=5)
-        end = time.time() + 30
-        while not arrays and time.time() < end:
-            time.sleep(0.1)
-        sub.unregister()
-        self.assertTrue(arrays, "no scene/moving_markers")
-        faces = [mk for mk in arrays[0].markers if mk.ns == "moving_parts" and mk.id == 0]
+        array = first_message("scene/moving_markers", MarkerArray)
+        self.assertIsNotNone(array, "no scene/moving_markers")
+        faces = [mk for mk in array.markers if mk.ns == "moving_parts" and mk.id == 0]
         self.assertEqual(len(faces), 1)
         faces = faces[0]
         at = parts_of(get_parts(GetScenePartsRequest(type="fruit", stamp=faces.header.stamp)).parts)
