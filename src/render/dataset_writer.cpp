@@ -539,7 +539,9 @@ void DatasetWriter::Impl::write(const Job& job) {
   const Eigen::Vector3d t = world_T_optical.translation();
   nlohmann::json pose = {{"position_m", {t.x(), t.y(), t.z()}}, {"orientation_xyzw", {q.x(), q.y(), q.z(), q.w()}}};
   nlohmann::json intrinsics = {{"fx", camera.fx_px}, {"fy", camera.fy_px}, {"cx", camera.cx_px}, {"cy", camera.cy_px}};
-  nlohmann::json image = {{"file_name", rgb_rel}, {"width", w}, {"height", h}, {"camera", camera_name}, {"stamp_ns", stamp_ns}};
+  // exposure_ev: the camera's exposure in stops (0: the lighting model's own scale; docs/renderer.md, "Exposure").
+  nlohmann::json image = {{"file_name", rgb_rel}, {"width", w},           {"height", h},
+                          {"camera", camera_name}, {"stamp_ns", stamp_ns}, {"exposure_ev", std::log2(frame.exposure)}};
   if (has_depth) image["depth_file"] = "depth/" + stem + ".png";
   if (d.params.write_instance) image["instance_file"] = "instance/" + stem + ".png";
   const nlohmann::json frame_pose = {{"file_name", rgb_rel},

@@ -1056,6 +1056,7 @@ RenderedFrame OsmesaRenderer::render(const PinholeCameraParams& camera, const Ei
   RenderedFrame frame;
   frame.width_px = w;
   frame.height_px = h;
+  frame.exposure = request.exposure;
   frame.stats.chunks_total = d.chunks.size();
   frame.stats.shadow_map_s = shadow_map_s;
   std::vector<Draw>& draws = d.draws;  // reused: no allocation per frame

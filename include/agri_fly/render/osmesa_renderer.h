@@ -162,6 +162,7 @@ struct RenderedFrame {
   std::vector<std::uint8_t> rgb;     ///< 3 bytes per pixel (rgb8)
   std::vector<float> depth_m;        ///< z along the optical axis [m] (REP 118); NaN outside [near_m, far_m] or nothing hit
   std::vector<PartId> instance;      ///< part id per pixel; kNoPart where nothing was hit
+  float exposure = 1.0f;             ///< the gain the colour was drawn at (RenderRequest::exposure)
   RenderStats stats;
 
   std::size_t index(int u, int v) const { return static_cast<std::size_t>(v) * width_px + u; }

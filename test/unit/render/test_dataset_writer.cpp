@@ -130,6 +130,22 @@ TEST(DatasetWriterLines, EachFrameAppendsOneLineAndAnnotationsJsonWaitsForTheMer
   fs::remove_all(dir);
 }
 
+TEST(DatasetWriterLines, EachImageRecordsItsExposure) {
+  const std::string dir = tempDir("exposure");
+  DatasetWriter w(dir, category, synchronous());
+  for (const float gain : {1.0f, 2.0f, 0.25f}) {
+    RenderedFrame f = syntheticFrame(0);
+    f.exposure = gain;
+    w.addFrame("left", static_cast<std::int64_t>(1000 / gain), smallCamera(), Eigen::Isometry3d::Identity(), std::move(f), {});
+  }
+  w.close();
+  const nlohmann::json coco = nlohmann::json::parse(readFile(dir + "/annotations.json"));
+  std::multiset<double> evs;
+  for (const auto& image : coco["images"]) evs.insert(image["exposure_ev"].get<double>());
+  EXPECT_EQ(evs, (std::multiset<double>{-2.0, 0.0, 1.0}));
+  fs::remove_all(dir);
+}
+
 TEST(DatasetWriterLines, FruitAndTrunksByDefaultLeavesAndBranchesOnRequest) {
   std::map<std::string, int> counts_default, counts_all;
   for (auto* counts : {&counts_default, &counts_all}) {
