@@ -137,9 +137,12 @@ std::string cpuText(const Figures& f) {
 // (or nothing).
 using FrameHook = std::function<void(OsmesaRenderer*, int, const PinholeCameraParams&, const Eigen::Isometry3d&)>;
 
+// `exposure`: the camera's exposure (its automatic loop runs frame by frame, as in the node).
 Figures fly(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isometry3d& base_T_optical,
             const RenderRequest& request, int frames, double corridor_y, double x0, double x1,
-            const FrameHook& before_frame = nullptr) {
+            const FrameHook& before_frame = nullptr, const ExposureParams& exposure = ExposureParams()) {
+  AutoExposure loop(exposure);
+  RenderRequest exposed = request;
   Figures f;
   std::size_t triangles = 0, chunks = 0;
   const double cpu_start = cpuSeconds(CLOCK_PROCESS_CPUTIME_ID), main_cpu_start = cpuSeconds(CLOCK_THREAD_CPUTIME_ID);
@@ -153,7 +156,9 @@ Figures fly(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isom
       before_frame(r, i, cam, world_T_optical);
       f.motion_cpu_ms_per_frame += 1e3 * (cpuSeconds(CLOCK_THREAD_CPUTIME_ID) - motion_start) / frames;
     }
-    const RenderedFrame frame = r->render(cam, world_T_optical, request);
+    exposed.exposure = loop.gain();
+    const RenderedFrame frame = r->render(cam, world_T_optical, exposed);
+    if (exposed.rgb) loop.update(frame.rgb, frame.width_px, frame.height_px);
     triangles += frame.stats.triangles_drawn;
     chunks += frame.stats.chunks_drawn;
     f.phases.cull_s += frame.stats.cull_s / frames;
@@ -266,14 +271,18 @@ bool dumpDepthFrames(OsmesaRenderer* r, const PinholeCameraParams& cam, const Ei
 
 // Front RGB frames along the corridor, evenly from x0 to x1, as PNG (docs/renderer.md's images).
 bool dumpRgbFrames(OsmesaRenderer* r, const PinholeCameraParams& cam, const Eigen::Isometry3d& base_T_optical,
-                   int frames, double corridor_y, double x0, double x1, const std::string& prefix) {
+                   int frames, double corridor_y, double x0, double x1, const std::string& prefix,
+                   const ExposureParams& exposure) {
   RenderRequest request;
   request.depth = false;
   request.instance = false;
+  AutoExposure loop(exposure);
   for (int i = 0; i < frames; ++i) {
     Eigen::Isometry3d world_T_base = Eigen::Isometry3d::Identity();
     world_T_base.translation() = Eigen::Vector3d(x0 + (x1 - x0) * i / std::max(1, frames - 1), corridor_y, 2.0);
+    request.exposure = loop.gain();
     const RenderedFrame frame = r->render(cam, world_T_base * base_T_optical, request);
+    loop.update(frame.rgb, frame.width_px, frame.height_px);
     cv::Mat rgb(frame.height_px, frame.width_px, CV_8UC3, const_cast<std::uint8_t*>(frame.rgb.data())), bgr;
     cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
     if (!cv::imwrite(prefix + std::to_string(i) + ".png", bgr)) return false;
@@ -487,7 +496,8 @@ int main(int argc, char** argv) {
     return 0;
   }
   if (!dump_rgb.empty()) {
-    if (!dumpRgbFrames(fast.get(), front->intrinsics, front->baseToOptical(), frames, corridor_y, x0, x1, dump_rgb)) {
+    if (!dumpRgbFrames(fast.get(), front->intrinsics, front->baseToOptical(), frames, corridor_y, x0, x1, dump_rgb,
+                       front->exposure)) {
       std::fprintf(stderr, "bench_render: cannot write %s*.png\n", dump_rgb.c_str());
       return 1;
     }
@@ -521,7 +531,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   const Figures f = fly(fast.get(), front->intrinsics, front->baseToOptical(), front_request, frames, corridor_y, x0, x1,
-                        before_front_frame);
+                        before_front_frame, front->exposure);
   std::printf("front %dx%d depth+rgb%s, culling+LOD: %.1f fps, %.0f triangles/frame, %.1f chunks/frame\n",
               front->intrinsics.width_px, front->intrinsics.height_px, instance ? "+instance" : "", f.fps,
               f.triangles_per_frame, f.chunks_per_frame);
