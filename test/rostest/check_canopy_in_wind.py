@@ -141,9 +141,9 @@ class CanopyInWind(unittest.TestCase):
 
         # scene/moving_markers: each fruit an octahedron (8 triangles) round the centre
         # scene/get_parts gives at the markers' stamp, in the parts' order.
-        array = first_message("scene/moving_markers", MarkerArray)
-        self.assertIsNotNone(array, "no scene/moving_markers")
-        faces = [mk for mk in array.markers if mk.ns == "moving_parts" and mk.id == 0]
+        marker_array = first_message("scene/moving_markers", MarkerArray)
+        self.assertIsNotNone(marker_array, "no scene/moving_markers")
+        faces = [mk for mk in marker_array.markers if mk.ns == "moving_parts" and mk.id == 0]
         self.assertEqual(len(faces), 1)
         faces = faces[0]
         at = parts_of(get_parts(GetScenePartsRequest(type="fruit", stamp=faces.header.stamp)).parts)
