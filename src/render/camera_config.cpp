@@ -206,6 +206,17 @@ ConfigSchema camerasSchema() {
   return s;
 }
 
+// The [r, g, b] colour at `key` (components 0..255), or `fallback` when the key is absent.
+Rgb8 rgbOr(const YamlReader& r, const char* key, Rgb8 fallback) {
+  if (!r.has(key)) return fallback;
+  const std::vector<double> c = r.getDoubleList(key);
+  if (c.size() != 3) r.fail(key, "must be [r, g, b] in 0..255");
+  for (double v : c) {
+    if (!(v >= 0.0 && v <= 255.0)) r.fail(key, "components must be in 0..255");
+  }
+  return Rgb8{static_cast<std::uint8_t>(c[0]), static_cast<std::uint8_t>(c[1]), static_cast<std::uint8_t>(c[2])};
+}
+
 }  // namespace
 
 Eigen::Vector3f sunDirection(const SunPlaceAndTime& sun) {
@@ -246,25 +257,12 @@ RendererConfig loadRendererConfig(const YamlReader& y) {
     p.ambient = static_cast<float>(r.getDouble("ambient", p.ambient));
     p.diffuse = static_cast<float>(r.getDouble("diffuse", p.diffuse));
     p.leaf_transmittance = static_cast<float>(r.getDouble("leaf_transmittance", p.leaf_transmittance));
-    if (r.has("sky_color")) {
-      const std::vector<double> sky = r.getDoubleList("sky_color");
-      if (sky.size() != 3) r.fail("sky_color", "must be [r, g, b] in 0..255");
-      for (double c : sky) {
-        if (!(c >= 0.0 && c <= 255.0)) r.fail("sky_color", "components must be in 0..255");
-      }
-      p.sky_color = Rgb8{static_cast<std::uint8_t>(sky[0]), static_cast<std::uint8_t>(sky[1]),
-                         static_cast<std::uint8_t>(sky[2])};
-    }
+    p.sky_color = rgbOr(r, "sky_color", p.sky_color);
     p.sky_model = r.getBool("sky_model", p.sky_model);
     if (r.has("sky")) {
       const YamlReader sky = r.child("sky");
-      auto color = [&sky](const char* key, Rgb8 fallback) {
-        if (!sky.has(key)) return fallback;
-        const std::vector<double> c = sky.getDoubleList(key);
-        return Rgb8{static_cast<std::uint8_t>(c[0]), static_cast<std::uint8_t>(c[1]), static_cast<std::uint8_t>(c[2])};
-      };
-      p.sky.zenith_color = color("zenith_color", p.sky.zenith_color);
-      p.sky.horizon_color = color("horizon_color", p.sky.horizon_color);
+      p.sky.zenith_color = rgbOr(sky, "zenith_color", p.sky.zenith_color);
+      p.sky.horizon_color = rgbOr(sky, "horizon_color", p.sky.horizon_color);
       p.sky.zenith_luminance = static_cast<float>(sky.getDouble("zenith_luminance", p.sky.zenith_luminance));
       p.sky.visibility_m = static_cast<float>(sky.getDouble("visibility_m", p.sky.visibility_m));
       p.sky.rayleigh_optical_depth = static_cast<float>(sky.getDouble("rayleigh_optical_depth", p.sky.rayleigh_optical_depth));

@@ -149,7 +149,7 @@ struct OsmesaRenderer::Impl {
   // on the camera's height, made again when it changes.
   GLuint sky_program = 0, sky_vao = 0, sky_vbo = 0, sky_ibo = 0;
   GLsizei sky_index_count = 0;
-  std::vector<Eigen::Vector3f> sky_directions, sky_colors;
+  std::vector<Eigen::Vector3f> sky_directions;
   std::vector<float> sky_vertices;  // per vertex: direction (3), colour (3)
   bool has_distant_ground = false;
   Eigen::Vector3f distant_ground_lit = Eigen::Vector3f::Zero();  // 0..1, lit as open ground
@@ -627,8 +627,6 @@ struct OsmesaRenderer::Impl {
         sky_directions.emplace_back(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
       }
     }
-    sky_colors.resize(sky_directions.size());
-    for (std::size_t i = 0; i < sky_directions.size(); ++i) sky_colors[i] = skyColor(params.sky, sky_directions[i], sun);
     std::vector<std::uint32_t> indices;
     for (int r = 0; r + 1 < kRings; ++r)
       for (int a = 0; a < kAzimuths; ++a) {
@@ -637,11 +635,13 @@ struct OsmesaRenderer::Impl {
       }
     sky_index_count = static_cast<GLsizei>(indices.size());
     sky_vertices.assign(sky_directions.size() * 6, 0.0f);
-    for (std::size_t i = 0; i < sky_directions.size(); ++i)
+    for (std::size_t i = 0; i < sky_directions.size(); ++i) {
+      const Eigen::Vector3f color = skyColor(params.sky, sky_directions[i], sun);
       for (int k = 0; k < 3; ++k) {
         sky_vertices[6 * i + k] = sky_directions[i][k];
-        sky_vertices[6 * i + 3 + k] = sky_colors[i][k];
+        sky_vertices[6 * i + 3 + k] = color[k];
       }
+    }
     sky_program = render_gl::linkSkyProgram();
     glGenVertexArrays(1, &sky_vao);
     glGenBuffers(1, &sky_vbo);

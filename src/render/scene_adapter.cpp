@@ -63,20 +63,21 @@ std::size_t uploadScene(const Scene& scene, OsmesaRenderer* renderer, std::share
     // The ground goes on beyond the view distance, in the sky model's lower half, in the scene's
     // ground colour at its height, seeing the sky its open part sees on average (the mean over a
     // 1 m grid of the ground: rows of plants farther on shade it as these do).
-    if (chunk.kind == PartType::kGround && !chunk.lods.empty() && !chunk.lods[0].colors.empty()) {
+    const bool ground = chunk.kind == PartType::kGround && !chunk.lods.empty();
+    const TriangleMesh grid = ground && occlusion ? groundGrid(chunk.lods[0], kGroundCellM) : TriangleMesh();
+    if (ground && !chunk.lods[0].colors.empty()) {
       float sky_view = 1.0f;
-      if (occlusion) {
-        const TriangleMesh grid = groundGrid(chunk.lods[0], kGroundCellM);
+      if (!grid.vertices_m.empty()) {
         double sum = 0;
         for (const Eigen::Vector3f& v : grid.vertices_m) sum += sky->at(v);
-        if (!grid.vertices_m.empty()) sky_view = static_cast<float>(sum / grid.vertices_m.size());
+        sky_view = static_cast<float>(sum / grid.vertices_m.size());
       }
       renderer->setDistantGround(chunk.lods[0].colors[0], chunk.bounds.max().z(), std::clamp(sky_view, 0.0f, 1.0f));
     }
-    const bool flat_ground = occlusion && chunk.kind == PartType::kGround && chunk.lods.size() == 1 &&
-                             chunk.lods[0].triangleCount() <= 2 && chunk.lods[0].triangleCount() > 0;
+    const bool flat_ground = occlusion && ground && chunk.lods.size() == 1 && chunk.lods[0].triangleCount() <= 2 &&
+                             chunk.lods[0].triangleCount() > 0;
     if (flat_ground) {
-      renderer->addChunk(chunk.bounds, {groundGrid(chunk.lods[0], kGroundCellM)}, chunk.lod_max_distance_m);
+      renderer->addChunk(chunk.bounds, {grid}, chunk.lod_max_distance_m);
     } else {
       renderer->addChunk(chunk.bounds, chunk.lods, chunk.lod_max_distance_m);
     }
